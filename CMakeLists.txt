@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(motif VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only C++20 motion generation with learned objective functions")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# The library: header-only, Eigen only. No warning or -march flags here; they belong to
+# the project's own targets.
+add_library(motif INTERFACE)
+add_library(motif::motif ALIAS motif)
+target_compile_features(motif INTERFACE cxx_std_20)
+target_include_directories(motif INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(motif INTERFACE Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(motif INTERFACE Threads::Threads)
+
+install(TARGETS motif EXPORT motifTargets)
+install(DIRECTORY include/motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT motifTargets NAMESPACE motif:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motif)
+configure_package_config_file(cmake/motifConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/motifConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motif)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/motifConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/motifConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/motifConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motif)
+
+# Tests, examples and benchmarks only when motif is the top-level project (or when asked).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(MOTIF_TOP_LEVEL ON)
+else()
+  set(MOTIF_TOP_LEVEL OFF)
+endif()
+option(MOTIF_BUILD_TESTS "Build motif's tests" ${MOTIF_TOP_LEVEL})
+option(MOTIF_BUILD_EXAMPLES "Build motif's examples" ${MOTIF_TOP_LEVEL})
+option(MOTIF_BUILD_BENCHMARKS "Build motif's benchmarks" ${MOTIF_TOP_LEVEL})
+
+if(MOTIF_BUILD_TESTS OR MOTIF_BUILD_EXAMPLES OR MOTIF_BUILD_BENCHMARKS)
+  # Warnings for the project's own code only.
+  add_library(motif_warnings INTERFACE)
+  target_compile_options(motif_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+endif()
+
+if(MOTIF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MOTIF_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(MOTIF_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "motif: Google Benchmark not found; benchmarks skipped")
+  endif()
+endif()

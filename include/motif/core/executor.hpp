@@ -1,0 +1,119 @@
+// Executors run the independent pieces of an iteration (rollouts, runs). Sequential is the
+// default; ThreadPool is opt-in. Both call f(index, worker) with worker < workers(), so
+// that callers can keep one workspace per worker. Neither allocates per call.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+#include "motif/core/check.hpp"
+
+namespace motif {
+
+class SequentialExecutor {
+ public:
+  static constexpr std::size_t workers() noexcept { return 1; }
+  template <class F>
+  void parallel_for(std::size_t count, F&& f) {
+    for (std::size_t i = 0; i < count; ++i) f(i, std::size_t{0});
+  }
+};
+
+/// A fixed pool of threads; the calling thread works too (it is worker 0).
+/// Indices are handed out dynamically, so uneven work balances itself. Exceptions thrown
+/// by f are rethrown in the caller (the first one wins).
+class ThreadPool {
+ public:
+  explicit ThreadPool(std::size_t threads) {
+    detail::require_at_least("motif::ThreadPool", "threads", static_cast<long long>(threads), 1);
+    for (std::size_t w = 1; w < threads; ++w) threads_.emplace_back([this, w] { work_loop(w); });
+  }
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  ~ThreadPool() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+
+  std::size_t workers() const noexcept { return threads_.size() + 1; }
+
+  template <class F>
+  void parallel_for(std::size_t count, F&& f) {
+    if (count == 0) return;
+    if (threads_.empty() || count == 1) {
+      for (std::size_t i = 0; i < count; ++i) f(i, std::size_t{0});
+      return;
+    }
+    using Fn = std::remove_reference_t<F>;
+    {
+      std::lock_guard lock(mutex_);
+      job_context_ = const_cast<void*>(static_cast<const void*>(&f));
+      job_invoke_ = [](void* ctx, std::size_t i, std::size_t w) { (*static_cast<Fn*>(ctx))(i, w); };
+      job_count_ = count;
+      next_.store(0, std::memory_order_relaxed);
+      busy_ = threads_.size();
+      error_ = nullptr;
+      ++generation_;
+    }
+    wake_.notify_all();
+    run_indices(0);
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [this] { return busy_ == 0; });
+    job_invoke_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void run_indices(std::size_t worker) {
+    for (;;) {
+      const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
+      if (i >= job_count_) return;
+      try {
+        job_invoke_(job_context_, i, worker);
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+        next_.store(job_count_, std::memory_order_relaxed);
+      }
+    }
+  }
+
+  void work_loop(std::size_t worker) {
+    std::size_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+        if (stopping_) return;
+        seen = generation_;
+      }
+      run_indices(worker);
+      {
+        std::lock_guard lock(mutex_);
+        if (--busy_ == 0) done_.notify_one();
+      }
+    }
+  }
+
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  bool stopping_ = false;
+  std::size_t generation_ = 0, busy_ = 0, job_count_ = 0;
+  std::atomic<std::size_t> next_{0};
+  void* job_context_ = nullptr;
+  void (*job_invoke_)(void*, std::size_t, std::size_t) = nullptr;
+  std::exception_ptr error_;
+};
+
+}  // namespace motif

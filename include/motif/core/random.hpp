@@ -1,0 +1,124 @@
+// Seeded random streams. Every random draw in motif comes from a generator that the caller
+// seeds; per-rollout streams are derived from (seed, iteration, rollout) so that results do
+// not depend on the order in which threads run.
+//
+// Generator: xoshiro256++ (Blackman & Vigna 2019), seeded through SplitMix64.
+// Normal variates: the ziggurat method of Marsaglia & Tsang (2000) with 256 layers; about
+// 99% of draws cost one 64-bit word, one multiply and one compare.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace motif {
+
+/// SplitMix64 finaliser: a bijective 64-bit mixer.
+constexpr std::uint64_t mix64(std::uint64_t z) noexcept {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// xoshiro256++: small, fast, statistically strong; satisfies UniformRandomBitGenerator.
+class Xoshiro256 {
+ public:
+  using result_type = std::uint64_t;
+
+  explicit Xoshiro256(std::uint64_t seed = 0) noexcept { reseed(seed); }
+
+  void reseed(std::uint64_t seed) noexcept {
+    std::uint64_t z = seed;
+    for (auto& word : s_) {
+      z += 0x9e3779b97f4a7c15ULL;
+      word = mix64(z);
+    }
+  }
+
+  static constexpr result_type min() noexcept { return 0; }
+  static constexpr result_type max() noexcept { return std::numeric_limits<result_type>::max(); }
+
+  result_type operator()() noexcept {
+    const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+
+  /// Uniform in [0, 1) with 53 random bits.
+  double uniform() noexcept { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
+
+ private:
+  static constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept {
+    return (x << k) | (x >> (64 - k));
+  }
+  std::array<std::uint64_t, 4> s_{};
+};
+
+/// The stream of one rollout: independent of thread count and evaluation order.
+inline Xoshiro256 rollout_stream(std::uint64_t seed, std::uint64_t iteration,
+                                 std::uint64_t rollout) noexcept {
+  const std::uint64_t key =
+      mix64(mix64(seed ^ 0x6a09e667f3bcc909ULL) + 0x9e3779b97f4a7c15ULL * (iteration + 1));
+  return Xoshiro256(mix64(key ^ (0xbb67ae8584caa73bULL * (rollout + 1))));
+}
+
+namespace detail {
+
+struct ZigguratTables {
+  static constexpr int layers = 256;
+  static constexpr double r = 3.6541528853610088;   // start of the tail
+  static constexpr double v = 4.92867323399e-3;     // area of every layer
+  std::array<double, layers + 1> x{};      // layer edges, x[0] = v / f(r) (base strip width)
+  std::array<double, layers> ratio{};      // x[i+1] / x[i]: the always-accept fraction
+  std::array<double, layers + 1> f{};      // exp(-x^2 / 2) at the edges
+
+  ZigguratTables() noexcept {
+    const auto pdf = [](double t) { return std::exp(-0.5 * t * t); };
+    x[0] = v / pdf(r);
+    x[1] = r;
+    for (int i = 1; i < layers - 1; ++i) x[i + 1] = std::sqrt(-2.0 * std::log(v / x[i] + pdf(x[i])));
+    x[layers] = 0.0;
+    for (int i = 0; i < layers; ++i) ratio[i] = x[i + 1] / x[i];
+    for (int i = 0; i <= layers; ++i) f[i] = pdf(x[i]);
+  }
+};
+
+inline const ZigguratTables& ziggurat_tables() noexcept {
+  static const ZigguratTables tables;
+  return tables;
+}
+
+}  // namespace detail
+
+/// A standard normal variate from any 64-bit generator.
+template <class Generator>
+double standard_normal(Generator& gen) noexcept {
+  const auto& zt = detail::ziggurat_tables();
+  for (;;) {
+    const std::uint64_t bits = gen();
+    const int layer = static_cast<int>(bits & 0xffu);
+    // Top 54 bits as a signed integer: u uniform in [-1, 1).
+    const double u = static_cast<double>(static_cast<std::int64_t>(bits) >> 10) * 0x1.0p-53;
+    if (std::abs(u) < zt.ratio[layer]) return u * zt.x[layer];
+    if (layer == 0) {  // the tail beyond r, by Marsaglia's method
+      double a = 0.0, b = 0.0;
+      do {
+        a = -std::log1p(-gen.uniform()) / detail::ZigguratTables::r;
+        b = -std::log1p(-gen.uniform());
+      } while (b + b < a * a);
+      return u < 0.0 ? -(detail::ZigguratTables::r + a) : detail::ZigguratTables::r + a;
+    }
+    const double xs = u * zt.x[layer];
+    const double y = zt.f[layer] + gen.uniform() * (zt.f[layer + 1] - zt.f[layer]);
+    if (y < std::exp(-0.5 * xs * xs)) return xs;
+  }
+}
+
+}  // namespace motif

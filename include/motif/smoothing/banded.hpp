@@ -1,0 +1,86 @@
+// Banded Cholesky factorisation R = L L' of a symmetric positive definite band matrix, and
+// the triangular solves that STOMP's sampler and projector need. Cost O(N p^2) to factor
+// and O(N p) per right-hand side, for half-bandwidth p.
+//
+// The solves act on the *columns* of a (rows x N) matrix: every row is one right-hand side
+// (one trajectory dimension), so each step of the recurrence is a vector operation across
+// dimensions.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "motif/core/check.hpp"
+#include "motif/core/types.hpp"
+
+namespace motif {
+
+class BandedCholesky {
+ public:
+  BandedCholesky() = default;
+
+  /// band(k, i) = R(i, i - k) for k = 0..p (entries with i - k < 0 are ignored).
+  explicit BandedCholesky(const Eigen::MatrixXd& band) { factor(band); }
+
+  void factor(const Eigen::MatrixXd& band) {
+    const Index p = band.rows() - 1;
+    const Index n = band.cols();
+    if (p < 0 || n < 1) detail::fail_argument("motif::BandedCholesky", "band", "is empty");
+    l_.setZero(p + 1, n);
+    inv_diag_.resize(n);
+    for (Index i = 0; i < n; ++i) {
+      for (Index k = std::min(p, i); k >= 1; --k) {  // L(i, j), j = i - k
+        const Index j = i - k;
+        double s = band(k, i);
+        for (Index m = std::max<Index>(0, i - p); m < j; ++m) s -= at(i, m) * at(j, m);
+        l_(k, i) = s * inv_diag_(j);
+      }
+      double d = band(0, i);
+      for (Index m = std::max<Index>(0, i - p); m < i; ++m) d -= at(i, m) * at(i, m);
+      if (!(d > 0.0))
+        detail::fail_argument("motif::BandedCholesky", "band", "is not positive definite");
+      l_(0, i) = std::sqrt(d);
+      inv_diag_(i) = 1.0 / l_(0, i);
+    }
+  }
+
+  Index size() const noexcept { return l_.cols(); }
+  Index bandwidth() const noexcept { return l_.rows() - 1; }
+
+  /// L(i, j) for i - p <= j <= i.
+  double at(Index i, Index j) const noexcept { return l_(i - j, i); }
+
+  /// X <- L^{-1} X, on columns (each row of X is a right-hand side).
+  template <class Derived>
+  void solve_lower_in_place(Eigen::MatrixBase<Derived>& x) const noexcept {
+    const Index p = bandwidth();
+    for (Index i = 0; i < size(); ++i) {
+      for (Index k = 1; k <= std::min(p, i); ++k) x.col(i) -= l_(k, i) * x.col(i - k);
+      x.col(i) *= inv_diag_(i);
+    }
+  }
+
+  /// X <- L^{-T} X, on columns.
+  template <class Derived>
+  void solve_upper_in_place(Eigen::MatrixBase<Derived>& x) const noexcept {
+    const Index p = bandwidth();
+    const Index n = size();
+    for (Index i = n - 1; i >= 0; --i) {
+      for (Index k = 1; k <= std::min(p, n - 1 - i); ++k) x.col(i) -= l_(k, i + k) * x.col(i + k);
+      x.col(i) *= inv_diag_(i);
+    }
+  }
+
+  /// X <- R^{-1} X, on columns.
+  template <class Derived>
+  void solve_in_place(Eigen::MatrixBase<Derived>& x) const noexcept {
+    solve_lower_in_place(x);
+    solve_upper_in_place(x);
+  }
+
+ private:
+  Eigen::MatrixXd l_;          // l_(k, i) = L(i, i - k)
+  Eigen::VectorXd inv_diag_;   // 1 / L(i, i)
+};
+
+}  // namespace motif

@@ -1,0 +1,182 @@
+// CHOMP: covariant gradient descent on the same objective as STOMP (Ratliff et al. 2009;
+// the seed's gradient-based peer, sec 3.3.1):
+//   theta <- theta - eta R^{-1} (grad J_state + control_weight * grad J_u).
+// The state-cost gradient comes from the cost itself when it is a DifferentiableCost, or
+// from central finite differences of the summed per-column cost.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <string_view>
+#include <vector>
+
+#include "motif/concepts/trajectory_cost.hpp"
+#include "motif/core/check.hpp"
+#include "motif/core/executor.hpp"
+#include "motif/core/status.hpp"
+#include "motif/smoothing/control_cost.hpp"
+#include "motif/trajopt/problem.hpp"
+#include "motif/trajopt/result.hpp"
+
+namespace motif {
+
+enum class GradientSource {
+  Automatic,         ///< the cost's own gradient if it is a DifferentiableCost, else FD
+  FiniteDifference,  ///< always central finite differences of the summed cost
+};
+
+struct ChompParameters {
+  double step_size = 0.1;  ///< eta
+  int max_iterations = 500;
+  GradientSource gradient = GradientSource::Automatic;
+  double fd_step = 1e-6;   ///< step of the central differences
+  double cost_tolerance = 0.0;
+  int convergence_window = 10;
+
+  void validate(std::string_view where) const {
+    detail::require_positive(where, "params.step_size", step_size);
+    detail::require_at_least(where, "params.max_iterations", max_iterations, 0);
+    detail::require_positive(where, "params.fd_step", fd_step);
+    detail::require_non_negative(where, "params.cost_tolerance", cost_tolerance);
+    detail::require_at_least(where, "params.convergence_window", convergence_window, 1);
+  }
+};
+
+template <int Dof, class Cost>
+class Chomp {
+  static_assert(TrajectoryCost<Cost, Dof>,
+                "motif::Chomp: Cost must have `void evaluate(const motif::Trajectory<Dof>& x, "
+                "double dt, Eigen::Ref<Eigen::VectorXd> per_column_cost) const`");
+
+ public:
+  using Matrix = Eigen::Matrix<double, Dof, Eigen::Dynamic>;
+  static constexpr std::string_view where = "motif::Chomp";
+
+  /// The cost is held by reference: it must outlive the optimiser.
+  Chomp(const Problem<Dof>& problem, const Cost& cost, const ChompParameters& params = {})
+      : problem_(problem), state_cost_(&cost), params_(params) {
+    problem_.validate(where);
+    params_.validate(where);
+    control_ = problem_.control_cost();
+    reset(problem_.straight_line());
+  }
+
+  const ControlCost<Dof>& control_cost() const noexcept { return control_; }
+
+  void reset(const Trajectory<Dof>& initial) {
+    detail::check_initial(where, problem_, initial);
+    const Index dims = problem_.start.size(), n = problem_.waypoints;
+    theta_ = initial;
+    iteration_ = 0;
+    grad_.setZero(dims, n + 2);
+    control_grad_.setZero(dims, n);
+    cost_vector_.setZero(n + 2);
+    workers_.assign(1, Worker{initial, Eigen::VectorXd::Zero(n + 2)});
+    cost_ = total_cost(theta_, cost_vector_);
+  }
+
+  /// Gradient of the state cost with respect to every entry of x (Dof x (N + 2)).
+  template <class Executor>
+  void state_gradient(const Trajectory<Dof>& x, Executor& executor, Trajectory<Dof>& grad) {
+    if constexpr (DifferentiableCost<Cost, Dof>) {
+      if (params_.gradient == GradientSource::Automatic) {
+        state_cost_->gradient(x, problem_.dt(), grad);
+        return;
+      }
+    }
+    if (workers_.size() < executor.workers())
+      workers_.resize(executor.workers(), Worker{x, Eigen::VectorXd::Zero(x.cols())});
+    const double h = params_.fd_step;
+    grad.col(0).setZero();
+    grad.col(x.cols() - 1).setZero();
+    executor.parallel_for(static_cast<std::size_t>(x.cols() - 2), [&](std::size_t i, std::size_t w) {
+      Worker& ws = workers_[w];
+      ws.x = x;
+      const auto t = static_cast<Index>(i) + 1;
+      for (Index d = 0; d < x.rows(); ++d) {
+        ws.x(d, t) = x(d, t) + h;
+        state_cost_->evaluate(ws.x, problem_.dt(), ws.cost);
+        const double up = ws.cost.sum();
+        ws.x(d, t) = x(d, t) - h;
+        state_cost_->evaluate(ws.x, problem_.dt(), ws.cost);
+        const double down = ws.cost.sum();
+        ws.x(d, t) = x(d, t);
+        grad(d, t) = (up - down) / (2.0 * h);
+      }
+    });
+  }
+
+  /// One covariant gradient step; false (and no change) if the gradient is not finite.
+  template <class Executor>
+  bool step(Executor& executor) {
+    const Index n = problem_.waypoints;
+    state_gradient(theta_, executor, grad_);
+    control_.gradient(theta_, control_grad_);
+    control_grad_ = grad_.middleCols(1, n) + problem_.control_weight * control_grad_;
+    for (Index t = 0; t < n; ++t)
+      for (Index d = 0; d < control_grad_.rows(); ++d)
+        if (!std::isfinite(control_grad_(d, t))) return false;
+    control_.cholesky().solve_in_place(control_grad_);
+    theta_.middleCols(1, n) -= params_.step_size * control_grad_;
+    ++iteration_;
+    cost_ = total_cost(theta_, cost_vector_);
+    return std::isfinite(cost_);
+  }
+
+  bool step() {
+    SequentialExecutor sequential;
+    return step(sequential);
+  }
+
+  template <class Executor = SequentialExecutor, class Callback = NoCallback>
+  Result<Dof> solve(const Trajectory<Dof>& initial, Executor&& executor = {},
+                    Callback&& callback = {}) {
+    reset(initial);
+    Result<Dof> result;
+    result.cost_history.reserve(static_cast<std::size_t>(params_.max_iterations) + 1);
+    result.cost_history.push_back(cost_);
+    result.status = std::isfinite(cost_) ? Status::MaxIterations : Status::NonFinite;
+    while (result.status == Status::MaxIterations && iteration_ < params_.max_iterations) {
+      if (!step(executor)) {
+        result.status = Status::NonFinite;
+        break;
+      }
+      result.cost_history.push_back(cost_);
+      const IterationInfo<Dof> info{iteration_, cost_, theta_, nullptr};
+      if (callback(info) == Control::Stop) result.status = Status::Cancelled;
+      else if (detail::stalled(result.cost_history, params_.cost_tolerance, params_.convergence_window))
+        result.status = Status::Converged;
+    }
+    result.iterations = iteration_;
+    result.trajectory = theta_;
+    result.cost = cost_;
+    return result;
+  }
+
+  const Trajectory<Dof>& trajectory() const noexcept { return theta_; }
+  double cost() const noexcept { return cost_; }
+
+ private:
+  struct Worker {
+    Trajectory<Dof> x;
+    Eigen::VectorXd cost;
+  };
+
+  double total_cost(const Trajectory<Dof>& x, Eigen::VectorXd& per_column) const {
+    state_cost_->evaluate(x, problem_.dt(), per_column);
+    return per_column.sum() + problem_.control_weight * control_.value(x);
+  }
+
+  Problem<Dof> problem_;
+  const Cost* state_cost_;
+  ChompParameters params_;
+  ControlCost<Dof> control_;
+  Trajectory<Dof> theta_, grad_;
+  Matrix control_grad_;
+  Eigen::VectorXd cost_vector_;
+  std::vector<Worker> workers_;
+  int iteration_ = 0;
+  double cost_ = 0.0;
+};
+
+}  // namespace motif

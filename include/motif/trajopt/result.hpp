@@ -1,0 +1,52 @@
+// What the trajectory optimisers return, and what their callbacks see.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "motif/core/status.hpp"
+#include "motif/core/types.hpp"
+
+namespace motif {
+
+template <int Dof>
+struct Result {
+  Status status = Status::MaxIterations;
+  int iterations = 0;                         ///< iterations carried out
+  Trajectory<Dof> trajectory;                 ///< final mean trajectory, endpoints included
+  double cost = 0.0;                          ///< its total cost (state + weighted control)
+  std::vector<double> cost_history;           ///< [0] initial, [i] after iteration i
+  std::vector<JointVector<Dof>> sigma_history;  ///< STOMP: noise used in iteration i (i >= 1)
+};
+
+/// Handed to an iteration callback after every iteration.
+template <int Dof>
+struct IterationInfo {
+  int iteration;                      ///< 1-based
+  double cost;                        ///< total cost of the current mean trajectory
+  const Trajectory<Dof>& trajectory;  ///< current mean trajectory
+  const JointVector<Dof>* sigma;      ///< STOMP's noise for the next iteration; null for CHOMP
+};
+
+/// The default callback: never stops a run.
+struct NoCallback {
+  template <class Info>
+  constexpr Control operator()(const Info&) const noexcept {
+    return Control::Continue;
+  }
+};
+
+namespace detail {
+
+/// True when the cost has improved by at most tol (relative) over the last `window`
+/// iterations; tol <= 0 disables the test.
+inline bool stalled(const std::vector<double>& history, double tol, int window) noexcept {
+  if (tol <= 0.0 || window < 1 || history.size() <= static_cast<std::size_t>(window)) return false;
+  const double before = history[history.size() - 1 - static_cast<std::size_t>(window)];
+  const double now = history.back();
+  return before - now <= tol * std::max(std::abs(before), 1e-300);
+}
+
+}  // namespace detail
+}  // namespace motif

@@ -1,0 +1,324 @@
+// STOMP: Stochastic Trajectory Optimization for Motion Planning (seed sec 3.2, Tables 3.1
+// and 3.2), with noise adaptation (eqs 3.24-3.27) and rollout reuse (sec 3.5.1).
+//
+// One iteration:
+//   1. K noisy rollouts theta + eps_k, eps_k ~ N(0, sigma^2 R^{-1}) per dimension, plus the
+//      best reused rollouts of earlier iterations, all (re-)evaluated by the cost;
+//   2. per-timestep cost S(k, t) = q(k, t) + (control cost of rollout k) / N;
+//   3. per-timestep probabilities P(k, t) = exp(-h (S - min S) / (max S - min S)), normalised
+//      over k (eq 3.23); min/max per timestep (the seed's text) or over all timesteps;
+//   4. theta += M sum_k P(k, t) eps_k(t), with M the column-scaled R^{-1};
+//   5. noise: sigma_new = sqrt(<Sigma~, R^{-1}>_F / ||R^{-1}||_F^2) with Sigma~ the
+//      probability-weighted covariance of the eps_k, sigma = max(gamma sigma_new +
+//      (1 - gamma) sigma, sigma_min) (Table 3.2 steps 5-8); or geometric decay;
+//   6. keep the best rollouts for reuse; evaluate the new mean.
+//
+// The rollouts of iteration i draw from rollout_stream(seed, i, k): results are
+// bit-identical for any executor. step() allocates nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <string_view>
+#include <vector>
+
+#include "motif/concepts/trajectory_cost.hpp"
+#include "motif/core/check.hpp"
+#include "motif/core/executor.hpp"
+#include "motif/core/random.hpp"
+#include "motif/core/status.hpp"
+#include "motif/smoothing/control_cost.hpp"
+#include "motif/smoothing/sampler.hpp"
+#include "motif/trajopt/problem.hpp"
+#include "motif/trajopt/result.hpp"
+
+namespace motif {
+
+enum class NoiseUpdate {
+  Adaptive,        ///< Table 3.2: fit sigma to the probability-weighted noise
+  GeometricDecay,  ///< the original STOMP: sigma *= decay each iteration (1 = constant)
+};
+
+enum class ProbabilityScaling {
+  PerTimestep,  ///< min/max over rollouts at each timestep (eq 3.23 as the seed writes it)
+  Global,       ///< min/max over rollouts and timesteps (the original code)
+};
+
+struct StompParameters {
+  int rollouts = 20;                ///< K: new noisy rollouts per iteration
+  int reused_rollouts = 0;          ///< best earlier rollouts kept and re-evaluated
+  double sigma0 = 1.0;              ///< initial noise standard deviation (all dimensions)
+  NoiseUpdate noise_update = NoiseUpdate::Adaptive;
+  double adaptation_inertia = 0.2;  ///< gamma of eq 3.27
+  double min_sigma = 1e-3;          ///< sigma_min of eq 3.27
+  double decay = 0.99;              ///< factor per iteration for GeometricDecay
+  double h = 10.0;                  ///< sensitivity of the exponentiated cost (eq 3.23)
+  ProbabilityScaling scaling = ProbabilityScaling::PerTimestep;
+  int max_iterations = 500;
+  double cost_tolerance = 0.0;      ///< stop when the cost improved by <= this fraction ...
+  int convergence_window = 10;      ///< ... over this many iterations (0 tolerance: never)
+
+  void validate(std::string_view where) const {
+    detail::require_at_least(where, "params.rollouts", rollouts, 1);
+    detail::require_at_least(where, "params.reused_rollouts", reused_rollouts, 0);
+    detail::require_positive(where, "params.sigma0", sigma0);
+    detail::require_in_range(where, "params.adaptation_inertia", adaptation_inertia, 0.0, 1.0);
+    detail::require_non_negative(where, "params.min_sigma", min_sigma);
+    detail::require_positive(where, "params.decay", decay);
+    detail::require_positive(where, "params.h", h);
+    detail::require_at_least(where, "params.max_iterations", max_iterations, 0);
+    detail::require_non_negative(where, "params.cost_tolerance", cost_tolerance);
+    detail::require_at_least(where, "params.convergence_window", convergence_window, 1);
+  }
+};
+
+template <int Dof, class Cost>
+class Stomp {
+  static_assert(TrajectoryCost<Cost, Dof>,
+                "motif::Stomp: Cost must have `void evaluate(const motif::Trajectory<Dof>& x, "
+                "double dt, Eigen::Ref<Eigen::VectorXd> per_column_cost) const`");
+
+ public:
+  using Matrix = Eigen::Matrix<double, Dof, Eigen::Dynamic>;
+  static constexpr std::string_view where = "motif::Stomp";
+
+  /// The cost is held by reference: it must outlive the optimiser.
+  Stomp(const Problem<Dof>& problem, const Cost& cost, const StompParameters& params = {})
+      : problem_(problem), state_cost_(&cost), params_(params) {
+    problem_.validate(where);
+    params_.validate(where);
+    control_ = problem_.control_cost();
+    reset(problem_.straight_line(), 0);
+  }
+
+  const Problem<Dof>& problem() const noexcept { return problem_; }
+  const StompParameters& parameters() const noexcept { return params_; }
+  const ControlCost<Dof>& control_cost() const noexcept { return control_; }
+
+  /// Starts over from `initial` (Dof x (N + 2), endpoints equal to the problem's) with the
+  /// given seed. Allocates the workspace; step() then allocates nothing.
+  void reset(const Trajectory<Dof>& initial, std::uint64_t seed) {
+    detail::check_initial(where, problem_, initial);
+    const Index dims = problem_.start.size(), n = problem_.waypoints;
+    const auto slots = static_cast<std::size_t>(params_.rollouts + params_.reused_rollouts);
+    seed_ = seed;
+    iteration_ = 0;
+    theta_ = initial;
+    sigma_ = JointVector<Dof>::Constant(dims, params_.sigma0);
+    rollouts_.assign(slots, initial);
+    noise_.assign(slots, Matrix::Zero(dims, n));
+    pool_.assign(static_cast<std::size_t>(params_.reused_rollouts), initial);
+    pool_count_ = 0;
+    costs_.setZero(n + 2, static_cast<Index>(slots));
+    control_values_.setZero(static_cast<Index>(slots));
+    totals_.setZero(static_cast<Index>(slots));
+    whitened_.setZero(dims, static_cast<Index>(slots));
+    prob_.setZero(n, static_cast<Index>(slots));
+    traj_prob_.setZero(static_cast<Index>(slots));
+    update_.setZero(dims, n);
+    order_.resize(slots);
+    mean_cost_vector_.setZero(n + 2);
+    scratch_.assign(1, Matrix::Zero(dims, n));  // more on the first step with a larger executor
+    cost_ = evaluate_mean();
+  }
+
+  /// One STOMP iteration; returns false (and changes nothing) if a cost was not finite.
+  template <class Executor>
+  bool step(Executor& executor) {
+    ensure_scratch(executor.workers());
+    const Index n = problem_.waypoints;
+    const auto fresh = static_cast<std::size_t>(params_.rollouts);
+    const std::size_t active = fresh + pool_count_;
+    const double dt = problem_.dt();
+    const double cw = problem_.control_weight;
+
+    // 1. Rollouts: sample (fresh) or recall (reused), then evaluate. Independent per k.
+    for (std::size_t j = 0; j < pool_count_; ++j) rollouts_[fresh + j] = pool_[j];
+    executor.parallel_for(active, [&](std::size_t k, std::size_t worker) {
+      Trajectory<Dof>& x = rollouts_[k];
+      Matrix& eps = noise_[k];
+      if (k < fresh) {
+        Xoshiro256 gen = rollout_stream(seed_, iteration_, k);
+        sample_smooth_noise(control_.cholesky(), sigma_, gen, eps);
+        x.middleCols(1, n) = theta_.middleCols(1, n) + eps;
+      } else {
+        eps = x.middleCols(1, n) - theta_.middleCols(1, n);
+      }
+      const auto kk = static_cast<Index>(k);
+      state_cost_->evaluate(x, dt, costs_.col(kk));
+      control_values_(kk) = cw * control_.value(x);
+      totals_(kk) = costs_.col(kk).sum() + control_values_(kk);
+      // ||L^{-1} eps||^2 = eps' R^{-1} eps per dimension, for the noise fit.
+      Matrix& white = scratch_[worker];
+      white = eps;
+      control_.cholesky().solve_lower_in_place(white);
+      whitened_.col(kk) = white.rowwise().squaredNorm();
+    });
+    for (std::size_t k = 0; k < active; ++k)
+      if (!std::isfinite(totals_(static_cast<Index>(k)))) return false;
+
+    // 2-3. Per-timestep probabilities.
+    const auto act = static_cast<Index>(active);
+    double gmin = 0.0, grange = 0.0;
+    if (params_.scaling == ProbabilityScaling::Global) {
+      gmin = std::numeric_limits<double>::infinity();
+      double gmax = -gmin;
+      for (Index k = 0; k < act; ++k)
+        for (Index t = 0; t < n; ++t) {
+          const double s = timestep_cost(t, k);
+          gmin = std::min(gmin, s);
+          gmax = std::max(gmax, s);
+        }
+      grange = gmax - gmin;
+    }
+    for (Index t = 0; t < n; ++t) {
+      double lo = gmin, range = grange;
+      if (params_.scaling == ProbabilityScaling::PerTimestep) {
+        lo = std::numeric_limits<double>::infinity();
+        double hi = -lo;
+        for (Index k = 0; k < act; ++k) {
+          const double s = timestep_cost(t, k);
+          lo = std::min(lo, s);
+          hi = std::max(hi, s);
+        }
+        range = hi - lo;
+      }
+      double sum = 0.0;
+      for (Index k = 0; k < act; ++k) {
+        const double p = range > 0.0 ? std::exp(-params_.h * (timestep_cost(t, k) - lo) / range) : 1.0;
+        prob_(t, k) = p;
+        sum += p;
+      }
+      prob_.row(t).head(act) /= sum;
+    }
+
+    // 4. Probability-weighted noise, smoothed by M.
+    update_.setZero();
+    for (Index k = 0; k < act; ++k)
+      for (Index t = 0; t < n; ++t) update_.col(t) += prob_(t, k) * noise_[static_cast<std::size_t>(k)].col(t);
+    control_.project_in_place(update_);
+    theta_.middleCols(1, n) += update_;
+
+    // 5. Noise for the next iteration.
+    if (params_.noise_update == NoiseUpdate::Adaptive) {
+      min_max_probabilities(totals_.head(act), traj_prob_.head(act));
+      const double g = params_.adaptation_inertia;
+      for (Index d = 0; d < sigma_.size(); ++d) {
+        const double fitted = std::sqrt(whitened_.row(d).head(act).dot(traj_prob_.head(act)) /
+                                        control_.inverse_frobenius_squared());
+        sigma_(d) = std::max(g * fitted + (1.0 - g) * sigma_(d), params_.min_sigma);
+      }
+    } else {
+      sigma_ *= params_.decay;
+    }
+
+    // 6. Keep the best rollouts, in cost order (ties by index, so the choice is stable).
+    const std::size_t keep = std::min<std::size_t>(pool_.size(), active);
+    if (keep > 0) {
+      std::iota(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(active), std::size_t{0});
+      std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(keep),
+                        order_.begin() + static_cast<std::ptrdiff_t>(active),
+                        [&](std::size_t a, std::size_t b) {
+                          const double ca = totals_(static_cast<Index>(a));
+                          const double cb = totals_(static_cast<Index>(b));
+                          return ca < cb || (ca == cb && a < b);
+                        });
+      for (std::size_t j = 0; j < keep; ++j) pool_[j] = rollouts_[order_[j]];
+      pool_count_ = keep;
+    }
+
+    ++iteration_;
+    cost_ = evaluate_mean();
+    return std::isfinite(cost_);
+  }
+
+  bool step() {
+    SequentialExecutor sequential;
+    return step(sequential);
+  }
+
+  /// Runs up to params.max_iterations from `initial`.
+  template <class Executor = SequentialExecutor, class Callback = NoCallback>
+  Result<Dof> solve(const Trajectory<Dof>& initial, std::uint64_t seed, Executor&& executor = {},
+                    Callback&& callback = {}) {
+    reset(initial, seed);
+    Result<Dof> result;
+    result.cost_history.reserve(static_cast<std::size_t>(params_.max_iterations) + 1);
+    result.sigma_history.reserve(static_cast<std::size_t>(params_.max_iterations));
+    result.cost_history.push_back(cost_);
+    result.status = std::isfinite(cost_) ? Status::MaxIterations : Status::NonFinite;
+    while (result.status == Status::MaxIterations && iteration_ < params_.max_iterations) {
+      result.sigma_history.push_back(sigma_);
+      if (!step(executor)) {
+        result.status = Status::NonFinite;
+        break;
+      }
+      result.cost_history.push_back(cost_);
+      const IterationInfo<Dof> info{iteration_, cost_, theta_, &sigma_};
+      if (callback(info) == Control::Stop) result.status = Status::Cancelled;
+      else if (detail::stalled(result.cost_history, params_.cost_tolerance, params_.convergence_window))
+        result.status = Status::Converged;
+    }
+    result.iterations = iteration_;
+    result.trajectory = theta_;
+    result.cost = cost_;
+    return result;
+  }
+
+  const Trajectory<Dof>& trajectory() const noexcept { return theta_; }
+  double cost() const noexcept { return cost_; }
+  const JointVector<Dof>& sigma() const noexcept { return sigma_; }
+  int iteration() const noexcept { return iteration_; }
+  /// The rollouts of the last iteration (fresh first, then reused).
+  const std::vector<Trajectory<Dof>>& rollouts() const noexcept { return rollouts_; }
+
+ private:
+  double timestep_cost(Index t, Index k) const noexcept {
+    return costs_(t + 1, k) + control_values_(k) / static_cast<double>(problem_.waypoints);
+  }
+
+  // exp(-h (c - min) / (max - min)), normalised; uniform when all costs are equal.
+  template <class In, class Out>
+  void min_max_probabilities(const In& c, Out&& p) const noexcept {
+    const double lo = c.minCoeff(), range = c.maxCoeff() - lo;
+    for (Index k = 0; k < c.size(); ++k) p(k) = range > 0.0 ? std::exp(-params_.h * (c(k) - lo) / range) : 1.0;
+    p /= p.sum();
+  }
+
+  double evaluate_mean() {
+    state_cost_->evaluate(theta_, problem_.dt(), mean_cost_vector_);
+    return mean_cost_vector_.sum() + problem_.control_weight * control_.value(theta_);
+  }
+
+  void ensure_scratch(std::size_t workers) {
+    if (scratch_.size() < workers)
+      scratch_.resize(workers, Matrix::Zero(problem_.start.size(), problem_.waypoints));
+  }
+
+  Problem<Dof> problem_;
+  const Cost* state_cost_;
+  StompParameters params_;
+  ControlCost<Dof> control_;
+
+  std::uint64_t seed_ = 0;
+  int iteration_ = 0;
+  Trajectory<Dof> theta_;
+  JointVector<Dof> sigma_;
+  double cost_ = 0.0;
+
+  std::vector<Trajectory<Dof>> rollouts_, pool_;
+  std::size_t pool_count_ = 0;
+  std::vector<Matrix> noise_, scratch_;
+  Eigen::MatrixXd costs_;          // (N + 2) x slots: column k = per-column cost of rollout k
+  Eigen::VectorXd control_values_, totals_, traj_prob_, mean_cost_vector_;
+  Matrix whitened_;                // Dof x slots: eps' R^{-1} eps per dimension
+  Eigen::MatrixXd prob_;           // N x slots
+  Matrix update_;
+  std::vector<std::size_t> order_;
+};
+
+}  // namespace motif

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(motif_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE motif::motif motif_warnings GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+motif_test(test_core test_random.cpp test_executor.cpp test_checks.cpp)
+motif_test(test_smoothing test_finite_difference.cpp test_banded.cpp test_sampler.cpp)
+motif_test(test_stomp test_stomp.cpp)
+motif_test(test_chomp test_chomp.cpp)
+motif_test(test_cost_map_2d test_cost_map_2d.cpp)
+# Its own executable: it replaces global operator new to count allocations and turns on
+# Eigen's malloc guard.
+motif_test(test_no_allocation test_no_allocation.cpp)
+target_compile_definitions(test_no_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+
+# A consumer project built against the installed package and via add_subdirectory.
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)

@@ -1,0 +1,53 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <motif/core/random.hpp>
+#include <motif/smoothing/banded.hpp>
+
+using motif::Index;
+
+namespace {
+// A random SPD band matrix: diagonally dominant with half-bandwidth p.
+Eigen::MatrixXd random_band(Index n, Index p, motif::Xoshiro256& g, Eigen::MatrixXd& dense) {
+  dense = Eigen::MatrixXd::Zero(n, n);
+  for (Index i = 0; i < n; ++i)
+    for (Index k = 1; k <= std::min(p, i); ++k) dense(i, i - k) = dense(i - k, i) = g.uniform() - 0.5;
+  for (Index i = 0; i < n; ++i) dense(i, i) = 1.0 + dense.row(i).cwiseAbs().sum() + g.uniform();
+  Eigen::MatrixXd band = Eigen::MatrixXd::Zero(p + 1, n);
+  for (Index i = 0; i < n; ++i)
+    for (Index k = 0; k <= std::min(p, i); ++k) band(k, i) = dense(i, i - k);
+  return band;
+}
+}  // namespace
+
+TEST(BandedCholesky, MatchesDenseFactorAndSolves) {
+  motif::Xoshiro256 g(5);
+  for (Index p : {1, 2, 3, 5}) {
+    const Index n = 30;
+    Eigen::MatrixXd dense;
+    const Eigen::MatrixXd band = random_band(n, p, g, dense);
+    motif::BandedCholesky chol(band);
+    const Eigen::MatrixXd l = dense.llt().matrixL();
+    for (Index i = 0; i < n; ++i)
+      for (Index j = std::max<Index>(0, i - p); j <= i; ++j) EXPECT_NEAR(chol.at(i, j), l(i, j), 1e-12);
+
+    Eigen::MatrixXd b(3, n);
+    for (Index i = 0; i < b.size(); ++i) b.data()[i] = g.uniform() - 0.5;
+    Eigen::MatrixXd x = b;
+    chol.solve_in_place(x);
+    EXPECT_TRUE((x * dense).isApprox(b, 1e-10));  // rows are right-hand sides: x R = b
+    Eigen::MatrixXd y = b;
+    chol.solve_lower_in_place(y);
+    EXPECT_TRUE((y * l.transpose()).isApprox(b, 1e-10));
+    Eigen::MatrixXd z = b;
+    chol.solve_upper_in_place(z);
+    EXPECT_TRUE((z * l).isApprox(b, 1e-10));
+  }
+}
+
+TEST(BandedCholesky, RejectsIndefinite) {
+  Eigen::MatrixXd band(2, 3);
+  band << 1, 1, 1,
+          0, 2, 0;  // R(1,0) = 2 > sqrt(R00 R11)
+  EXPECT_THROW(motif::BandedCholesky{band}, std::invalid_argument);
+}

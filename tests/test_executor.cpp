@@ -1,0 +1,47 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <motif/core/executor.hpp>
+#include <stdexcept>
+#include <vector>
+
+TEST(Executor, ThreadPoolVisitsEveryIndexOnce) {
+  motif::ThreadPool pool(2);
+  EXPECT_EQ(pool.workers(), 2u);
+  for (std::size_t count : {0u, 1u, 2u, 17u, 1000u}) {
+    std::vector<std::atomic<int>> hits(count);
+    std::atomic<int> bad_worker{0};
+    pool.parallel_for(count, [&](std::size_t i, std::size_t w) {
+      hits[i].fetch_add(1);
+      if (w >= pool.workers()) bad_worker = 1;
+    });
+    for (auto& h : hits) EXPECT_EQ(h.load(), 1);
+    EXPECT_EQ(bad_worker.load(), 0);
+  }
+}
+
+TEST(Executor, ThreadPoolRethrows) {
+  motif::ThreadPool pool(2);
+  EXPECT_THROW(pool.parallel_for(100, [](std::size_t i, std::size_t) {
+                 if (i == 37) throw std::runtime_error("boom");
+               }),
+               std::runtime_error);
+  // Still usable afterwards.
+  std::atomic<int> n{0};
+  pool.parallel_for(10, [&](std::size_t, std::size_t) { ++n; });
+  EXPECT_EQ(n.load(), 10);
+}
+
+TEST(Executor, ThreadPoolNeedsAThread) {
+  EXPECT_THROW(motif::ThreadPool(0), std::invalid_argument);
+}
+
+TEST(Executor, Sequential) {
+  motif::SequentialExecutor seq;
+  std::vector<int> order;
+  seq.parallel_for(5, [&](std::size_t i, std::size_t w) {
+    EXPECT_EQ(w, 0u);
+    order.push_back(static_cast<int>(i));
+  });
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4}));
+}

@@ -1,0 +1,63 @@
+// One STOMP iteration allocates nothing: Eigen's runtime guard (EIGEN_RUNTIME_NO_MALLOC)
+// catches Eigen allocations, and a counting global operator new catches all the others.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "test_helpers.hpp"
+
+namespace {
+std::atomic<long> allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  ++allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+template <int Dof, class Exec>
+void expect_no_allocation_in_step(Exec& exec, int reuse) {
+  auto p = motif::test::line_problem<Dof>(7, 100);
+  const auto q = motif::test::bent_target(p);
+  motif::StompParameters sp;
+  sp.rollouts = 20;
+  sp.reused_rollouts = reuse;
+  motif::Stomp<Dof, motif::test::QuadraticCost<Dof>> stomp(p, q, sp);
+  stomp.reset(p.straight_line(), 1);
+  ASSERT_TRUE(stomp.step(exec));  // the first step may size per-worker scratch
+  const long before = allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  bool ok = true;
+  for (int i = 0; i < 5; ++i) ok = ok && stomp.step(exec);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(allocations.load() - before, 0);
+}
+
+TEST(NoAllocation, StompStepFixedDof) {
+  motif::SequentialExecutor seq;
+  expect_no_allocation_in_step<7>(seq, 0);
+  expect_no_allocation_in_step<7>(seq, 5);
+}
+
+TEST(NoAllocation, StompStepDynamicDof) {
+  motif::SequentialExecutor seq;
+  expect_no_allocation_in_step<Eigen::Dynamic>(seq, 5);
+}
+
+TEST(NoAllocation, StompStepThreadPool) {
+  motif::ThreadPool pool(2);
+  expect_no_allocation_in_step<7>(pool, 5);
+}
+
+TEST(NoAllocation, CounterWorks) {
+  const long before = allocations.load();
+  auto* v = new std::vector<int>(100);
+  delete v;
+  EXPECT_GE(allocations.load() - before, 2);
+}

@@ -1,0 +1,42 @@
+#include <gtest/gtest.h>
+
+#include <motif/smoothing/control_cost.hpp>
+#include <motif/smoothing/sampler.hpp>
+
+using motif::Index;
+
+// The sample covariance of the smooth noise approaches sigma^2 R^{-1} (fixed seed).
+TEST(Sampler, CovarianceIsSigmaSquaredRInverse) {
+  const Index n = 12;
+  Eigen::Vector2d s(0, 0), g(1, 1);
+  motif::ControlCost<2> cc(s, g, n, 1.0 / (n + 1), motif::Smoothness{0, 1, 0});
+  const Eigen::Vector2d sigma(0.5, 2.0);
+  const Eigen::MatrixXd rinv = cc.dense().inverse();
+  const int samples = 200000;
+  Eigen::MatrixXd cov0 = Eigen::MatrixXd::Zero(n, n), cov1 = cov0;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> eps(2, n);
+  motif::Xoshiro256 gen(11);
+  for (int k = 0; k < samples; ++k) {
+    motif::sample_smooth_noise(cc.cholesky(), sigma, gen, eps);
+    cov0 += eps.row(0).transpose() * eps.row(0);
+    cov1 += eps.row(1).transpose() * eps.row(1);
+  }
+  cov0 /= samples;
+  cov1 /= samples;
+  const double scale = rinv.cwiseAbs().maxCoeff();
+  EXPECT_LT((cov0 - 0.25 * rinv).cwiseAbs().maxCoeff(), 0.02 * 0.25 * scale);
+  EXPECT_LT((cov1 - 4.0 * rinv).cwiseAbs().maxCoeff(), 0.02 * 4.0 * scale);
+}
+
+// Same generator state, same noise; the draw order is column-major for any Dof.
+TEST(Sampler, FixedAndDynamicDofDrawTheSameNoise) {
+  Eigen::Vector3d s(0, 0, 0), g(1, 1, 1);
+  motif::ControlCost<3> fixed(s, g, 20, 0.05, {});
+  motif::ControlCost<Eigen::Dynamic> dynamic(Eigen::VectorXd(s), Eigen::VectorXd(g), 20, 0.05, {});
+  Eigen::Matrix<double, 3, Eigen::Dynamic> a(3, 20);
+  Eigen::MatrixXd b(3, 20);
+  motif::Xoshiro256 ga(3), gb(3);
+  motif::sample_smooth_noise(fixed.cholesky(), Eigen::Vector3d::Constant(0.7), ga, a);
+  motif::sample_smooth_noise(dynamic.cholesky(), Eigen::VectorXd::Constant(3, 0.7), gb, b);
+  EXPECT_EQ(Eigen::MatrixXd(a), b);
+}

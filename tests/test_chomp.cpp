@@ -23,10 +23,11 @@ static_assert(motif::DifferentiableCost<motif::PathCost2D, 2>);
 
 TEST(Chomp, ConvergesToAnalyticOptimum) {
   auto p = motif::test::line_problem<3>(3, 30);
+  p.control_weight = 1.0;  // the high frequencies converge at rate 2 eta control_weight
   const auto q = motif::test::bent_target(p);
   const auto best = motif::test::quadratic_optimum(p, q);
   motif::ChompParameters cp;
-  cp.step_size = 0.5;
+  cp.step_size = 0.25;
   cp.max_iterations = 400;
   motif::Chomp<3, QuadraticCost<3>> chomp(p, q, cp);
   const auto r = chomp.solve(p.straight_line());
@@ -59,7 +60,8 @@ TEST(Chomp, FiniteDifferenceGradientMatchesAnalytic) {
 // The analytic gradient of the 2-D path cost (eq 3.28) against central differences of the
 // cost, on the smooth maps at trajectories that cross the obstacles.
 TEST(Chomp, PathCost2DGradientMatchesFiniteDifferences) {
-  for (const char* name : {"OFFSET", "CENTERED", "MAZE", "SADDLE"}) {
+  // SADDLE is left out: where its two ellipses meet, the max has a kink.
+  for (const char* name : {"OFFSET", "CENTERED", "MAZE"}) {
     motif::PathCost2D cost(motif::CostMap2D::named(name), 7);
     const Index n = 25;
     motif::Trajectory<2> x(2, n + 2);
@@ -104,13 +106,15 @@ TEST(Chomp, NonFiniteGradientIsReported) {
   struct NanAfterStart {
     void evaluate(const motif::Trajectory<2>& x, double, Eigen::Ref<Eigen::VectorXd> c) const {
       c.setZero();
-      if (x(0, 1) != 0.0 && x(0, 1) > 0.05) c(1) = std::numeric_limits<double>::quiet_NaN();
+      // Finite at the initial line, NaN a finite-difference step away from it.
+      if (x(0, 1) > 1.0 / 21.0 + 1e-9) c(1) = std::numeric_limits<double>::quiet_NaN();
     }
   } cost;
   auto p = motif::test::line_problem<2>(2, 20);
   motif::Chomp<2, NanAfterStart> chomp(p, cost);
   const auto r = chomp.solve(p.straight_line());
   EXPECT_EQ(r.status, motif::Status::NonFinite);
+  EXPECT_EQ(r.iterations, 0);
   EXPECT_TRUE(r.trajectory.allFinite());
 }
 

@@ -102,14 +102,15 @@ TEST_P(ControlCostTest, MatchesDenseDefinition) {
   // Gradient 2 (R theta + r) against central finite differences of the value.
   Eigen::Matrix<double, 2, Eigen::Dynamic> grad(2, n);
   cc.gradient(x, grad);
-  const double h = 1e-6;
+  const double h = 1e-3;  // J_u is quadratic: central differences are exact but for rounding
   for (Index t = 1; t <= n; ++t)
     for (Index dim = 0; dim < 2; ++dim) {
       motif::Trajectory<2> xp = x, xm = x;
       xp(dim, t) += h;
       xm(dim, t) -= h;
       const double fd = (cc.value(xp) - cc.value(xm)) / (2 * h);
-      EXPECT_NEAR(grad(dim, t - 1), fd, 1e-5 * std::max(1.0, std::abs(fd)));
+      // Tolerance: the rounding floor of the differenced values, plus a relative margin.
+      EXPECT_NEAR(grad(dim, t - 1), fd, 1e-14 * cc.value(x) / h + 1e-9 * std::abs(fd));
     }
 
   // R^{-1} diagonal, Frobenius norm and the projector M against dense inverses.
@@ -119,7 +120,8 @@ TEST_P(ControlCostTest, MatchesDenseDefinition) {
   const Eigen::MatrixXd m = cc.dense_projector();
   for (Index i = 0; i < n; ++i) {
     EXPECT_NEAR(m(i, i), 1.0 / n, 1e-12);
-    EXPECT_LE(m.col(i).maxCoeff(), 1.0 / n + 1e-12);  // the diagonal is the largest entry
+    // For a velocity cost R^{-1} is a Green's function peaked on the diagonal.
+    if (w.highest_order() == 1) EXPECT_LE(m.col(i).maxCoeff(), 1.0 / n + 1e-12);
   }
   Eigen::Matrix<double, 2, Eigen::Dynamic> u = x.middleCols(1, n);
   const Eigen::MatrixXd expected_u = u * m.transpose();

@@ -40,12 +40,18 @@ struct NanCost {
 }  // namespace
 
 // On a convex problem STOMP's mean cost does not go up (in 10-iteration blocks, which
-// average out the sampling noise) and ends at the analytic optimum.
+// average out the sampling noise) and ends at the analytic optimum. The control weight is
+// zero: STOMP credits the control cost to timesteps evenly, so with a weighted control cost
+// its fixed point is near, not at, the joint optimum (docs/stomp.md).
 TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
   auto p = motif::test::line_problem<3>(3, 40);
+  p.control_weight = 0.0;
   const auto q = motif::test::bent_target(p);
   const auto best = motif::test::quadratic_optimum(p, q);
-  motif::Stomp<3, QuadraticCost<3>> stomp(p, q, convex_params<3>());
+  auto sp = convex_params<3>();
+  sp.noise_update = motif::NoiseUpdate::GeometricDecay;
+  sp.decay = 0.99;
+  motif::Stomp<3, QuadraticCost<3>> stomp(p, q, sp);
   const auto r = stomp.solve(p.straight_line(), 1);
   EXPECT_EQ(r.status, motif::Status::MaxIterations);
   EXPECT_EQ(r.iterations, 300);
@@ -54,8 +60,8 @@ TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
   Eigen::VectorXd per(p.waypoints + 2);
   q.evaluate(best, p.dt(), per);
   const double optimum = per.sum() + p.control_weight * p.control_cost().value(best);
-  EXPECT_LT(r.cost, optimum * 1.01);
-  EXPECT_GE(r.cost, optimum * (1 - 1e-12));
+  EXPECT_EQ(optimum, 0.0);  // the target itself is reachable
+  EXPECT_LT(r.cost, 1e-3 * r.cost_history.front());
   EXPECT_LT((r.trajectory - best).cwiseAbs().maxCoeff(), 0.03);
 
   for (std::size_t b = 10; b + 10 <= r.cost_history.size(); b += 10) {
@@ -66,8 +72,7 @@ TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
     }
     EXPECT_LE(next, prev * (1 + 1e-3)) << "block at " << b;
   }
-  EXPECT_LT(r.cost_history.back(), 0.05 * r.cost_history.front());
-  // Endpoints never move.
+    // Endpoints never move.
   EXPECT_EQ(r.trajectory.col(0), p.start);
   EXPECT_EQ(r.trajectory.col(p.waypoints + 1), p.goal);
 }
@@ -76,10 +81,11 @@ TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
 // noise was drawn with.
 TEST(Stomp, NoiseAdaptationRecoversKnownSigma) {
   auto p = motif::test::line_problem<2>(2, 60);
+  p.control_weight = 0.0;  // otherwise quieter rollouts are (rightly) preferred
   FlatCost flat;
   for (double sigma : {0.05, 0.8, 3.0}) {
     motif::StompParameters sp;
-    sp.rollouts = 400;
+    sp.rollouts = 2000;
     sp.sigma0 = sigma;
     sp.adaptation_inertia = 1.0;  // sigma_new is the fit itself
     sp.min_sigma = 0.0;

@@ -38,7 +38,12 @@ struct Problem {
     return ControlCost<Dof>(start, goal, waypoints, dt(), smoothness);
   }
 
-  /// The straight line from start to goal, with endpoints: N + 2 columns.
+  /// The trajectory of least control cost (N + 2 columns): the straight line from start to
+  /// goal, evenly timed for a velocity cost and easing in and out for higher orders. The
+  /// seed's initial trajectory.
+  Trajectory<Dof> minimum_control() const { return control_cost().minimum(); }
+
+  /// The evenly timed straight line from start to goal, with endpoints: N + 2 columns.
   Trajectory<Dof> straight_line() const {
     Trajectory<Dof> x(start.size(), waypoints + 2);
     for (Index t = 0; t < waypoints + 2; ++t) {

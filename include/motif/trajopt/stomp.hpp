@@ -57,7 +57,7 @@ struct StompParameters {
   double min_sigma = 1e-3;          ///< sigma_min of eq 3.27
   double decay = 0.99;              ///< factor per iteration for GeometricDecay
   double h = 10.0;                  ///< sensitivity of the exponentiated cost (eq 3.23)
-  ProbabilityScaling scaling = ProbabilityScaling::PerTimestep;
+  ProbabilityScaling scaling = ProbabilityScaling::Global;  // measured better: docs/stomp.md
   int max_iterations = 500;
   double cost_tolerance = 0.0;      ///< stop when the cost improved by <= this fraction ...
   int convergence_window = 10;      ///< ... over this many iterations (0 tolerance: never)

@@ -1,0 +1,246 @@
+// Reproduces the seed's 2-D experiments (sec 3.3): Fig 3.3 (STOMP and CHOMP on the eight
+// cost maps), Figs 3.4-3.5 (noise adaptation on MAZE) and Fig 3.6 (number of rollouts).
+//
+//   motif_stomp_2d [--out DIR] [--runs R] [--threads T]
+//
+// Writes DIR/stomp_2d.json (the summary the issue asks for) and DIR/stomp_2d_curves.json
+// (full curves, trajectories and map rasters for examples/plot_stomp_2d.py).
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <motif/motif.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using Traj = motif::Trajectory<2>;
+
+motif::Problem<2> seed_problem() {
+  motif::Problem<2> p;
+  p.start = Eigen::Vector2d(0.01, 0.01);
+  p.goal = Eigen::Vector2d(0.99, 0.99);
+  p.waypoints = 100;
+  p.duration = 1.0;
+  p.smoothness = motif::Smoothness{1.0, 0.0, 0.0};  // squared velocities (sec 3.3.1)
+  p.control_weight = 1e-4;                          // "0.0001 theta' R theta" (eq 3.28)
+  return p;
+}
+
+motif::StompParameters seed_stomp(double sigma0, bool adapt, int rollouts) {
+  motif::StompParameters sp;
+  sp.rollouts = rollouts;
+  sp.sigma0 = sigma0;
+  sp.max_iterations = 500;
+  sp.noise_update = adapt ? motif::NoiseUpdate::Adaptive : motif::NoiseUpdate::GeometricDecay;
+  sp.decay = 1.0;  // without adaptation the seed keeps sigma fixed (Fig 3.4a)
+  return sp;
+}
+
+// Map-cost part of a trajectory: the line integral of the map along it.
+double obstacle_cost(const motif::PathCost2D& cost, const Traj& x) {
+  Eigen::VectorXd c(x.cols());
+  cost.evaluate(x, 0.0, c);
+  return c.sum();
+}
+
+std::string json_array(const std::vector<double>& v) {
+  std::ostringstream os;
+  os << std::setprecision(9) << '[';
+  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? "," : "") << v[i];
+  os << ']';
+  return os.str();
+}
+
+std::string json_traj(const Traj& x) {
+  std::vector<double> xs, ys;
+  for (Eigen::Index t = 0; t < x.cols(); ++t) {
+    xs.push_back(x(0, t));
+    ys.push_back(x(1, t));
+  }
+  return "[" + json_array(xs) + "," + json_array(ys) + "]";
+}
+
+struct Curves {
+  std::vector<double> mean, sd;  // over runs, per iteration 0..500
+  std::vector<double> sigma_mean;
+  int collision_free = 0, runs = 0;
+};
+
+// R runs of STOMP on `map` with seeds 0..R-1, in parallel over runs.
+Curves run_many(motif::ThreadPool& pool, const std::string& map, const motif::StompParameters& sp,
+                int runs) {
+  const auto problem = seed_problem();
+  const motif::PathCost2D cost(motif::CostMap2D::named(map));
+  std::vector<std::vector<double>> costs(static_cast<std::size_t>(runs)), sigmas(costs.size());
+  std::vector<int> free(costs.size(), 0);
+  pool.parallel_for(costs.size(), [&](std::size_t r, std::size_t) {
+    motif::Stomp<2, motif::PathCost2D> stomp(problem, cost, sp);
+    const auto result = stomp.solve(problem.straight_line(), r);
+    costs[r] = result.cost_history;
+    for (const auto& s : result.sigma_history) sigmas[r].push_back(s.mean());
+    sigmas[r].push_back(stomp.sigma().mean());
+    free[r] = cost.collision_free(result.trajectory);
+  });
+  Curves c;
+  c.runs = runs;
+  const std::size_t len = costs[0].size();
+  c.mean.assign(len, 0.0);
+  c.sd.assign(len, 0.0);
+  c.sigma_mean.assign(len, 0.0);
+  for (std::size_t r = 0; r < costs.size(); ++r) {
+    c.collision_free += free[r];
+    for (std::size_t i = 0; i < len; ++i) {
+      c.mean[i] += costs[r][i] / runs;
+      c.sigma_mean[i] += sigmas[r][i] / runs;
+    }
+  }
+  for (std::size_t r = 0; r < costs.size(); ++r)
+    for (std::size_t i = 0; i < len; ++i) c.sd[i] += std::pow(costs[r][i] - c.mean[i], 2) / runs;
+  for (auto& v : c.sd) v = std::sqrt(v);
+  return c;
+}
+
+std::string at_iterations(const Curves& c) {
+  std::ostringstream os;
+  os << std::setprecision(6) << "{";
+  const int its[] = {10, 50, 100, 500};
+  for (int k = 0; k < 4; ++k)
+    os << (k ? ", " : "") << "\"" << its[k] << "\": {\"mean\": " << c.mean[static_cast<std::size_t>(its[k])]
+       << ", \"sd\": " << c.sd[static_cast<std::size_t>(its[k])] << "}";
+  os << "}";
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::filesystem::path out = "out";
+  int runs = 100;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--runs" && i + 1 < argc) runs = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else {
+      std::cerr << "usage: motif_stomp_2d [--out DIR] [--runs R] [--threads T]\n";
+      return 2;
+    }
+  }
+  if (runs < 1 || threads < 1) {
+    std::cerr << "motif_stomp_2d: --runs and --threads must be at least 1\n";
+    return 2;
+  }
+  std::filesystem::create_directories(out);
+  motif::ThreadPool pool(static_cast<std::size_t>(threads));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto problem = seed_problem();
+
+  std::ostringstream summary, curves;
+  summary << std::setprecision(6) << "{\n  \"runs\": " << runs << ",\n  \"fig3_3\": [\n";
+  curves << std::setprecision(6) << "{\n  \"maps\": {\n";
+
+  // Fig 3.3: one run (seed 0) of each method on each map, as drawn in the seed; plus STOMP's
+  // collision-free rate over `runs` seeds.
+  std::cout << "Fig 3.3: 500 iterations, STOMP K=50 sigma0=1 adaptive; CHOMP step 0.1\n";
+  std::cout << std::left << std::setw(15) << "map" << std::setw(8) << "method" << std::setw(12)
+            << "final cost" << std::setw(14) << "obstacle cost" << std::setw(15) << "collision-free"
+            << "STOMP free over runs\n";
+  bool first_record = true;
+  for (std::size_t m = 0; m < motif::CostMap2D::map_names.size(); ++m) {
+    const std::string name(motif::CostMap2D::map_names[m]);
+    const motif::PathCost2D cost(motif::CostMap2D::named(name));
+    motif::Stomp<2, motif::PathCost2D> stomp(problem, cost, seed_stomp(1.0, true, 50));
+    const auto rs = stomp.solve(problem.straight_line(), 0);
+    motif::ChompParameters cp;
+    cp.step_size = 0.1;
+    cp.max_iterations = 500;
+    motif::Chomp<2, motif::PathCost2D> chomp(problem, cost, cp);
+    const auto rc = chomp.solve(problem.straight_line());
+    const Curves many = run_many(pool, name, seed_stomp(1.0, true, 50), runs);
+
+    for (int method = 0; method < 2; ++method) {
+      const auto& r = method == 0 ? rs : rc;
+      const bool free = cost.collision_free(r.trajectory);
+      summary << (first_record ? "" : ",\n") << "    {\"map\": \"" << name << "\", \"method\": \""
+              << (method == 0 ? "STOMP" : "CHOMP") << "\", \"final_cost\": " << r.cost
+              << ", \"obstacle_cost\": " << obstacle_cost(cost, r.trajectory)
+              << ", \"collision_free\": " << (free ? "true" : "false");
+      if (method == 0)
+        summary << ", \"collision_free_runs\": " << many.collision_free << ", \"runs\": " << runs;
+      summary << "}";
+      first_record = false;
+      std::cout << std::setw(15) << name << std::setw(8) << (method == 0 ? "STOMP" : "CHOMP")
+                << std::setw(12) << r.cost << std::setw(14) << obstacle_cost(cost, r.trajectory)
+                << std::setw(15) << (free ? "yes" : "no");
+      if (method == 0) std::cout << many.collision_free << "/" << runs;
+      std::cout << "\n";
+    }
+    // Raster of the map for the figure.
+    const int res = 120;
+    std::vector<double> grid;
+    for (int iy = 0; iy < res; ++iy)
+      for (int ix = 0; ix < res; ++ix)
+        grid.push_back(cost.map().value(Eigen::Vector2d((ix + 0.5) / res, (iy + 0.5) / res)));
+    curves << (m ? ",\n" : "") << "    \"" << name << "\": {\"resolution\": " << res
+           << ", \"grid\": " << json_array(grid) << ", \"initial\": " << json_traj(problem.straight_line())
+           << ", \"STOMP\": " << json_traj(rs.trajectory) << ", \"CHOMP\": " << json_traj(rc.trajectory) << "}";
+  }
+  summary << "\n  ],\n";
+  curves << "\n  },\n";
+
+  // Figs 3.4 and 3.5: MAZE, K = 50, sigma0 in {...}, without and with adaptation.
+  const double sigmas[] = {0.1, 0.25, 0.5, 1.0, 2.5, 5.0};
+  std::cout << "\nFigs 3.4-3.5: MAZE, K=50, mean cost over " << runs << " runs at iterations 10/50/100/500\n";
+  std::ostringstream f34, f35, c34;
+  bool first = true;
+  for (int adapt = 0; adapt < 2; ++adapt)
+    for (double s : sigmas) {
+      const Curves c = run_many(pool, "MAZE", seed_stomp(s, adapt == 1, 50), runs);
+      f34 << (first ? "" : ",\n") << "    {\"map\": \"MAZE\", \"K\": 50, \"sigma0\": " << s
+          << ", \"adaptation\": " << (adapt ? "true" : "false") << ", \"cost\": " << at_iterations(c)
+          << ", \"collision_free_runs\": " << c.collision_free << "}";
+      if (adapt) {
+        f35 << (s == sigmas[0] ? "" : ",\n") << "    {\"sigma0\": " << s << ", \"sigma\": {";
+        const int its[] = {10, 50, 100, 500};
+        for (int k = 0; k < 4; ++k)
+          f35 << (k ? ", " : "") << "\"" << its[k] << "\": " << c.sigma_mean[static_cast<std::size_t>(its[k])];
+        f35 << "}}";
+      }
+      c34 << (first ? "" : ",\n") << "    {\"sigma0\": " << s << ", \"adaptation\": " << (adapt ? "true" : "false")
+          << ", \"mean\": " << json_array(c.mean) << ", \"sd\": " << json_array(c.sd)
+          << ", \"sigma\": " << json_array(c.sigma_mean) << "}";
+      first = false;
+      std::cout << "  sigma0=" << std::setw(5) << s << (adapt ? " adaptive " : " fixed    ") << std::setprecision(4)
+                << c.mean[10] << " / " << c.mean[50] << " / " << c.mean[100] << " / " << c.mean[500]
+                << "   collision-free " << c.collision_free << "/" << runs << "\n";
+    }
+  summary << "  \"fig3_4\": [\n" << f34.str() << "\n  ],\n  \"fig3_5\": [\n" << f35.str() << "\n  ],\n";
+  curves << "  \"fig3_4\": [\n" << c34.str() << "\n  ],\n";
+
+  // Fig 3.6: MAZE, sigma0 = 1 adaptive, K in {5, 10, 20, 50, 100}.
+  std::cout << "\nFig 3.6: MAZE, sigma0=1 adaptive, mean cost at iterations 10/50/100/500\n";
+  std::ostringstream f36, c36;
+  const int ks[] = {5, 10, 20, 50, 100};
+  for (int i = 0; i < 5; ++i) {
+    const Curves c = run_many(pool, "MAZE", seed_stomp(1.0, true, ks[i]), runs);
+    f36 << (i ? ",\n" : "") << "    {\"map\": \"MAZE\", \"K\": " << ks[i] << ", \"sigma0\": 1, \"adaptation\": true, \"cost\": "
+        << at_iterations(c) << ", \"collision_free_runs\": " << c.collision_free << "}";
+    c36 << (i ? ",\n" : "") << "    {\"K\": " << ks[i] << ", \"mean\": " << json_array(c.mean) << ", \"sd\": " << json_array(c.sd) << "}";
+    std::cout << "  K=" << std::setw(4) << ks[i] << c.mean[10] << " / " << c.mean[50] << " / " << c.mean[100]
+              << " / " << c.mean[500] << "   collision-free " << c.collision_free << "/" << runs << "\n";
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary << "  \"fig3_6\": [\n" << f36.str() << "\n  ],\n  \"seconds\": " << seconds << ", \"threads\": " << threads << "\n}\n";
+  curves << "  \"fig3_6\": [\n" << c36.str() << "\n  ]\n}\n";
+  std::ofstream(out / "stomp_2d.json") << summary.str();
+  std::ofstream(out / "stomp_2d_curves.json") << curves.str();
+  std::cout << "\nwrote " << (out / "stomp_2d.json").string() << " and stomp_2d_curves.json in " << seconds << " s\n";
+}

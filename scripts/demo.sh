@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds the release preset, runs the main examples and writes their tables and figures
+# under out/. Extra arguments go to motif_stomp_2d (e.g. --runs 20 for a quick look).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/common.sh
+motif_install_packages
+cmake --preset release >/dev/null
+cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart
+mkdir -p out
+./build/release/examples/motif_quickstart
+./build/release/examples/motif_stomp_2d --out out "$@" | tee out/stomp_2d.txt
+"$(motif_python)" examples/plot_stomp_2d.py out
+echo "Figures: out/fig3_3.png out/fig3_4.png out/fig3_5.png out/fig3_6.png"

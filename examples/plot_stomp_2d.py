@@ -14,6 +14,7 @@ out = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
 data = json.loads((out / "stomp_2d_curves.json").read_text())
 summary = json.loads((out / "stomp_2d.json").read_text())
 runs = summary["runs"]
+smooth = summary.get("smoothness", "velocity")
 
 # Fig 3.3: the eight maps with the initial, CHOMP and STOMP trajectories.
 names = list(data["maps"].keys())
@@ -33,7 +34,7 @@ for ax, name in zip(axes.flatten(), names):
     ax.set_title(name)
     ax.legend(loc="upper left", fontsize=8)
     fig.colorbar(im, ax=ax, fraction=0.046)
-fig.suptitle("Fig 3.3: 500 iterations of CHOMP and STOMP (motif)")
+fig.suptitle(f"Fig 3.3: 500 iterations of CHOMP and STOMP (motif, {smooth} R)")
 fig.tight_layout()
 fig.savefig(out / "fig3_3.png", dpi=80)
 
@@ -50,7 +51,7 @@ for ax, adapt in zip(axes, (False, True)):
     ax.set_ylim(0, 0.32)
     ax.legend()
 axes[0].set_ylabel("Cost")
-fig.suptitle(f"Fig 3.4: STOMP on MAZE, K = 50, mean of {runs} runs")
+fig.suptitle(f"Fig 3.4: STOMP on MAZE, K = 50, {smooth} R, mean of {runs} runs")
 fig.tight_layout()
 fig.savefig(out / "fig3_4.png", dpi=90)
 

@@ -1,10 +1,14 @@
 // Reproduces the seed's 2-D experiments (sec 3.3): Fig 3.3 (STOMP and CHOMP on the eight
 // cost maps), Figs 3.4-3.5 (noise adaptation on MAZE) and Fig 3.6 (number of rollouts).
 //
-//   motif_stomp_2d [--out DIR] [--runs R] [--threads T]
+//   motif_stomp_2d [--out DIR] [--runs R] [--threads T] [--smoothness velocity|acceleration]
+//
+// The seed's text puts the control cost on squared velocities (the default); the original
+// code sampled with an acceleration-based R, which --smoothness acceleration selects.
 //
 // Writes DIR/stomp_2d.json (the summary the issue asks for) and DIR/stomp_2d_curves.json
 // (full curves, trajectories and map rasters for examples/plot_stomp_2d.py).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -22,13 +26,16 @@ namespace {
 
 using Traj = motif::Trajectory<2>;
 
+bool g_acceleration = false;  // set once from the command line, before any run
+
 motif::Problem<2> seed_problem() {
   motif::Problem<2> p;
   p.start = Eigen::Vector2d(0.01, 0.01);
   p.goal = Eigen::Vector2d(0.99, 0.99);
   p.waypoints = 100;
   p.duration = 1.0;
-  p.smoothness = motif::Smoothness{1.0, 0.0, 0.0};  // squared velocities (sec 3.3.1)
+  p.smoothness = g_acceleration ? motif::Smoothness{0.0, 1.0, 0.0}   // the original code
+                                : motif::Smoothness{1.0, 0.0, 0.0};  // squared velocities (sec 3.3.1)
   p.control_weight = 1e-4;                          // "0.0001 theta' R theta" (eq 3.28)
   return p;
 }
@@ -82,7 +89,7 @@ Curves run_many(motif::ThreadPool& pool, const std::string& map, const motif::St
   std::vector<int> free(costs.size(), 0);
   pool.parallel_for(costs.size(), [&](std::size_t r, std::size_t) {
     motif::Stomp<2, motif::PathCost2D> stomp(problem, cost, sp);
-    const auto result = stomp.solve(problem.straight_line(), r);
+    const auto result = stomp.solve(problem.minimum_control(), r);
     costs[r] = result.cost_history;
     for (const auto& s : result.sigma_history) sigmas[r].push_back(s.mean());
     sigmas[r].push_back(stomp.sigma().mean());
@@ -129,8 +136,12 @@ int main(int argc, char** argv) {
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--runs" && i + 1 < argc) runs = std::atoi(argv[++i]);
     else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (a == "--smoothness" && i + 1 < argc && (std::string(argv[i + 1]) == "velocity" ||
+                                                     std::string(argv[i + 1]) == "acceleration"))
+      g_acceleration = std::string(argv[++i]) == "acceleration";
     else {
-      std::cerr << "usage: motif_stomp_2d [--out DIR] [--runs R] [--threads T]\n";
+      std::cerr << "usage: motif_stomp_2d [--out DIR] [--runs R] [--threads T] "
+                   "[--smoothness velocity|acceleration]\n";
       return 2;
     }
   }
@@ -144,7 +155,8 @@ int main(int argc, char** argv) {
   const auto problem = seed_problem();
 
   std::ostringstream summary, curves;
-  summary << std::setprecision(6) << "{\n  \"runs\": " << runs << ",\n  \"fig3_3\": [\n";
+  summary << std::setprecision(6) << "{\n  \"runs\": " << runs << ",\n  \"smoothness\": \""
+          << (g_acceleration ? "acceleration" : "velocity") << "\",\n  \"fig3_3\": [\n";
   curves << std::setprecision(6) << "{\n  \"maps\": {\n";
 
   // Fig 3.3: one run (seed 0) of each method on each map, as drawn in the seed; plus STOMP's
@@ -154,17 +166,32 @@ int main(int argc, char** argv) {
             << "final cost" << std::setw(14) << "obstacle cost" << std::setw(15) << "collision-free"
             << "STOMP free over runs\n";
   bool first_record = true;
+  std::ostringstream ablation, ablation_table;
   for (std::size_t m = 0; m < motif::CostMap2D::map_names.size(); ++m) {
     const std::string name(motif::CostMap2D::map_names[m]);
     const motif::PathCost2D cost(motif::CostMap2D::named(name));
     motif::Stomp<2, motif::PathCost2D> stomp(problem, cost, seed_stomp(1.0, true, 50));
-    const auto rs = stomp.solve(problem.straight_line(), 0);
+    const auto rs = stomp.solve(problem.minimum_control(), 0);
     motif::ChompParameters cp;
     cp.step_size = 0.1;
     cp.max_iterations = 500;
     motif::Chomp<2, motif::PathCost2D> chomp(problem, cost, cp);
-    const auto rc = chomp.solve(problem.straight_line());
+    const auto rc = chomp.solve(problem.minimum_control());
     const Curves many = run_many(pool, name, seed_stomp(1.0, true, 50), runs);
+    // Ablation: how the probability scaling of eq 3.23 changes the outcome.
+    const int ablation_runs = std::min(runs, 20);
+    for (int v = 0; v < 3; ++v) {
+      auto sp = seed_stomp(1.0, true, 50);
+      sp.scaling = v == 2 ? motif::ProbabilityScaling::Global : motif::ProbabilityScaling::PerTimestep;
+      sp.weight_by_cost_spread = v == 0;
+      const Curves c = run_many(pool, name, sp, ablation_runs);
+      const char* label = v == 0 ? "per-timestep+spread" : v == 1 ? "per-timestep" : "global";
+      ablation << (ablation.tellp() > 0 ? ",\n" : "") << "    {\"map\": \"" << name << "\", \"scaling\": \"" << label
+               << "\", \"collision_free_runs\": " << c.collision_free << ", \"runs\": " << ablation_runs
+               << ", \"cost_500_mean\": " << c.mean.back() << "}";
+      ablation_table << "  " << std::setw(15) << name << std::setw(22) << label << c.collision_free << "/"
+                     << ablation_runs << "   mean cost " << c.mean.back() << "\n";
+    }
 
     for (int method = 0; method < 2; ++method) {
       const auto& r = method == 0 ? rs : rc;
@@ -190,11 +217,12 @@ int main(int argc, char** argv) {
       for (int ix = 0; ix < res; ++ix)
         grid.push_back(cost.map().value(Eigen::Vector2d((ix + 0.5) / res, (iy + 0.5) / res)));
     curves << (m ? ",\n" : "") << "    \"" << name << "\": {\"resolution\": " << res
-           << ", \"grid\": " << json_array(grid) << ", \"initial\": " << json_traj(problem.straight_line())
+           << ", \"grid\": " << json_array(grid) << ", \"initial\": " << json_traj(problem.minimum_control())
            << ", \"STOMP\": " << json_traj(rs.trajectory) << ", \"CHOMP\": " << json_traj(rc.trajectory) << "}";
   }
-  summary << "\n  ],\n";
+  summary << "\n  ],\n  \"fig3_3_scaling\": [\n" << ablation.str() << "\n  ],\n";
   curves << "\n  },\n";
+  std::cout << "\nProbability scaling (eq 3.23) on each map: STOMP collision-free runs\n" << ablation_table.str();
 
   // Figs 3.4 and 3.5: MAZE, K = 50, sigma0 in {...}, without and with adaptation.
   const double sigmas[] = {0.1, 0.25, 0.5, 1.0, 2.5, 5.0};

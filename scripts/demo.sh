@@ -11,4 +11,9 @@ mkdir -p out
 ./build/release/examples/motif_quickstart
 ./build/release/examples/motif_stomp_2d --out out "$@" | tee out/stomp_2d.txt
 "$(motif_python)" examples/plot_stomp_2d.py out
-echo "Figures: out/fig3_3.png out/fig3_4.png out/fig3_5.png out/fig3_6.png"
+# The same experiments with the acceleration-based R of the original code (docs/stomp.md).
+mkdir -p out/acceleration
+./build/release/examples/motif_stomp_2d --out out/acceleration --smoothness acceleration "$@" \
+  | tee out/acceleration/stomp_2d.txt
+"$(motif_python)" examples/plot_stomp_2d.py out/acceleration
+echo "Figures: out/fig3_3.png ... out/fig3_6.png, and the same under out/acceleration/"

@@ -43,7 +43,9 @@ struct NanCost {
 // average out the sampling noise) and ends at the analytic optimum. The control weight is
 // zero: STOMP credits the control cost to timesteps evenly, so with a weighted control cost
 // its fixed point is near, not at, the joint optimum (docs/stomp.md).
-TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
+class StompConvex : public ::testing::TestWithParam<motif::ProbabilityScaling> {};
+
+TEST_P(StompConvex, DescendsToAnalyticOptimum) {
   auto p = motif::test::line_problem<3>(3, 40);
   p.control_weight = 0.0;
   const auto q = motif::test::bent_target(p);
@@ -51,6 +53,8 @@ TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
   auto sp = convex_params<3>();
   sp.noise_update = motif::NoiseUpdate::GeometricDecay;
   sp.decay = 0.99;
+  sp.scaling = GetParam();
+  sp.weight_by_cost_spread = false;  // it slows the approach to a smooth optimum
   motif::Stomp<3, QuadraticCost<3>> stomp(p, q, sp);
   const auto r = stomp.solve(p.straight_line(), 1);
   EXPECT_EQ(r.status, motif::Status::MaxIterations);
@@ -61,8 +65,13 @@ TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
   q.evaluate(best, p.dt(), per);
   const double optimum = per.sum() + p.control_weight * p.control_cost().value(best);
   EXPECT_EQ(optimum, 0.0);  // the target itself is reachable
-  EXPECT_LT(r.cost, 1e-3 * r.cost_history.front());
-  EXPECT_LT((r.trajectory - best).cwiseAbs().maxCoeff(), 0.03);
+  if (GetParam() == motif::ProbabilityScaling::PerTimestep) {
+    EXPECT_LT(r.cost, 1e-3 * r.cost_history.front());
+    EXPECT_LT((r.trajectory - best).cwiseAbs().maxCoeff(), 0.03);
+  } else {
+    // Global scaling flattens the weights where costs vary little: slower, still descending.
+    EXPECT_LT(r.cost, 0.02 * r.cost_history.front());
+  }
 
   for (std::size_t b = 10; b + 10 <= r.cost_history.size(); b += 10) {
     double prev = 0, next = 0;
@@ -75,6 +84,28 @@ TEST(Stomp, ReachesAnalyticOptimumOnConvexProblem) {
     // Endpoints never move.
   EXPECT_EQ(r.trajectory.col(0), p.start);
   EXPECT_EQ(r.trajectory.col(p.waypoints + 1), p.goal);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scaling, StompConvex,
+                         ::testing::Values(motif::ProbabilityScaling::Global,
+                                           motif::ProbabilityScaling::PerTimestep));
+
+// Spread weighting moves timesteps with equal rollout costs less: on the convex problem it
+// still descends, only more slowly.
+TEST(Stomp, SpreadWeightingStillDescends) {
+  auto p = motif::test::line_problem<3>(3, 40);
+  p.control_weight = 0.0;
+  const auto q = motif::test::bent_target(p);
+  auto sp = convex_params<3>();
+  sp.scaling = motif::ProbabilityScaling::PerTimestep;
+  sp.weight_by_cost_spread = true;
+  motif::Stomp<3, QuadraticCost<3>> with(p, q, sp);
+  sp.weight_by_cost_spread = false;
+  motif::Stomp<3, QuadraticCost<3>> without(p, q, sp);
+  const auto a = with.solve(p.straight_line(), 2);
+  const auto b = without.solve(p.straight_line(), 2);
+  EXPECT_LT(a.cost, 0.02 * a.cost_history.front());
+  EXPECT_NE(a.trajectory, b.trajectory);  // the option does something
 }
 
 // With a flat cost the weights are uniform, so the fit of eq 3.26 returns the sigma the

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>  // dense inverse for dense_projector()
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -134,23 +135,16 @@ class ControlCost {
   template <class Derived>
   double value(const Eigen::MatrixBase<Derived>& x) const noexcept {
     double total = 0.0;
-    for (int d = 1; d <= max_difference_order; ++d) {
-      const double w = w_.weight(d);
-      if (w == 0.0) continue;
-      const double inv = 1.0 / std::pow(dt_, d);
-      const auto stencil = binomial(d);
-      // padded index q -> column: q < d start, q >= N + d goal, else waypoint q - d + 1.
-      for (Index m = 0; m < n_ + d; ++m) {
-        double acc = 0.0;
-        for (Index dim = 0; dim < x.rows(); ++dim) {
-          double v = 0.0;
-          for (int j = 0; j <= d; ++j) v += stencil[j] * x(dim, padded_column(m + j, d));
-          acc += v * v;
-        }
-        total += dt_ * w * inv * inv * acc;
-      }
-    }
+    for_each_term(x, [&](Index, double c) { total += c; });
     return total;
+  }
+
+  /// J_u split over the columns of x: each squared difference is credited to the column at
+  /// the centre of its stencil (for velocities, the column it arrives at), so that STOMP can
+  /// charge every waypoint its own share. Adds into `out` (N + 2 entries); sums to value(x).
+  template <class Derived, class Out>
+  void add_per_column(const Eigen::MatrixBase<Derived>& x, double weight, Out&& out) const noexcept {
+    for_each_term(x, [&](Index column, double c) { out(column) += weight * c; });
   }
 
   /// grad = d J_u / d theta = 2 (theta R + r), for the free waypoints of x (Dof x N out).
@@ -196,6 +190,28 @@ class ControlCost {
     }
     return s;
   }
+  // Calls f(column, dt w_d (difference_m)^2) for every order d and row m.
+  template <class Derived, class F>
+  void for_each_term(const Eigen::MatrixBase<Derived>& x, F&& f) const noexcept {
+    for (int d = 1; d <= max_difference_order; ++d) {
+      const double w = w_.weight(d);
+      if (w == 0.0) continue;
+      const double inv = 1.0 / std::pow(dt_, d);
+      const double scale = dt_ * w * inv * inv;
+      const auto stencil = binomial(d);
+      // padded index q -> column: q < d start, q >= N + d goal, else waypoint q - d + 1.
+      for (Index m = 0; m < n_ + d; ++m) {
+        double acc = 0.0;
+        for (Index dim = 0; dim < x.rows(); ++dim) {
+          double v = 0.0;
+          for (int j = 0; j <= d; ++j) v += stencil[j] * x(dim, padded_column(m + j, d));
+          acc += v * v;
+        }
+        f(std::clamp<Index>(m + 1 - d / 2, 0, n_ + 1), scale * acc);
+      }
+    }
+  }
+
   Index padded_column(Index q, int d) const noexcept {
     if (q < d) return 0;
     if (q >= n_ + d) return n_ + 1;

@@ -4,10 +4,12 @@
 // One iteration:
 //   1. K noisy rollouts theta + eps_k, eps_k ~ N(0, sigma^2 R^{-1}) per dimension, plus the
 //      best reused rollouts of earlier iterations, all (re-)evaluated by the cost;
-//   2. per-timestep cost S(k, t) = q(k, t) + (control cost of rollout k) / N;
+//   2. per-timestep cost S(k, t) = q(k, t) + the control cost's share at t (its squared
+//      differences centred on t);
 //   3. per-timestep probabilities P(k, t) = exp(-h (S - min S) / (max S - min S)), normalised
 //      over k (eq 3.23); min/max per timestep (the seed's text) or over all timesteps;
-//   4. theta += M sum_k P(k, t) eps_k(t), with M the column-scaled R^{-1};
+//   4. theta += M sum_k P(k, t) eps_k(t), with M the column-scaled R^{-1}, each timestep's
+//      term scaled by the spread of costs there (as the original code does);
 //   5. noise: sigma_new = sqrt(<Sigma~, R^{-1}>_F / ||R^{-1}||_F^2) with Sigma~ the
 //      probability-weighted covariance of the eps_k, sigma = max(gamma sigma_new +
 //      (1 - gamma) sigma, sigma_min) (Table 3.2 steps 5-8); or geometric decay;
@@ -57,7 +59,12 @@ struct StompParameters {
   double min_sigma = 1e-3;          ///< sigma_min of eq 3.27
   double decay = 0.99;              ///< factor per iteration for GeometricDecay
   double h = 10.0;                  ///< sensitivity of the exponentiated cost (eq 3.23)
-  ProbabilityScaling scaling = ProbabilityScaling::Global;  // measured better: docs/stomp.md
+  /// With PerTimestep scaling: scale the update at timestep t by the spread of the rollouts'
+  /// costs there (max - min), relative to the largest spread, so that timesteps where no
+  /// rollout did better or worse move little. The original STOMP code does this; the seed's
+  /// text does not say. (With Global scaling every timestep has the same spread.)
+  bool weight_by_cost_spread = true;
+  ProbabilityScaling scaling = ProbabilityScaling::Global;  // measured best: docs/stomp.md
   int max_iterations = 500;
   double cost_tolerance = 0.0;      ///< stop when the cost improved by <= this fraction ...
   int convergence_window = 10;      ///< ... over this many iterations (0 tolerance: never)
@@ -114,7 +121,7 @@ class Stomp {
     pool_.assign(static_cast<std::size_t>(params_.reused_rollouts), initial);
     pool_count_ = 0;
     costs_.setZero(n + 2, static_cast<Index>(slots));
-    control_values_.setZero(static_cast<Index>(slots));
+    spread_.setZero(n);
     totals_.setZero(static_cast<Index>(slots));
     whitened_.setZero(dims, static_cast<Index>(slots));
     prob_.setZero(n, static_cast<Index>(slots));
@@ -150,8 +157,8 @@ class Stomp {
       }
       const auto kk = static_cast<Index>(k);
       state_cost_->evaluate(x, dt, costs_.col(kk));
-      control_values_(kk) = cw * control_.value(x);
-      totals_(kk) = costs_.col(kk).sum() + control_values_(kk);
+      control_.add_per_column(x, cw, costs_.col(kk));  // costs_ now holds state + control
+      totals_(kk) = costs_.col(kk).sum();
       // ||L^{-1} eps||^2 = eps' R^{-1} eps per dimension, for the noise fit.
       Matrix& white = scratch_[worker];
       white = eps;
@@ -187,6 +194,7 @@ class Stomp {
         }
         range = hi - lo;
       }
+      spread_(t) = range;
       double sum = 0.0;
       for (Index k = 0; k < act; ++k) {
         const double p = range > 0.0 ? std::exp(-params_.h * (timestep_cost(t, k) - lo) / range) : 1.0;
@@ -200,6 +208,11 @@ class Stomp {
     update_.setZero();
     for (Index k = 0; k < act; ++k)
       for (Index t = 0; t < n; ++t) update_.col(t) += prob_(t, k) * noise_[static_cast<std::size_t>(k)].col(t);
+    if (params_.weight_by_cost_spread) {
+      const double top = std::max(spread_.maxCoeff(), spread_.mean());
+      if (top > 0.0)
+        for (Index t = 0; t < n; ++t) update_.col(t) *= spread_(t) / top;
+    }
     control_.project_in_place(update_);
     theta_.middleCols(1, n) += update_;
 
@@ -277,9 +290,7 @@ class Stomp {
   const std::vector<Trajectory<Dof>>& rollouts() const noexcept { return rollouts_; }
 
  private:
-  double timestep_cost(Index t, Index k) const noexcept {
-    return costs_(t + 1, k) + control_values_(k) / static_cast<double>(problem_.waypoints);
-  }
+  double timestep_cost(Index t, Index k) const noexcept { return costs_(t + 1, k); }
 
   // exp(-h (c - min) / (max - min)), normalised; uniform when all costs are equal.
   template <class In, class Out>
@@ -314,7 +325,7 @@ class Stomp {
   std::size_t pool_count_ = 0;
   std::vector<Matrix> noise_, scratch_;
   Eigen::MatrixXd costs_;          // (N + 2) x slots: column k = per-column cost of rollout k
-  Eigen::VectorXd control_values_, totals_, traj_prob_, mean_cost_vector_;
+  Eigen::VectorXd totals_, traj_prob_, mean_cost_vector_, spread_;
   Matrix whitened_;                // Dof x slots: eps' R^{-1} eps per dimension
   Eigen::MatrixXd prob_;           // N x slots
   Matrix update_;

@@ -121,7 +121,9 @@ TEST_P(ControlCostTest, MatchesDenseDefinition) {
   for (Index i = 0; i < n; ++i) {
     EXPECT_NEAR(m(i, i), 1.0 / n, 1e-12);
     // For a velocity cost R^{-1} is a Green's function peaked on the diagonal.
-    if (w.highest_order() == 1) EXPECT_LE(m.col(i).maxCoeff(), 1.0 / n + 1e-12);
+    if (w.highest_order() == 1) {
+      EXPECT_LE(m.col(i).maxCoeff(), 1.0 / n + 1e-12);
+    }
   }
   Eigen::Matrix<double, 2, Eigen::Dynamic> u = x.middleCols(1, n);
   const Eigen::MatrixXd expected_u = u * m.transpose();

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <motif/core/random.hpp>
 #include <vector>
 
@@ -82,3 +83,4 @@ TEST(Random, ZigguratNormalCdf) {
     EXPECT_NEAR(double(below[j]) / n, cdf, 0.0015) << "at " << grid[j];
   }
 }
+

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -28,10 +29,16 @@ class SequentialExecutor {
 /// A fixed pool of threads; the calling thread works too (it is worker 0).
 /// Indices are handed out dynamically, so uneven work balances itself. Exceptions thrown
 /// by f are rethrown in the caller (the first one wins).
+///
+/// Workers spin for a short while (about spin_microseconds) after each job before they
+/// sleep: STOMP iterations take tens of microseconds, about what a futex wake-up costs.
 class ThreadPool {
  public:
-  explicit ThreadPool(std::size_t threads) {
+  explicit ThreadPool(std::size_t threads, double spin_microseconds = 200.0)
+      : spin_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double, std::micro>(spin_microseconds))) {
     detail::require_at_least("motif::ThreadPool", "threads", static_cast<long long>(threads), 1);
+    detail::require_non_negative("motif::ThreadPool", "spin_microseconds", spin_microseconds);
     for (std::size_t w = 1; w < threads; ++w) threads_.emplace_back([this, w] { work_loop(w); });
   }
   ThreadPool(const ThreadPool&) = delete;
@@ -39,7 +46,7 @@ class ThreadPool {
   ~ThreadPool() {
     {
       std::lock_guard lock(mutex_);
-      stopping_ = true;
+      stopping_.store(true);
     }
     wake_.notify_all();
     for (auto& t : threads_) t.join();
@@ -61,15 +68,14 @@ class ThreadPool {
       job_invoke_ = [](void* ctx, std::size_t i, std::size_t w) { (*static_cast<Fn*>(ctx))(i, w); };
       job_count_ = count;
       next_.store(0, std::memory_order_relaxed);
-      busy_ = threads_.size();
+      busy_.store(threads_.size(), std::memory_order_relaxed);
       error_ = nullptr;
-      ++generation_;
+      generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     run_indices(0);
-    std::unique_lock lock(mutex_);
-    done_.wait(lock, [this] { return busy_ == 0; });
-    job_invoke_ = nullptr;
+    // The workers finish within the job's own time: spin for them.
+    while (busy_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
     if (error_) std::rethrow_exception(error_);
   }
 
@@ -91,26 +97,29 @@ class ThreadPool {
   void work_loop(std::size_t worker) {
     std::size_t seen = 0;
     for (;;) {
+      // Spin a little for the next job, then sleep.
+      const auto until = std::chrono::steady_clock::now() + spin_;
+      while (generation_.load(std::memory_order_acquire) == seen && !stopping_.load() &&
+             std::chrono::steady_clock::now() < until) {
+      }
       {
         std::unique_lock lock(mutex_);
-        wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-        if (stopping_) return;
-        seen = generation_;
+        wake_.wait(lock, [&] { return stopping_.load() || generation_.load() != seen; });
+        if (stopping_.load()) return;
+        seen = generation_.load();
       }
       run_indices(worker);
-      {
-        std::lock_guard lock(mutex_);
-        if (--busy_ == 0) done_.notify_one();
-      }
+      busy_.fetch_sub(1, std::memory_order_acq_rel);
     }
   }
 
+  std::chrono::steady_clock::duration spin_;
   std::vector<std::thread> threads_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  bool stopping_ = false;
-  std::size_t generation_ = 0, busy_ = 0, job_count_ = 0;
-  std::atomic<std::size_t> next_{0};
+  std::condition_variable wake_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<std::size_t> generation_{0}, busy_{0}, next_{0};
+  std::size_t job_count_ = 0;
   void* job_context_ = nullptr;
   void (*job_invoke_)(void*, std::size_t, std::size_t) = nullptr;
   std::exception_ptr error_;

@@ -12,6 +12,12 @@
 #include <cstdint>
 #include <limits>
 
+#if defined(__GNUC__)
+#define MOTIF_ALWAYS_INLINE_MEMBER __attribute__((always_inline))
+#else
+#define MOTIF_ALWAYS_INLINE_MEMBER
+#endif
+
 namespace motif {
 
 /// SplitMix64 finaliser: a bijective 64-bit mixer.
@@ -39,7 +45,7 @@ class Xoshiro256 {
   static constexpr result_type min() noexcept { return 0; }
   static constexpr result_type max() noexcept { return std::numeric_limits<result_type>::max(); }
 
-  result_type operator()() noexcept {
+  MOTIF_ALWAYS_INLINE_MEMBER result_type operator()() noexcept {
     const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
     const std::uint64_t t = s_[1] << 17;
     s_[2] ^= s_[0];
@@ -90,35 +96,59 @@ struct ZigguratTables {
   }
 };
 
-inline const ZigguratTables& ziggurat_tables() noexcept {
-  static const ZigguratTables tables;
-  return tables;
-}
+// Built once at program start (no guard on the hot path).
+inline const ZigguratTables ziggurat_tables{};
 
 }  // namespace detail
 
-/// A standard normal variate from any 64-bit generator.
+#if defined(__GNUC__)
+#define MOTIF_ALWAYS_INLINE inline __attribute__((always_inline))
+#define MOTIF_NOINLINE __attribute__((noinline))
+#else
+#define MOTIF_ALWAYS_INLINE inline
+#define MOTIF_NOINLINE
+#endif
+
+namespace detail {
+
+// The rare ziggurat cases (about 1 draw in 100): the tail and the wedges. Kept out of line
+// so that the fast path inlines into sampling loops.
 template <class Generator>
-double standard_normal(Generator& gen) noexcept {
-  const auto& zt = detail::ziggurat_tables();
+MOTIF_NOINLINE double standard_normal_slow(Generator& gen, int layer, double u) noexcept {
+  const auto& zt = ziggurat_tables;
   for (;;) {
-    const std::uint64_t bits = gen();
-    const int layer = static_cast<int>(bits & 0xffu);
-    // Top 54 bits as a signed integer: u uniform in [-1, 1).
-    const double u = static_cast<double>(static_cast<std::int64_t>(bits) >> 10) * 0x1.0p-53;
-    if (std::abs(u) < zt.ratio[layer]) return u * zt.x[layer];
     if (layer == 0) {  // the tail beyond r, by Marsaglia's method
       double a = 0.0, b = 0.0;
       do {
-        a = -std::log1p(-gen.uniform()) / detail::ZigguratTables::r;
+        a = -std::log1p(-gen.uniform()) / ZigguratTables::r;
         b = -std::log1p(-gen.uniform());
       } while (b + b < a * a);
-      return u < 0.0 ? -(detail::ZigguratTables::r + a) : detail::ZigguratTables::r + a;
+      return u < 0.0 ? -(ZigguratTables::r + a) : ZigguratTables::r + a;
     }
     const double xs = u * zt.x[layer];
     const double y = zt.f[layer] + gen.uniform() * (zt.f[layer + 1] - zt.f[layer]);
     if (y < std::exp(-0.5 * xs * xs)) return xs;
+    // Rejected: draw afresh.
+    const std::uint64_t bits = gen();
+    layer = static_cast<int>(bits & 0xffu);
+    u = static_cast<double>(static_cast<std::int64_t>(bits) >> 10) * 0x1.0p-53;
+    if (std::abs(u) < zt.ratio[layer]) return u * zt.x[layer];
   }
+}
+
+}  // namespace detail
+
+/// A standard normal variate from a 64-bit generator with a uniform() member (Xoshiro256).
+template <class Generator>
+MOTIF_ALWAYS_INLINE double standard_normal(Generator& gen) noexcept {
+  const auto& zt = detail::ziggurat_tables;
+  const std::uint64_t bits = gen();
+  const int layer = static_cast<int>(bits & 0xffu);
+  // Top 54 bits as a signed integer: u uniform in [-1, 1).
+  const double u = static_cast<double>(static_cast<std::int64_t>(bits) >> 10) * 0x1.0p-53;
+  if (std::abs(u) < zt.ratio[layer]) [[likely]]
+    return u * zt.x[layer];
+  return detail::standard_normal_slow(gen, layer, u);
 }
 
 }  // namespace motif

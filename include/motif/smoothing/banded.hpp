@@ -42,6 +42,16 @@ class BandedCholesky {
       l_(0, i) = std::sqrt(d);
       inv_diag_(i) = 1.0 / l_(0, i);
     }
+    // Off-diagonal entries divided by the diagonal of their row (lower solve) or column
+    // (upper solve): each step of a solve is then one multiply-subtract per band entry after
+    // a scaling that does not wait on the previous step.
+    lower_scaled_.setZero(p + 1, n);
+    upper_scaled_.setZero(p + 1, n);
+    for (Index i = 0; i < n; ++i)
+      for (Index k = 1; k <= p; ++k) {
+        if (i - k >= 0) lower_scaled_(k, i) = l_(k, i) * inv_diag_(i);
+        if (i + k < n) upper_scaled_(k, i) = l_(k, i + k) * inv_diag_(i);
+      }
   }
 
   Index size() const noexcept { return l_.cols(); }
@@ -55,8 +65,8 @@ class BandedCholesky {
   void solve_lower_in_place(Eigen::MatrixBase<Derived>& x) const noexcept {
     const Index p = bandwidth();
     for (Index i = 0; i < size(); ++i) {
-      for (Index k = 1; k <= std::min(p, i); ++k) x.col(i) -= l_(k, i) * x.col(i - k);
       x.col(i) *= inv_diag_(i);
+      for (Index k = 1; k <= std::min(p, i); ++k) x.col(i) -= lower_scaled_(k, i) * x.col(i - k);
     }
   }
 
@@ -66,8 +76,8 @@ class BandedCholesky {
     const Index p = bandwidth();
     const Index n = size();
     for (Index i = n - 1; i >= 0; --i) {
-      for (Index k = 1; k <= std::min(p, n - 1 - i); ++k) x.col(i) -= l_(k, i + k) * x.col(i + k);
       x.col(i) *= inv_diag_(i);
+      for (Index k = std::min(p, n - 1 - i); k >= 1; --k) x.col(i) -= upper_scaled_(k, i) * x.col(i + k);
     }
   }
 
@@ -81,6 +91,7 @@ class BandedCholesky {
  private:
   Eigen::MatrixXd l_;          // l_(k, i) = L(i, i - k)
   Eigen::VectorXd inv_diag_;   // 1 / L(i, i)
+  Eigen::MatrixXd lower_scaled_, upper_scaled_;  // L(i, i-k) / L(i, i) and L(i+k, i) / L(i, i)
 };
 
 }  // namespace motif

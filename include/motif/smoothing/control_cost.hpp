@@ -60,6 +60,8 @@ class ControlCost {
     detail::require_finite(where, "start", start);
     detail::require_finite(where, "goal", goal);
     p_ = smoothness.highest_order();
+    for (int d = 1; d <= max_difference_order; ++d)
+      term_scale_[static_cast<std::size_t>(d)] = dt_ * w_.weight(d) / std::pow(dt_, 2 * d);
 
     // Band of R: R(i, i - k) = dt * sum_d w_d / dt^(2d) * autocorr_d(k).
     band_.setZero(p_ + 1, n_);
@@ -190,24 +192,34 @@ class ControlCost {
     }
     return s;
   }
-  // Calls f(column, dt w_d (difference_m)^2) for every order d and row m.
+  // Calls f(column, dt w_d |difference_m|^2) for every order d and row m. Rows that touch
+  // only real columns are vector expressions over the dimensions; the few rows at each end
+  // that read the repeated endpoints go through padded_column.
   template <class Derived, class F>
   void for_each_term(const Eigen::MatrixBase<Derived>& x, F&& f) const noexcept {
     for (int d = 1; d <= max_difference_order; ++d) {
-      const double w = w_.weight(d);
-      if (w == 0.0) continue;
-      const double inv = 1.0 / std::pow(dt_, d);
-      const double scale = dt_ * w * inv * inv;
-      const auto stencil = binomial(d);
-      // padded index q -> column: q < d start, q >= N + d goal, else waypoint q - d + 1.
+      if (w_.weight(d) == 0.0) continue;
+      const double scale = term_scale_[static_cast<std::size_t>(d)];
+      const Index centre = 1 - d / 2;  // row m is credited to column m + centre
       for (Index m = 0; m < n_ + d; ++m) {
-        double acc = 0.0;
-        for (Index dim = 0; dim < x.rows(); ++dim) {
-          double v = 0.0;
-          for (int j = 0; j <= d; ++j) v += stencil[j] * x(dim, padded_column(m + j, d));
-          acc += v * v;
+        const Index a = m - d + 1;  // first column of the row when nothing is clamped
+        double sq = 0.0;
+        if (a >= 0 && m + 1 <= n_ + 1) {
+          switch (d) {
+            case 1: sq = (x.col(a + 1) - x.col(a)).squaredNorm(); break;
+            case 2: sq = (x.col(a) - 2.0 * x.col(a + 1) + x.col(a + 2)).squaredNorm(); break;
+            default:
+              sq = (x.col(a + 3) - 3.0 * x.col(a + 2) + 3.0 * x.col(a + 1) - x.col(a)).squaredNorm();
+          }
+        } else {
+          const auto stencil = binomial(d);
+          for (Index dim = 0; dim < x.rows(); ++dim) {
+            double v = 0.0;
+            for (int j = 0; j <= d; ++j) v += stencil[static_cast<std::size_t>(j)] * x(dim, padded_column(m + j, d));
+            sq += v * v;
+          }
         }
-        f(std::clamp<Index>(m + 1 - d / 2, 0, n_ + 1), scale * acc);
+        f(std::clamp<Index>(m + centre, 0, n_ + 1), scale * sq);
       }
     }
   }
@@ -223,6 +235,7 @@ class ControlCost {
   double dt_ = 0.0;
   Smoothness w_;
   int p_ = 0;
+  std::array<double, max_difference_order + 1> term_scale_{};  // dt w_d / dt^(2d)
   Eigen::MatrixXd band_;
   BandedCholesky chol_;
   Eigen::Matrix<double, Dof, Eigen::Dynamic> linear_;

@@ -160,6 +160,7 @@ class Stomp {
       control_.add_per_column(x, cw, costs_.col(kk));  // costs_ now holds state + control
       totals_(kk) = costs_.col(kk).sum();
       // ||L^{-1} eps||^2 = eps' R^{-1} eps per dimension, for the noise fit.
+      if (params_.noise_update != NoiseUpdate::Adaptive) return;
       Matrix& white = scratch_[worker];
       white = eps;
       control_.cholesky().solve_lower_in_place(white);
@@ -296,7 +297,8 @@ class Stomp {
   template <class In, class Out>
   void min_max_probabilities(const In& c, Out&& p) const noexcept {
     const double lo = c.minCoeff(), range = c.maxCoeff() - lo;
-    for (Index k = 0; k < c.size(); ++k) p(k) = range > 0.0 ? std::exp(-params_.h * (c(k) - lo) / range) : 1.0;
+    for (Index k = 0; k < c.size(); ++k)
+      p(k) = range > 0.0 ? std::exp(-params_.h * (c(k) - lo) / range) : 1.0;
     p /= p.sum();
   }
 

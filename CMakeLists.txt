@@ -44,7 +44,8 @@ option(MOTIF_BUILD_BENCHMARKS "Build motif's benchmarks" ${MOTIF_TOP_LEVEL})
 if(MOTIF_BUILD_TESTS OR MOTIF_BUILD_EXAMPLES OR MOTIF_BUILD_BENCHMARKS)
   # Warnings for the project's own code only.
   add_library(motif_warnings INTERFACE)
-  target_compile_options(motif_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+  target_compile_options(motif_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                         -Wno-restrict)  # GCC 12 false positive inside std::string
 endif()
 
 if(MOTIF_BUILD_TESTS)

@@ -3,3 +3,12 @@ target_link_libraries(motif_stomp_2d PRIVATE motif::motif motif_warnings)
 
 add_executable(motif_quickstart quickstart.cpp)
 target_link_libraries(motif_quickstart PRIVATE motif::motif motif_warnings)
+
+if(MOTIF_BUILD_TESTS)
+  # The examples run as tests too: the quickstart must clear the disc, and a one-run
+  # reproduction must write every field that the issue and the plotting script read.
+  add_test(NAME example_quickstart COMMAND motif_quickstart)
+  add_test(NAME example_stomp_2d
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_stomp_2d> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stomp_2d.cmake)
+endif()

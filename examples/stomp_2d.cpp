@@ -128,6 +128,7 @@ std::string at_iterations(const Curves& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::cout << std::unitbuf;  // progress lines appear as they are computed, even through tee
   std::filesystem::path out = "out";
   int runs = 100;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

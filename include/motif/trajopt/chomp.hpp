@@ -132,27 +132,13 @@ class Chomp {
   Result<Dof> solve(const Trajectory<Dof>& initial, Executor&& executor = {},
                     Callback&& callback = {}) {
     reset(initial);
-    Result<Dof> result;
-    result.cost_history.reserve(static_cast<std::size_t>(params_.max_iterations) + 1);
-    result.cost_history.push_back(cost_);
-    result.status = std::isfinite(cost_) ? Status::MaxIterations : Status::NonFinite;
-    while (result.status == Status::MaxIterations && iteration_ < params_.max_iterations) {
-      if (!step(executor)) {
-        result.status = Status::NonFinite;
-        break;
-      }
-      result.cost_history.push_back(cost_);
-      const IterationInfo<Dof> info{iteration_, cost_, theta_, nullptr};
-      if (callback(info) == Control::Stop) result.status = Status::Cancelled;
-      else if (detail::stalled(result.cost_history, params_.cost_tolerance, params_.convergence_window))
-        result.status = Status::Converged;
-    }
-    result.iterations = iteration_;
-    result.trajectory = theta_;
-    result.cost = cost_;
-    return result;
+    return detail::run_iterations<Dof>(*this, params_.max_iterations, params_.cost_tolerance,
+                                       params_.convergence_window, executor, callback,
+                                       [](Result<Dof>&) {});
   }
 
+  IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, nullptr}; }
+  int iteration() const noexcept { return iteration_; }
   const Trajectory<Dof>& trajectory() const noexcept { return theta_; }
   double cost() const noexcept { return cost_; }
 

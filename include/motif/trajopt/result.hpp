@@ -48,5 +48,31 @@ inline bool stalled(const std::vector<double>& history, double tol, int window) 
   return before - now <= tol * std::max(std::abs(before), 1e-300);
 }
 
+/// The loop that STOMP and CHOMP share: iterate until the budget is used, the callback
+/// stops the run, the cost stalls, or a cost is not finite. `opt` provides step(executor),
+/// iteration(), cost(), trajectory() and iteration_info(); `before` runs ahead of each step.
+template <int Dof, class Optimiser, class Executor, class Callback, class Before>
+Result<Dof> run_iterations(Optimiser& opt, int max_iterations, double tol, int window,
+                           Executor& executor, Callback& callback, Before&& before) {
+  Result<Dof> result;
+  result.cost_history.reserve(static_cast<std::size_t>(max_iterations) + 1);
+  result.cost_history.push_back(opt.cost());
+  result.status = std::isfinite(opt.cost()) ? Status::MaxIterations : Status::NonFinite;
+  while (result.status == Status::MaxIterations && opt.iteration() < max_iterations) {
+    before(result);
+    if (!opt.step(executor)) {
+      result.status = Status::NonFinite;
+      break;
+    }
+    result.cost_history.push_back(opt.cost());
+    if (callback(opt.iteration_info()) == Control::Stop) result.status = Status::Cancelled;
+    else if (stalled(result.cost_history, tol, window)) result.status = Status::Converged;
+  }
+  result.iterations = opt.iteration();
+  result.trajectory = opt.trajectory();
+  result.cost = opt.cost();
+  return result;
+}
+
 }  // namespace detail
 }  // namespace motif

@@ -260,29 +260,15 @@ class Stomp {
   Result<Dof> solve(const Trajectory<Dof>& initial, std::uint64_t seed, Executor&& executor = {},
                     Callback&& callback = {}) {
     reset(initial, seed);
-    Result<Dof> result;
-    result.cost_history.reserve(static_cast<std::size_t>(params_.max_iterations) + 1);
-    result.sigma_history.reserve(static_cast<std::size_t>(params_.max_iterations));
-    result.cost_history.push_back(cost_);
-    result.status = std::isfinite(cost_) ? Status::MaxIterations : Status::NonFinite;
-    while (result.status == Status::MaxIterations && iteration_ < params_.max_iterations) {
-      result.sigma_history.push_back(sigma_);
-      if (!step(executor)) {
-        result.status = Status::NonFinite;
-        break;
-      }
-      result.cost_history.push_back(cost_);
-      const IterationInfo<Dof> info{iteration_, cost_, theta_, &sigma_};
-      if (callback(info) == Control::Stop) result.status = Status::Cancelled;
-      else if (detail::stalled(result.cost_history, params_.cost_tolerance, params_.convergence_window))
-        result.status = Status::Converged;
-    }
-    result.iterations = iteration_;
-    result.trajectory = theta_;
-    result.cost = cost_;
-    return result;
+    return detail::run_iterations<Dof>(
+        *this, params_.max_iterations, params_.cost_tolerance, params_.convergence_window, executor,
+        callback, [this](Result<Dof>& r) {
+          if (r.sigma_history.empty()) r.sigma_history.reserve(static_cast<std::size_t>(params_.max_iterations));
+          r.sigma_history.push_back(sigma_);
+        });
   }
 
+  IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, &sigma_}; }
   const Trajectory<Dof>& trajectory() const noexcept { return theta_; }
   double cost() const noexcept { return cost_; }
   const JointVector<Dof>& sigma() const noexcept { return sigma_; }

@@ -144,8 +144,9 @@ void StompMazeSolve(benchmark::State& state) {
   sp.rollouts = 50;
   sp.max_iterations = 500;
   motif::Stomp<2, motif::PathCost2D> stomp(p, cost, sp);
+  motif::ThreadPool pool(static_cast<std::size_t>(state.range(0)));
   std::uint64_t seed = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(stomp.solve(p.straight_line(), seed++).cost);
+  for (auto _ : state) benchmark::DoNotOptimize(stomp.solve(p.straight_line(), seed++, pool).cost);
 }
 
 void NormalDraws(benchmark::State& state) {
@@ -177,7 +178,7 @@ BENCHMARK(StompIterationDynamic)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond
 BENCHMARK(StompIterationDenseBaseline)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond);
 BENCHMARK(StompIterationThreads)->ArgNames({"dof", "N", "K"})->Args({7, 100, 20})->Args({7, 100, 50})->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(ChompIteration)->ArgNames({"dof", "N"})->Args({7, 100})->Unit(benchmark::kMicrosecond);
-BENCHMARK(StompMazeSolve)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(StompMazeSolve)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 BENCHMARK(NormalDraws)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDrawsStd)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -2,10 +2,11 @@
 #include <iostream>
 #include <motif/motif.hpp>
 
+// Keep a point at least 0.35 from (0.5, 0.5): a disc of radius 0.3 with 0.05 clearance.
 struct AvoidDisc {  // a TrajectoryCost: one cost per column of a Dof x (N + 2) trajectory
   void evaluate(const motif::Trajectory<2>& x, double dt, Eigen::Ref<Eigen::VectorXd> cost) const {
     for (Eigen::Index t = 0; t < x.cols(); ++t)
-      cost(t) = dt * std::max(0.0, 0.3 - (x.col(t) - Eigen::Vector2d(0.5, 0.5)).norm());
+      cost(t) = dt * 100.0 * std::max(0.0, 0.35 - (x.col(t) - Eigen::Vector2d(0.5, 0.5)).norm());
   }
 };
 

@@ -116,6 +116,7 @@ TEST(Chomp, NonFiniteGradientIsReported) {
   EXPECT_EQ(r.status, motif::Status::NonFinite);
   EXPECT_EQ(r.iterations, 0);
   EXPECT_TRUE(r.trajectory.allFinite());
+  EXPECT_TRUE(std::isfinite(r.cost));
 }
 
 TEST(Chomp, RejectsBadInput) {

@@ -288,6 +288,10 @@ TEST(Stomp, NonFiniteCostIsReportedNotThrown) {
   EXPECT_EQ(r2.status, motif::Status::NonFinite);
   EXPECT_GT(r2.iterations, 0);
   EXPECT_TRUE(r2.trajectory.allFinite());
+  // The result is the last mean whose cost was finite, with that cost.
+  EXPECT_TRUE(std::isfinite(r2.cost));
+  EXPECT_EQ(r2.cost, r2.cost_history.back());
+  EXPECT_EQ(r2.cost_history.size(), static_cast<std::size_t>(r2.iterations) + 1);
 }
 
 TEST(Stomp, RejectsBadInput) {

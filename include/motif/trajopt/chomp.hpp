@@ -67,6 +67,7 @@ class Chomp {
     detail::check_initial(where, problem_, initial);
     const Index dims = problem_.start.size(), n = problem_.waypoints;
     theta_ = initial;
+    previous_theta_ = initial;
     iteration_ = 0;
     grad_.setZero(dims, n + 2);
     control_grad_.setZero(dims, n);
@@ -106,7 +107,8 @@ class Chomp {
     });
   }
 
-  /// One covariant gradient step; false (and no change) if the gradient is not finite.
+  /// One covariant gradient step. Returns false if the gradient or the new cost is not
+  /// finite; the trajectory and its cost are then left as they were.
   template <class Executor>
   bool step(Executor& executor) {
     const Index n = problem_.waypoints;
@@ -117,10 +119,16 @@ class Chomp {
       for (Index d = 0; d < control_grad_.rows(); ++d)
         if (!std::isfinite(control_grad_(d, t))) return false;
     control_.cholesky().solve_in_place(control_grad_);
+    previous_theta_ = theta_;
     theta_.middleCols(1, n) -= params_.step_size * control_grad_;
+    const double cost = total_cost(theta_, cost_vector_);
+    if (!std::isfinite(cost)) {
+      theta_ = previous_theta_;
+      return false;
+    }
+    cost_ = cost;
     ++iteration_;
-    cost_ = total_cost(theta_, cost_vector_);
-    return std::isfinite(cost_);
+    return true;
   }
 
   bool step() {
@@ -157,7 +165,7 @@ class Chomp {
   const Cost* state_cost_;
   ChompParameters params_;
   ControlCost<Dof> control_;
-  Trajectory<Dof> theta_, grad_;
+  Trajectory<Dof> theta_, previous_theta_, grad_;
   Matrix control_grad_;
   Eigen::VectorXd cost_vector_;
   std::vector<Worker> workers_;

@@ -115,6 +115,7 @@ class Stomp {
     seed_ = seed;
     iteration_ = 0;
     theta_ = initial;
+    previous_theta_ = initial;
     sigma_ = JointVector<Dof>::Constant(dims, params_.sigma0);
     rollouts_.assign(slots, initial);
     noise_.assign(slots, Matrix::Zero(dims, n));
@@ -133,7 +134,8 @@ class Stomp {
     cost_ = evaluate_mean();
   }
 
-  /// One STOMP iteration; returns false (and changes nothing) if a cost was not finite.
+  /// One STOMP iteration. Returns false if a rollout's or the new mean's cost was not
+  /// finite; the mean trajectory and its cost are then left as they were.
   template <class Executor>
   bool step(Executor& executor) {
     ensure_scratch(executor.workers());
@@ -215,6 +217,7 @@ class Stomp {
         for (Index t = 0; t < n; ++t) update_.col(t) *= spread_(t) / top;
     }
     control_.project_in_place(update_);
+    previous_theta_ = theta_;
     theta_.middleCols(1, n) += update_;
 
     // 5. Noise for the next iteration.
@@ -245,9 +248,15 @@ class Stomp {
       pool_count_ = keep;
     }
 
-    ++iteration_;
+    const double previous_cost = cost_;
     cost_ = evaluate_mean();
-    return std::isfinite(cost_);
+    if (!std::isfinite(cost_)) {
+      theta_ = previous_theta_;
+      cost_ = previous_cost;
+      return false;
+    }
+    ++iteration_;
+    return true;
   }
 
   bool step() {
@@ -305,7 +314,7 @@ class Stomp {
 
   std::uint64_t seed_ = 0;
   int iteration_ = 0;
-  Trajectory<Dof> theta_;
+  Trajectory<Dof> theta_, previous_theta_;
   JointVector<Dof> sigma_;
   double cost_ = 0.0;
 

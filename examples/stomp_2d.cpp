@@ -179,18 +179,23 @@ int main(int argc, char** argv) {
     motif::Chomp<2, motif::PathCost2D> chomp(problem, cost, cp);
     const auto rc = chomp.solve(problem.minimum_control());
     const Curves many = run_many(pool, name, seed_stomp(1.0, true, 50), runs);
-    // Ablation: how the probability scaling of eq 3.23 changes the outcome.
+    // Ablation: how the probability scaling of eq 3.23, and rollout reuse (not used in the
+    // seed's 2-D runs), change the outcome.
     const int ablation_runs = std::min(runs, 20);
-    for (int v = 0; v < 3; ++v) {
+    for (int v = 0; v < 4; ++v) {
       auto sp = seed_stomp(1.0, true, 50);
-      sp.scaling = v == 2 ? motif::ProbabilityScaling::Global : motif::ProbabilityScaling::PerTimestep;
+      sp.scaling = v >= 2 ? motif::ProbabilityScaling::Global : motif::ProbabilityScaling::PerTimestep;
       sp.weight_by_cost_spread = v == 0;
+      sp.reused_rollouts = v == 3 ? 10 : 0;
       const Curves c = run_many(pool, name, sp, ablation_runs);
-      const char* label = v == 0 ? "per-timestep+spread" : v == 1 ? "per-timestep" : "global";
+      const char* label = v == 0   ? "per-timestep+spread"
+                          : v == 1 ? "per-timestep"
+                          : v == 2 ? "global"
+                                   : "global+reuse10";
       ablation << (ablation.tellp() > 0 ? ",\n" : "") << "    {\"map\": \"" << name << "\", \"scaling\": \"" << label
                << "\", \"collision_free_runs\": " << c.collision_free << ", \"runs\": " << ablation_runs
                << ", \"cost_500_mean\": " << c.mean.back() << "}";
-      ablation_table << "  " << std::setw(15) << name << std::setw(22) << label << c.collision_free << "/"
+      ablation_table << "  " << std::setw(15) << name << std::setw(22) << label << " " << c.collision_free << "/"
                      << ablation_runs << "   mean cost " << c.mean.back() << "\n";
     }
 
@@ -223,7 +228,8 @@ int main(int argc, char** argv) {
   }
   summary << "\n  ],\n  \"fig3_3_scaling\": [\n" << ablation.str() << "\n  ],\n";
   curves << "\n  },\n";
-  std::cout << "\nProbability scaling (eq 3.23) on each map: STOMP collision-free runs\n" << ablation_table.str();
+  std::cout << "\nProbability scaling (eq 3.23) and rollout reuse on each map: STOMP collision-free runs\n"
+            << ablation_table.str();
 
   // Figs 3.4 and 3.5: MAZE, K = 50, sigma0 in {...}, without and with adaptation.
   const double sigmas[] = {0.1, 0.25, 0.5, 1.0, 2.5, 5.0};

@@ -21,3 +21,13 @@ target_compile_definitions(test_no_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
           -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+
+# Robot models, checked against Orocos KDL (a test-only dependency).
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  motif_test(test_robot test_robot.cpp)
+  target_include_directories(test_robot PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(test_robot PRIVATE ${orocos_kdl_LIBRARIES})
+else()
+  message(STATUS "motif: Orocos KDL not found; robot tests against KDL skipped")
+endif()

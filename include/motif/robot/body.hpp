@@ -1,0 +1,60 @@
+// Collision bodies as sets of spheres attached to link frames (seed eq 3.30): the obstacle
+// cost reads their world centres and, along a trajectory, their velocities.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "motif/core/check.hpp"
+#include "motif/robot/chain.hpp"
+
+namespace motif {
+
+struct BodySphere {
+  Index link = 0;                                  ///< 0: the base; i: link frame i
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< in that frame
+  double radius = 0.0;
+};
+
+/// World centres (3 x spheres) of all spheres for the configuration in `data`.
+template <int Dof>
+void sphere_centers(const ChainData<Dof>& data, const std::vector<BodySphere>& spheres,
+                    Eigen::Matrix3Xd& centers) {
+  centers.resize(3, static_cast<Index>(spheres.size()));
+  for (std::size_t s = 0; s < spheres.size(); ++s) {
+    const BodySphere& b = spheres[s];
+    if (b.link == 0) {
+      centers.col(static_cast<Index>(s)) = b.center;
+    } else {
+      const auto k = static_cast<std::size_t>(b.link - 1);
+      centers.col(static_cast<Index>(s)) = data.rotation[k] * b.center + data.origin[k];
+    }
+  }
+}
+
+/// Sphere centres along a trajectory (Dof x T): centers is (3 S) x T (sphere s in rows
+/// 3s..3s+2), velocities the same layout by central differences over dt (one-sided at the
+/// ends).
+template <int Dof>
+void sphere_trajectory(const SerialChain<Dof>& chain, const std::vector<BodySphere>& spheres,
+                       const Trajectory<Dof>& x, double dt, Eigen::MatrixXd& centers,
+                       Eigen::MatrixXd& velocities) {
+  detail::require_positive("motif::sphere_trajectory", "dt", dt);
+  detail::require_at_least("motif::sphere_trajectory", "x.cols()", x.cols(), 2);
+  const auto S = static_cast<Index>(spheres.size());
+  centers.resize(3 * S, x.cols());
+  velocities.resize(3 * S, x.cols());
+  ChainData<Dof> data(chain.dof());
+  Eigen::Matrix3Xd c;
+  for (Index t = 0; t < x.cols(); ++t) {
+    forward_kinematics(chain, x.col(t), data);
+    sphere_centers(data, spheres, c);
+    centers.col(t) = Eigen::Map<const Eigen::VectorXd>(c.data(), 3 * S);
+  }
+  const Index last = x.cols() - 1;
+  velocities.col(0) = (centers.col(1) - centers.col(0)) / dt;
+  velocities.col(last) = (centers.col(last) - centers.col(last - 1)) / dt;
+  for (Index t = 1; t < last; ++t) velocities.col(t) = (centers.col(t + 1) - centers.col(t - 1)) / (2.0 * dt);
+}
+
+}  // namespace motif

@@ -1,0 +1,240 @@
+// A serial chain of revolute joints with a compile-time number of joints (or Eigen::Dynamic):
+// forward kinematics of every link frame, geometric Jacobians, inverse dynamics by the
+// recursive Newton-Euler algorithm and the joint-space mass matrix (seed sec 3.4: the WAM's
+// obstacle and torque costs stand on these).
+//
+// Joint i moves link i relative to link i-1 by
+//   T(i-1 -> i) = before_i * Rot(axis_i, q_i) * after_i,
+// which holds both conventions: standard DH (before = I, axis = z, after = Tz(d) Tx(a) Rx(alpha))
+// and URDF (before = the joint origin, after = I). Link i's inertia is given in frame i.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cmath>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "motif/core/check.hpp"
+#include "motif/core/types.hpp"
+
+namespace motif {
+
+/// std::array for a fixed count, std::vector for Eigen::Dynamic.
+template <class T, int N>
+using FixedOrDynamicArray = std::conditional_t<N == Eigen::Dynamic, std::vector<T>, std::array<T, N>>;
+
+struct RigidTransform {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+
+  static RigidTransform dh(double a, double alpha, double d) {
+    // Tz(d) Tx(a) Rx(alpha): the fixed part of a standard DH link.
+    RigidTransform t;
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    t.rotation << 1, 0, 0, 0, ca, -sa, 0, sa, ca;
+    t.translation = Eigen::Vector3d(a, 0, d);
+    return t;
+  }
+};
+
+struct RevoluteJoint {
+  RigidTransform before;                      ///< parent link frame -> joint frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit axis in the joint frame
+  RigidTransform after;                       ///< rotated joint frame -> link frame
+};
+
+/// Mass, centre of mass and rotational inertia about the centre of mass, in the link frame.
+struct LinkInertia {
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+
+  static LinkInertia from(double m, const Eigen::Vector3d& c, double ixx, double iyy, double izz,
+                          double ixy, double ixz, double iyz) {
+    LinkInertia l;
+    l.mass = m;
+    l.com = c;
+    l.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+    return l;
+  }
+};
+
+template <int Dof>
+struct SerialChain {
+  FixedOrDynamicArray<RevoluteJoint, Dof> joints{};
+  FixedOrDynamicArray<LinkInertia, Dof> links{};
+  JointVector<Dof> lower, upper;  ///< joint position limits (rad)
+
+  Index dof() const noexcept { return static_cast<Index>(joints.size()); }
+};
+
+/// Caller-owned results of forward kinematics: for every link i (1-based as in DH, stored at
+/// i - 1) its world rotation and origin, and the world axis and a point on the axis of joint i.
+template <int Dof>
+struct ChainData {
+  FixedOrDynamicArray<Eigen::Matrix3d, Dof> rotation{};
+  FixedOrDynamicArray<Eigen::Vector3d, Dof> origin{}, axis{}, joint_point{};
+  // Link-frame quantities of the last inverse-dynamics call (workspace).
+  FixedOrDynamicArray<Eigen::Matrix3d, Dof> relative_rotation{};
+  FixedOrDynamicArray<Eigen::Vector3d, Dof> omega{}, omega_dot{}, accel{}, force{}, moment{};
+
+  ChainData() = default;
+  explicit ChainData(Index dof) { resize(dof); }
+  void resize(Index dof) {
+    if constexpr (Dof == Eigen::Dynamic) {
+      const auto n = static_cast<std::size_t>(dof);
+      for (auto* v : {&origin, &axis, &joint_point, &omega, &omega_dot, &accel, &force, &moment}) v->resize(n);
+      rotation.resize(n);
+      relative_rotation.resize(n);
+    } else {
+      (void)dof;
+    }
+  }
+};
+
+namespace detail {
+
+inline Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& u, double q) noexcept {
+  // Rodrigues: I cos q + sin q [u]x + (1 - cos q) u u'.
+  const double c = std::cos(q), s = std::sin(q), v = 1.0 - c;
+  Eigen::Matrix3d r;
+  r << c + u.x() * u.x() * v, u.x() * u.y() * v - u.z() * s, u.x() * u.z() * v + u.y() * s,
+      u.y() * u.x() * v + u.z() * s, c + u.y() * u.y() * v, u.y() * u.z() * v - u.x() * s,
+      u.z() * u.x() * v - u.y() * s, u.z() * u.y() * v + u.x() * s, c + u.z() * u.z() * v;
+  return r;
+}
+
+template <int Dof, class Derived>
+void check_configuration(std::string_view where, std::string_view what, const SerialChain<Dof>& chain,
+                         const Eigen::MatrixBase<Derived>& q) {
+  require_size(where, what, q.size(), chain.dof());
+  require_finite(where, what, q);
+}
+
+}  // namespace detail
+
+/// Forward kinematics of every link frame, axis and joint point into `data` (world = base).
+template <int Dof, class Derived>
+void forward_kinematics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Derived>& q,
+                        ChainData<Dof>& data) {
+  detail::check_configuration("motif::forward_kinematics", "q", chain, q);
+  data.resize(chain.dof());
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (Index i = 0; i < chain.dof(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const RevoluteJoint& j = chain.joints[k];
+    // Joint frame in the world, then its rotation, then the fixed part after it.
+    const Eigen::Matrix3d rj = r * j.before.rotation;
+    const Eigen::Vector3d pj = p + r * j.before.translation;
+    const Eigen::Matrix3d rq = rj * detail::axis_rotation(j.axis, q(i));
+    data.axis[k] = rj * j.axis;
+    data.joint_point[k] = pj;
+    r = rq * j.after.rotation;
+    p = pj + rq * j.after.translation;
+    data.rotation[k] = r;
+    data.origin[k] = p;
+  }
+}
+
+/// Geometric Jacobian (6 x dof: linear rows 0-2, angular rows 3-5) of a point given in the
+/// frame of `link` (1-based; joints after it have zero columns). Needs forward kinematics.
+template <int Dof>
+void jacobian(const SerialChain<Dof>& chain, const ChainData<Dof>& data, Index link,
+              const Eigen::Vector3d& point_in_link, Eigen::Matrix<double, 6, Dof>& jac) {
+  detail::require_in_range("motif::jacobian", "link", static_cast<double>(link), 1.0,
+                           static_cast<double>(chain.dof()));
+  const auto l = static_cast<std::size_t>(link - 1);
+  const Eigen::Vector3d p = data.rotation[l] * point_in_link + data.origin[l];
+  jac.setZero(6, chain.dof());
+  for (Index i = 0; i < link; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    jac.template block<3, 1>(0, i) = data.axis[k].cross(p - data.joint_point[k]);
+    jac.template block<3, 1>(3, i) = data.axis[k];
+  }
+}
+
+/// Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) by recursive Newton-Euler, in link
+/// frames. `gravity` is the gravitational acceleration in the base frame.
+template <int Dof, class Q, class Qd, class Qdd, class Tau>
+void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>& q,
+                      const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd,
+                      const Eigen::Vector3d& gravity, ChainData<Dof>& data,
+                      Eigen::MatrixBase<Tau>& tau) {
+  constexpr std::string_view where = "motif::inverse_dynamics";
+  detail::check_configuration(where, "q", chain, q);
+  detail::check_configuration(where, "qd", chain, qd);
+  detail::check_configuration(where, "qdd", chain, qdd);
+  detail::require_finite(where, "gravity", gravity);
+  detail::require_size(where, "tau", tau.size(), chain.dof());
+  data.resize(chain.dof());
+  const Index n = chain.dof();
+  // Outward: velocities and accelerations of every link frame, in that frame.
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero(), a = -gravity;
+  for (Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const RevoluteJoint& j = chain.joints[k];
+    const Eigen::Matrix3d rq = j.before.rotation * detail::axis_rotation(j.axis, q(i));
+    const Eigen::Matrix3d rel = rq * j.after.rotation;  // frame i-1 -> frame i
+    data.relative_rotation[k] = rel;
+    const Eigen::Vector3d z = j.after.rotation.transpose() * j.axis;       // axis in frame i
+    const Eigen::Vector3d s = j.after.rotation.transpose() * j.after.translation;  // joint -> origin
+    // Acceleration of the joint point (fixed in link i-1), moved into frame i.
+    const Eigen::Vector3d& tb = j.before.translation;
+    const Eigen::Vector3d aj = rel.transpose() * (a + wd.cross(tb) + w.cross(w.cross(tb)));
+    const Eigen::Vector3d w_in = rel.transpose() * w;
+    w = w_in + z * qd(i);
+    wd = rel.transpose() * wd + w_in.cross(z * qd(i)) + z * qdd(i);
+    a = aj + wd.cross(s) + w.cross(w.cross(s));
+    const LinkInertia& L = chain.links[k];
+    const Eigen::Vector3d ac = a + wd.cross(L.com) + w.cross(w.cross(L.com));
+    data.force[k] = L.mass * ac;
+    data.moment[k] = L.inertia * wd + w.cross(L.inertia * w) + L.com.cross(data.force[k]);
+    data.omega[k] = w;
+    data.omega_dot[k] = wd;
+    data.accel[k] = a;
+  }
+  // Inward: forces and moments (about each frame origin), projected on the joint axes.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero(), m = Eigen::Vector3d::Zero();
+  for (Index i = n - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (i + 1 < n) {
+      const auto c = static_cast<std::size_t>(i + 1);
+      const RevoluteJoint& jc = chain.joints[c];
+      const Eigen::Matrix3d& rc = data.relative_rotation[c];
+      // Origin of frame i+1 in frame i: before.t + R_before R_q after.t.
+      const Eigen::Vector3d tc = jc.before.translation + rc * jc.after.rotation.transpose() * jc.after.translation;
+      const Eigen::Vector3d fc = rc * f;
+      m = rc * m + tc.cross(fc);
+      f = fc;
+    }
+    f += data.force[k];
+    m += data.moment[k];
+    const RevoluteJoint& j = chain.joints[k];
+    const Eigen::Vector3d z = j.after.rotation.transpose() * j.axis;
+    const Eigen::Vector3d s = j.after.rotation.transpose() * j.after.translation;
+    tau(i) = z.dot(m + s.cross(f));
+  }
+}
+
+/// The joint-space mass matrix M(q), column by column from inverse dynamics with zero
+/// velocity and gravity.
+template <int Dof>
+void mass_matrix(const SerialChain<Dof>& chain, const JointVector<Dof>& q, ChainData<Dof>& data,
+                 Eigen::Matrix<double, Dof, Dof>& mass) {
+  const Index n = chain.dof();
+  mass.resize(n, n);
+  JointVector<Dof> zero = JointVector<Dof>::Zero(n), e = zero, col(n);
+  for (Index c = 0; c < n; ++c) {
+    e.setZero();
+    e(c) = 1.0;
+    inverse_dynamics(chain, q, zero, e, Eigen::Vector3d::Zero(), data, col);
+    mass.col(c) = col;
+  }
+  mass = 0.5 * (mass + mass.transpose()).eval();  // exact symmetry; the halves agree to rounding
+}
+
+}  // namespace motif

@@ -1,0 +1,197 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <motif/core/random.hpp>
+#include <motif/robots/barrett_wam.hpp>
+
+#include "kdl_wam.hpp"
+
+using motif::Index;
+
+namespace {
+
+Eigen::Matrix<double, 7, 1> random_q(motif::Xoshiro256& g, const motif::robots::BarrettWam& w) {
+  Eigen::Matrix<double, 7, 1> q;
+  for (Index i = 0; i < 7; ++i) q(i) = w.chain.lower(i) + g.uniform() * (w.chain.upper(i) - w.chain.lower(i));
+  return q;
+}
+
+KDL::JntArray to_kdl(const Eigen::Matrix<double, 7, 1>& v) {
+  KDL::JntArray a(7);
+  a.data = v;
+  return a;
+}
+
+}  // namespace
+
+// Forward kinematics of every link frame against KDL at 1,000 random configurations.
+TEST(WamAgainstKdl, ForwardKinematics) {
+  const auto wam = motif::robots::barrett_wam();
+  const KDL::Chain chain = motif::test::kdl_chain(wam);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  motif::ChainData<7> data;
+  motif::Xoshiro256 g(1);
+  double worst = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    const auto q = random_q(g, wam);
+    motif::forward_kinematics(wam.chain, q, data);
+    for (int seg = 1; seg <= 7; ++seg) {
+      KDL::Frame f;
+      ASSERT_GE(fk.JntToCart(to_kdl(q), f, seg), 0);
+      for (int r = 0; r < 3; ++r) {
+        worst = std::max(worst, std::abs(f.p(r) - data.origin[static_cast<std::size_t>(seg - 1)](r)));
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::abs(f.M(r, c) - data.rotation[static_cast<std::size_t>(seg - 1)](r, c)));
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+// The end-effector Jacobian against KDL and against finite differences of FK.
+TEST(WamAgainstKdl, Jacobian) {
+  const auto wam = motif::robots::barrett_wam();
+  const KDL::Chain chain = motif::test::kdl_chain(wam);
+  KDL::ChainJntToJacSolver jsolver(chain);
+  motif::ChainData<7> data;
+  Eigen::Matrix<double, 6, 7> jac;
+  motif::Xoshiro256 g(2);
+  double worst = 0.0, worst_fd = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    const auto q = random_q(g, wam);
+    motif::forward_kinematics(wam.chain, q, data);
+    motif::jacobian(wam.chain, data, 7, Eigen::Vector3d::Zero(), jac);
+    KDL::Jacobian kj(7);
+    ASSERT_GE(jsolver.JntToJac(to_kdl(q), kj), 0);
+    worst = std::max(worst, (kj.data - jac).cwiseAbs().maxCoeff());
+    if (n < 100) {  // linear part against central differences of a point on link 5
+      const Eigen::Vector3d local(0.01, 0.02, 0.1);
+      motif::jacobian(wam.chain, data, 5, local, jac);
+      const double h = 1e-6;
+      for (Index i = 0; i < 7; ++i) {
+        auto qp = q, qm = q;
+        qp(i) += h;
+        qm(i) -= h;
+        motif::ChainData<7> dp, dm;
+        motif::forward_kinematics(wam.chain, qp, dp);
+        motif::forward_kinematics(wam.chain, qm, dm);
+        const Eigen::Vector3d fd = ((dp.rotation[4] * local + dp.origin[4]) - (dm.rotation[4] * local + dm.origin[4])) / (2 * h);
+        worst_fd = std::max(worst_fd, (fd - jac.block<3, 1>(0, i)).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst_fd, 1e-8);
+}
+
+// Inverse dynamics (with gravity) against KDL's recursive Newton-Euler solver.
+TEST(WamAgainstKdl, InverseDynamics) {
+  const auto wam = motif::robots::barrett_wam();
+  const KDL::Chain chain = motif::test::kdl_chain(wam);
+  KDL::ChainIdSolver_RNE id(chain, KDL::Vector(0, 0, -9.81));
+  motif::ChainData<7> data;
+  motif::Xoshiro256 g(3);
+  Eigen::Matrix<double, 7, 1> tau;
+  double worst = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    const auto q = random_q(g, wam);
+    Eigen::Matrix<double, 7, 1> qd, qdd;
+    for (Index i = 0; i < 7; ++i) {
+      qd(i) = (2 * g.uniform() - 1) * wam.velocity_limit(i);
+      qdd(i) = (2 * g.uniform() - 1) * 5.0;
+    }
+    motif::inverse_dynamics(wam.chain, q, qd, qdd, Eigen::Vector3d(0, 0, -9.81), data, tau);
+    KDL::JntArray kt(7);
+    KDL::Wrenches ext(7, KDL::Wrench::Zero());
+    ASSERT_GE(id.CartToJnt(to_kdl(q), to_kdl(qd), to_kdl(qdd), ext, kt), 0);
+    worst = std::max(worst, (kt.data - tau).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+// M(q) is symmetric positive definite and M qdd + (bias) = tau.
+TEST(Wam, MassMatrixConsistentWithInverseDynamics) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::ChainData<7> data;
+  motif::Xoshiro256 g(4);
+  Eigen::Matrix<double, 7, 7> m;
+  for (int n = 0; n < 200; ++n) {
+    const auto q = random_q(g, wam);
+    motif::mass_matrix(wam.chain, q, data, m);
+    EXPECT_TRUE(m.isApprox(m.transpose(), 1e-12));
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> eig(m);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+    Eigen::Matrix<double, 7, 1> qd, qdd, tau, bias;
+    for (Index i = 0; i < 7; ++i) {
+      qd(i) = 2 * g.uniform() - 1;
+      qdd(i) = 2 * g.uniform() - 1;
+    }
+    motif::inverse_dynamics(wam.chain, q, qd, qdd, Eigen::Vector3d(0, 0, -9.81), data, tau);
+    motif::inverse_dynamics(wam.chain, q, qd, Eigen::Matrix<double, 7, 1>::Zero().eval(),
+                            Eigen::Vector3d(0, 0, -9.81), data, bias);
+    EXPECT_LT((m * qdd + bias - tau).cwiseAbs().maxCoeff(), 1e-10);
+  }
+}
+
+// Fixed and dynamic Dof give the same numbers.
+TEST(Wam, DynamicDofAgrees) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::SerialChain<Eigen::Dynamic> dyn;
+  dyn.joints.assign(wam.chain.joints.begin(), wam.chain.joints.end());
+  dyn.links.assign(wam.chain.links.begin(), wam.chain.links.end());
+  dyn.lower = wam.chain.lower;
+  dyn.upper = wam.chain.upper;
+  motif::ChainData<7> df;
+  motif::ChainData<Eigen::Dynamic> dd(7);
+  motif::Xoshiro256 g(5);
+  const auto q = random_q(g, wam);
+  const Eigen::VectorXd qv = q;
+  motif::forward_kinematics(wam.chain, q, df);
+  motif::forward_kinematics(dyn, qv, dd);
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_TRUE(df.origin[i].isApprox(dd.origin[i], 1e-14));
+  Eigen::Matrix<double, 7, 1> tf;
+  Eigen::VectorXd td(7);
+  motif::inverse_dynamics(wam.chain, q, q, q, Eigen::Vector3d(0, 0, -9.81), df, tf);
+  motif::inverse_dynamics(dyn, qv, qv, qv, Eigen::Vector3d(0, 0, -9.81), dd, td);
+  EXPECT_TRUE(Eigen::VectorXd(tf).isApprox(td, 1e-13));
+}
+
+TEST(Wam, SpheresFollowTheArm) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::ChainData<7> data;
+  const Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();
+  motif::forward_kinematics(wam.chain, q, data);
+  Eigen::Matrix3Xd c;
+  motif::sphere_centers(data, wam.spheres, c);
+  ASSERT_EQ(c.cols(), static_cast<Index>(wam.spheres.size()));
+  // At q = 0 the arm points straight up: the upper-arm spheres lie on the z axis (plus the
+  // 0.045 m elbow offset only after frame 3), at heights 0.2 .. 0.5.
+  EXPECT_TRUE(c.col(1).isApprox(Eigen::Vector3d(0, 0, 0.2), 1e-12));
+  EXPECT_TRUE(c.col(4).isApprox(Eigen::Vector3d(0, 0, 0.5), 1e-12));
+  // The hand sphere sits above the wrist, near the top of the arm (0.55 + 0.3 + 0.1).
+  EXPECT_NEAR(c.col(c.cols() - 1).z(), 0.95, 1e-9);
+}
+
+TEST(Wam, BadInputIsRejected) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::ChainData<7> data;
+  Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();
+  q(3) = std::nan("");
+  EXPECT_THROW(motif::forward_kinematics(wam.chain, q, data), std::invalid_argument);
+  q(3) = std::numeric_limits<double>::infinity();
+  Eigen::Matrix<double, 7, 1> tau, zero = Eigen::Matrix<double, 7, 1>::Zero();
+  EXPECT_THROW(motif::inverse_dynamics(wam.chain, zero, q, zero, Eigen::Vector3d(0, 0, -9.81), data, tau),
+               std::invalid_argument);
+  Eigen::Matrix<double, 6, 7> jac;
+  motif::forward_kinematics(wam.chain, zero, data);
+  EXPECT_THROW(motif::jacobian(wam.chain, data, 8, Eigen::Vector3d::Zero(), jac), std::invalid_argument);
+  EXPECT_THROW(motif::jacobian(wam.chain, data, 0, Eigen::Vector3d::Zero(), jac), std::invalid_argument);
+  motif::SerialChain<Eigen::Dynamic> dyn;
+  dyn.joints.assign(wam.chain.joints.begin(), wam.chain.joints.end());
+  dyn.links.assign(wam.chain.links.begin(), wam.chain.links.end());
+  motif::ChainData<Eigen::Dynamic> dd;
+  EXPECT_THROW(motif::forward_kinematics(dyn, Eigen::VectorXd::Zero(6), dd), std::invalid_argument);
+}

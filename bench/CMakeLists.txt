@@ -1,2 +1,12 @@
-add_executable(motif_bench bench_stomp.cpp)
+# One benchmark binary; the robot benchmarks join it when Orocos KDL (their baseline) exists.
+set(motif_bench_sources bench_stomp.cpp)
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  list(APPEND motif_bench_sources bench_robot.cpp)
+endif()
+add_executable(motif_bench ${motif_bench_sources})
 target_link_libraries(motif_bench PRIVATE motif::motif benchmark::benchmark)
+if(orocos_kdl_FOUND)
+  target_include_directories(motif_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(motif_bench PRIVATE ${orocos_kdl_LIBRARIES})
+endif()

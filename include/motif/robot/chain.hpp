@@ -107,6 +107,21 @@ inline Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& u, double q) noexcep
   return r;
 }
 
+// Rotation of link i relative to link i-1: R_before Rot(axis, q) R_after. The DH case
+// (no `before` rotation, axis z) is a mix of two rows of R_after.
+inline void relative_rotation(const RevoluteJoint& j, double q, Eigen::Matrix3d& rel) noexcept {
+  const Eigen::Matrix3d& ra = j.after.rotation;
+  if (j.axis == Eigen::Vector3d::UnitZ()) {
+    const double c = std::cos(q), s = std::sin(q);
+    rel.row(0) = c * ra.row(0) - s * ra.row(1);
+    rel.row(1) = s * ra.row(0) + c * ra.row(1);
+    rel.row(2) = ra.row(2);
+  } else {
+    rel.noalias() = axis_rotation(j.axis, q) * ra;
+  }
+  if (!j.before.rotation.isIdentity(0.0)) rel = (j.before.rotation * rel).eval();
+}
+
 template <int Dof, class Derived>
 void check_configuration(std::string_view where, std::string_view what, const SerialChain<Dof>& chain,
                          const Eigen::MatrixBase<Derived>& q) {
@@ -122,19 +137,19 @@ void forward_kinematics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<D
                         ChainData<Dof>& data) {
   detail::check_configuration("motif::forward_kinematics", "q", chain, q);
   data.resize(chain.dof());
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity(), rel;
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (Index i = 0; i < chain.dof(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const RevoluteJoint& j = chain.joints[k];
-    // Joint frame in the world, then its rotation, then the fixed part after it.
-    const Eigen::Matrix3d rj = r * j.before.rotation;
-    const Eigen::Vector3d pj = p + r * j.before.translation;
-    const Eigen::Matrix3d rq = rj * detail::axis_rotation(j.axis, q(i));
-    data.axis[k] = rj * j.axis;
+    detail::relative_rotation(j, q(i), rel);
+    const Eigen::Vector3d pj = p + r * j.before.translation;  // the joint point
+    const Eigen::Matrix3d rn = r * rel;
+    // The axis and the joint-to-origin offset are fixed in link i: R_after' axis, R_after' t_after.
+    data.axis[k] = rn * (j.after.rotation.transpose() * j.axis);
     data.joint_point[k] = pj;
-    r = rq * j.after.rotation;
-    p = pj + rq * j.after.translation;
+    p = pj + rn * (j.after.rotation.transpose() * j.after.translation);
+    r = rn;
     data.rotation[k] = r;
     data.origin[k] = p;
   }
@@ -158,7 +173,9 @@ void jacobian(const SerialChain<Dof>& chain, const ChainData<Dof>& data, Index l
 }
 
 /// Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) by recursive Newton-Euler, in link
-/// frames. `gravity` is the gravitational acceleration in the base frame.
+/// frames. `gravity` is the gravitational acceleration in the base frame. Uses `data` as
+/// its workspace: afterwards data.axis and data.joint_point hold link-frame values, not the
+/// world values of forward_kinematics.
 template <int Dof, class Q, class Qd, class Qdd, class Tau>
 void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>& q,
                       const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd,
@@ -177,14 +194,20 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const RevoluteJoint& j = chain.joints[k];
-    const Eigen::Matrix3d rq = j.before.rotation * detail::axis_rotation(j.axis, q(i));
-    const Eigen::Matrix3d rel = rq * j.after.rotation;  // frame i-1 -> frame i
-    data.relative_rotation[k] = rel;
-    const Eigen::Vector3d z = j.after.rotation.transpose() * j.axis;       // axis in frame i
-    const Eigen::Vector3d s = j.after.rotation.transpose() * j.after.translation;  // joint -> origin
-    // Acceleration of the joint point (fixed in link i-1), moved into frame i.
+    Eigen::Matrix3d& rel = data.relative_rotation[k];  // frame i-1 -> frame i
+    detail::relative_rotation(j, q(i), rel);
+    // Axis and joint-to-origin offset in frame i (for a z axis, R_after' e_z is its last row).
+    const Eigen::Vector3d z = j.axis == Eigen::Vector3d::UnitZ()
+                                  ? Eigen::Vector3d(j.after.rotation.row(2).transpose())
+                                  : Eigen::Vector3d(j.after.rotation.transpose() * j.axis);
+    const Eigen::Vector3d s = j.after.rotation.transpose() * j.after.translation;
+    data.axis[k] = z;          // reused by the inward pass (link-frame values here)
+    data.joint_point[k] = s;
+    // Acceleration of the joint point (fixed in link i-1), moved into frame i. In DH chains
+    // the joint point is the parent's origin.
     const Eigen::Vector3d& tb = j.before.translation;
-    const Eigen::Vector3d aj = rel.transpose() * (a + wd.cross(tb) + w.cross(w.cross(tb)));
+    const Eigen::Vector3d aj = tb.isZero(0.0) ? Eigen::Vector3d(rel.transpose() * a)
+                                              : Eigen::Vector3d(rel.transpose() * (a + wd.cross(tb) + w.cross(w.cross(tb))));
     const Eigen::Vector3d w_in = rel.transpose() * w;
     w = w_in + z * qd(i);
     wd = rel.transpose() * wd + w_in.cross(z * qd(i)) + z * qdd(i);
@@ -203,38 +226,45 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
     const auto k = static_cast<std::size_t>(i);
     if (i + 1 < n) {
       const auto c = static_cast<std::size_t>(i + 1);
-      const RevoluteJoint& jc = chain.joints[c];
       const Eigen::Matrix3d& rc = data.relative_rotation[c];
-      // Origin of frame i+1 in frame i: before.t + R_before R_q after.t.
-      const Eigen::Vector3d tc = jc.before.translation + rc * jc.after.rotation.transpose() * jc.after.translation;
+      // Origin of frame i+1 in frame i: before.t + R_before R_q after.t = before.t + rel s.
+      const Eigen::Vector3d tc = chain.joints[c].before.translation + rc * data.joint_point[c];
       const Eigen::Vector3d fc = rc * f;
       m = rc * m + tc.cross(fc);
       f = fc;
     }
     f += data.force[k];
     m += data.moment[k];
-    const RevoluteJoint& j = chain.joints[k];
-    const Eigen::Vector3d z = j.after.rotation.transpose() * j.axis;
-    const Eigen::Vector3d s = j.after.rotation.transpose() * j.after.translation;
-    tau(i) = z.dot(m + s.cross(f));
+    tau(i) = data.axis[k].dot(m + data.joint_point[k].cross(f));
   }
 }
 
-/// The joint-space mass matrix M(q), column by column from inverse dynamics with zero
-/// velocity and gravity.
-template <int Dof>
-void mass_matrix(const SerialChain<Dof>& chain, const JointVector<Dof>& q, ChainData<Dof>& data,
+/// The joint-space mass matrix M(q) = sum_k m_k Jv_k' Jv_k + Jw_k' I_k Jw_k over the links'
+/// centre-of-mass Jacobians (world frame), upper triangle then mirrored.
+template <int Dof, class Derived>
+void mass_matrix(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Derived>& q, ChainData<Dof>& data,
                  Eigen::Matrix<double, Dof, Dof>& mass) {
+  forward_kinematics(chain, q, data);
   const Index n = chain.dof();
-  mass.resize(n, n);
-  JointVector<Dof> zero = JointVector<Dof>::Zero(n), e = zero, col(n);
-  for (Index c = 0; c < n; ++c) {
-    e.setZero();
-    e(c) = 1.0;
-    inverse_dynamics(chain, q, zero, e, Eigen::Vector3d::Zero(), data, col);
-    mass.col(c) = col;
+  mass.setZero(n, n);
+  for (Index k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const LinkInertia& L = chain.links[kk];
+    const Eigen::Vector3d c = data.rotation[kk] * L.com + data.origin[kk];
+    const Eigen::Matrix3d iw = data.rotation[kk] * L.inertia * data.rotation[kk].transpose();
+    for (Index a = 0; a <= k; ++a) {
+      const auto ka = static_cast<std::size_t>(a);
+      const Eigen::Vector3d va = data.axis[ka].cross(c - data.joint_point[ka]);
+      const Eigen::Vector3d ia = iw * data.axis[ka];
+      for (Index b = a; b <= k; ++b) {
+        const auto kb = static_cast<std::size_t>(b);
+        const Eigen::Vector3d vb = data.axis[kb].cross(c - data.joint_point[kb]);
+        mass(a, b) += L.mass * va.dot(vb) + ia.dot(data.axis[kb]);
+      }
+    }
   }
-  mass = 0.5 * (mass + mass.transpose()).eval();  // exact symmetry; the halves agree to rounding
+  for (Index a = 1; a < n; ++a)
+    for (Index b = 0; b < a; ++b) mass(a, b) = mass(b, a);
 }
 
 }  // namespace motif

@@ -12,3 +12,6 @@ if(MOTIF_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_stomp_2d> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stomp_2d.cmake)
 endif()
+
+add_executable(motif_wam_model wam_model.cpp)
+target_link_libraries(motif_wam_model PRIVATE motif::motif motif_warnings)

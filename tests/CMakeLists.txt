@@ -12,6 +12,7 @@ motif_test(test_smoothing test_finite_difference.cpp test_banded.cpp test_sample
 motif_test(test_stomp test_stomp.cpp)
 motif_test(test_chomp test_chomp.cpp)
 motif_test(test_cost_map_2d test_cost_map_2d.cpp)
+motif_test(test_distance_field test_distance_field.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on
 # Eigen's malloc guard.
 motif_test(test_no_allocation test_no_allocation.cpp)

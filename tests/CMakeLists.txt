@@ -13,6 +13,8 @@ motif_test(test_stomp test_stomp.cpp)
 motif_test(test_chomp test_chomp.cpp)
 motif_test(test_cost_map_2d test_cost_map_2d.cpp)
 motif_test(test_distance_field test_distance_field.cpp)
+motif_test(test_littledog test_littledog.cpp)
+motif_test(test_ik test_ik.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on
 # Eigen's malloc guard.
 motif_test(test_no_allocation test_no_allocation.cpp)

@@ -1,0 +1,152 @@
+// Inverse kinematics for serial chains: damped least squares to a position (and optionally
+// an orientation), and the null-space iteration of seed eq 4.8, which follows a task
+// constraint f(q) = x_des while descending a user cost C(q) in the null space.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+
+#include "motif/core/check.hpp"
+#include "motif/core/status.hpp"
+#include "motif/robot/chain.hpp"
+
+namespace motif {
+
+struct IkParameters {
+  int max_iterations = 200;
+  double damping = 1e-2;           ///< lambda of (J J' + lambda^2 I)
+  double position_tolerance = 1e-6;    ///< metres
+  double orientation_tolerance = 1e-5; ///< radians
+  double max_step = 0.2;           ///< largest joint change per iteration (rad)
+  double null_space_step = 0.1;    ///< alpha of eq 4.8
+};
+
+template <int Dof>
+struct IkResult {
+  Status status = Status::MaxIterations;  ///< Converged, MaxIterations or NonFinite
+  JointVector<Dof> q;
+  int iterations = 0;
+  double position_error = 0.0, orientation_error = 0.0;
+};
+
+/// The IK target: a point fixed in frame `link` should reach `position`, and (if given) the
+/// link frame should reach `orientation`.
+struct IkTarget {
+  Index link = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Matrix3d> orientation;
+};
+
+namespace detail {
+
+template <int Dof>
+void ik_error(const ChainData<Dof>& data, const IkTarget& target, Eigen::Matrix<double, 6, 1>& e) {
+  const auto l = static_cast<std::size_t>(target.link - 1);
+  e.head<3>() = target.position - (data.rotation[l] * target.point + data.origin[l]);
+  if (target.orientation) {
+    const Eigen::AngleAxisd aa(*target.orientation * data.rotation[l].transpose());
+    e.tail<3>() = aa.angle() * aa.axis();
+  } else {
+    e.tail<3>().setZero();
+  }
+}
+
+template <int Dof>
+void check_ik(std::string_view where, const SerialChain<Dof>& chain, const IkTarget& t,
+              const JointVector<Dof>& q0, const IkParameters& p) {
+  check_configuration(where, "q0", chain, q0);
+  require_in_range(where, "target.link", static_cast<double>(t.link), 1.0, static_cast<double>(chain.dof()));
+  require_finite(where, "target.point", t.point);
+  require_finite(where, "target.position", t.position);
+  if (t.orientation) require_finite(where, "target.orientation", *t.orientation);
+  require_at_least(where, "params.max_iterations", p.max_iterations, 1);
+  require_positive(where, "params.damping", p.damping);
+  require_positive(where, "params.position_tolerance", p.position_tolerance);
+  require_positive(where, "params.orientation_tolerance", p.orientation_tolerance);
+  require_positive(where, "params.max_step", p.max_step);
+}
+
+}  // namespace detail
+
+/// Damped least squares from q0, within the chain's joint limits. An unreachable target ends
+/// with MaxIterations and the closest configuration found.
+template <int Dof>
+IkResult<Dof> solve_ik(const SerialChain<Dof>& chain, const IkTarget& target, const JointVector<Dof>& q0,
+                       const IkParameters& params = {}) {
+  detail::check_ik("motif::solve_ik", chain, target, q0, params);
+  const Index n = chain.dof();
+  const int rows = target.orientation ? 6 : 3;
+  IkResult<Dof> r;
+  r.q = q0.cwiseMax(chain.lower).cwiseMin(chain.upper);
+  ChainData<Dof> data(n);
+  Eigen::Matrix<double, 6, Dof> jac(6, n);
+  Eigen::Matrix<double, 6, 1> e;
+  for (r.iterations = 0; r.iterations <= params.max_iterations; ++r.iterations) {
+    forward_kinematics(chain, r.q, data);
+    detail::ik_error(data, target, e);
+    r.position_error = e.head<3>().norm();
+    r.orientation_error = e.tail<3>().norm();
+    if (!std::isfinite(r.position_error) || !std::isfinite(r.orientation_error)) {
+      r.status = Status::NonFinite;
+      return r;
+    }
+    if (r.position_error <= params.position_tolerance && r.orientation_error <= params.orientation_tolerance) {
+      r.status = Status::Converged;
+      return r;
+    }
+    if (r.iterations == params.max_iterations) break;
+    jacobian(chain, data, target.link, target.point, jac);
+    const Eigen::MatrixXd j = jac.topRows(rows);
+    const Eigen::MatrixXd jjt = j * j.transpose() + params.damping * params.damping * Eigen::MatrixXd::Identity(rows, rows);
+    JointVector<Dof> dq = j.transpose() * jjt.ldlt().solve(e.head(rows));
+    const double big = dq.cwiseAbs().maxCoeff();
+    if (big > params.max_step) dq *= params.max_step / big;
+    r.q = (r.q + dq).cwiseMax(chain.lower).cwiseMin(chain.upper);
+  }
+  r.status = Status::MaxIterations;
+  return r;
+}
+
+/// Eq 4.8: q <- q + J^+ (x_des - f(q)) - alpha (I - J^+ J) grad C(q), for a position target;
+/// `cost_gradient(q, grad)` writes grad C. Runs params.max_iterations steps (the cost part
+/// has no natural stopping point) and reports the final task error.
+template <int Dof, class CostGradient>
+IkResult<Dof> null_space_ik(const SerialChain<Dof>& chain, const IkTarget& target, const JointVector<Dof>& q0,
+                            CostGradient&& cost_gradient, const IkParameters& params = {}) {
+  detail::check_ik("motif::null_space_ik", chain, target, q0, params);
+  if (target.orientation)
+    detail::fail_argument("motif::null_space_ik", "target.orientation", "is not supported (position targets only)");
+  const Index n = chain.dof();
+  IkResult<Dof> r;
+  r.q = q0;
+  ChainData<Dof> data(n);
+  Eigen::Matrix<double, 6, Dof> jac(6, n);
+  Eigen::Matrix<double, 6, 1> e;
+  JointVector<Dof> grad(n);
+  for (r.iterations = 0; r.iterations < params.max_iterations; ++r.iterations) {
+    forward_kinematics(chain, r.q, data);
+    jacobian(chain, data, target.link, target.point, jac);
+    detail::ik_error(data, target, e);
+    const Eigen::MatrixXd j = jac.topRows(3);
+    const Eigen::MatrixXd jjt = j * j.transpose() + params.damping * params.damping * Eigen::Matrix3d::Identity();
+    const Eigen::MatrixXd pinv = j.transpose() * jjt.inverse();  // damped pseudo-inverse
+    cost_gradient(static_cast<const JointVector<Dof>&>(r.q), grad);
+    const Eigen::MatrixXd null = Eigen::MatrixXd::Identity(n, n) - pinv * j;
+    r.q += pinv * e.head<3>() - params.null_space_step * (null * grad);
+    if (!r.q.allFinite()) {
+      r.status = Status::NonFinite;
+      return r;
+    }
+  }
+  forward_kinematics(chain, r.q, data);
+  detail::ik_error(data, target, e);
+  r.position_error = e.head<3>().norm();
+  r.status = r.position_error <= params.position_tolerance ? Status::Converged : Status::MaxIterations;
+  return r;
+}
+
+}  // namespace motif

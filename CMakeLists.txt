@@ -19,6 +19,18 @@ target_link_libraries(motif INTERFACE Eigen3::Eigen)
 find_package(Threads REQUIRED)
 target_link_libraries(motif INTERFACE Threads::Threads)
 
+# motif::fcl adds FCL for the collision/ room; motif::motif stays usable without it.
+find_package(fcl 0.7 QUIET)
+if(fcl_FOUND)
+  add_library(motif_fcl INTERFACE)
+  add_library(motif::fcl ALIAS motif_fcl)
+  set_target_properties(motif_fcl PROPERTIES EXPORT_NAME fcl)
+  target_link_libraries(motif_fcl INTERFACE motif fcl)
+  install(TARGETS motif_fcl EXPORT motifTargets)
+else()
+  message(STATUS "motif: FCL not found; motif::fcl and the collision tests are not available")
+endif()
+
 install(TARGETS motif EXPORT motifTargets)
 install(DIRECTORY include/motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT motifTargets NAMESPACE motif:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motif)

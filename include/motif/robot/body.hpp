@@ -16,6 +16,14 @@ struct BodySphere {
   double radius = 0.0;
 };
 
+/// A capsule (segment p0-p1 swept by a sphere of `radius`) fixed in link frame `link`
+/// (0: the base): the exact link geometry for collision checks (collision/scene.hpp).
+struct LinkCapsule {
+  Index link = 1;
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
 /// World centres (3 x spheres) of all spheres for the configuration in `data`.
 template <int Dof>
 void sphere_centers(const ChainData<Dof>& data, const std::vector<BodySphere>& spheres,

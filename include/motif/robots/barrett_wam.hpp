@@ -19,6 +19,7 @@ struct BarrettWam {
   SerialChain<7> chain;
   JointVector<7> velocity_limit, torque_limit, home;
   std::vector<BodySphere> spheres;
+  std::vector<LinkCapsule> capsules;  ///< contain the spheres: for exact checks
   RigidTransform tool;  ///< tool (grasp) frame in link frame 7
 };
 
@@ -55,6 +56,12 @@ inline BarrettWam barrett_wam() {
   w.spheres.push_back({3, Eigen::Vector3d::Zero(), 0.06});
   for (double z : {0.1, 0.2, 0.3}) w.spheres.push_back({4, Eigen::Vector3d(0, 0, z), 0.06});
   w.spheres.push_back({6, Eigen::Vector3d(0, 0, 0.1), 0.06});
+  // Capsules that contain those spheres, for exact (FCL) checks.
+  w.capsules.push_back({0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.15});
+  w.capsules.push_back({2, Eigen::Vector3d(0, 0, 0.2), Eigen::Vector3d(0, 0, 0.5), 0.06});
+  w.capsules.push_back({3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.06});
+  w.capsules.push_back({4, Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0.3), 0.06});
+  w.capsules.push_back({6, Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0.1), 0.06});
   w.tool.translation = Eigen::Vector3d(0, 0, 0.12);  // between the fingers, past the tool plate
   return w;
 }

@@ -1,0 +1,83 @@
+#include <gtest/gtest.h>
+
+#include <motif/collision/scene.hpp>
+#include <motif/core/random.hpp>
+#include <motif/robots/barrett_wam.hpp>
+
+namespace {
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, z);
+  return t;
+}
+}  // namespace
+
+// The voxelised scene's signed distance field against FCL's own point distances, at random
+// free points: within one voxel (plus the half-voxel boundary convention).
+TEST(Collision, VoxelisedFieldMatchesFclDistances) {
+  motif::CollisionScene scene;
+  scene.add_box(Eigen::Vector3d(0.3, 0.2, 0.4), at(0.2, 0.1, 0.3));
+  scene.add_sphere(0.12, at(-0.3, 0.2, 0.5));
+  Eigen::Isometry3d tilted = at(0.0, -0.3, 0.2);
+  tilted.rotate(Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized()));
+  scene.add_cylinder(0.08, 0.5, tilted);
+  const double res = 0.02;
+  const motif::VoxelGrid grid = scene.voxelize(Eigen::Vector3d(-0.6, -0.6, -0.1), res, Eigen::Vector3i(60, 60, 50));
+  const motif::SignedDistanceField sdf(grid);
+  motif::Xoshiro256 g(31);
+  int compared = 0;
+  for (int n = 0; n < 400; ++n) {
+    const Eigen::Vector3d p(-0.55 + 1.1 * g.uniform(), -0.55 + 1.1 * g.uniform(), -0.05 + 0.9 * g.uniform());
+    const double exact = scene.point_distance(p);
+    if (exact <= 0.0) continue;
+    ++compared;
+    EXPECT_NEAR(sdf.distance(p), exact, res * std::sqrt(3.0)) << p.transpose();
+  }
+  EXPECT_GT(compared, 300);
+}
+
+// Capsule checks: an arm pose inside a box collides, one clear of it does not; a fast swing
+// through a thin plank is caught between two collision-free waypoints.
+TEST(Collision, RobotCapsulesAndTunnelling) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::CollisionScene scene;
+  // A 3 cm plank standing at x = 0.5 in front of the arm.
+  scene.add_box(Eigen::Vector3d(0.03, 1.2, 1.6), at(0.5, 0.0, 0.6));
+  Eigen::Matrix<double, 7, 1> reach_front, reach_back;
+  reach_front << 0.0, 1.2, 0.0, 0.3, 0.0, 0.0, 0.0;   // leaning toward +x, through the plank
+  reach_back << 3.14159, 1.2, 0.0, 0.3, 0.0, 0.0, 0.0;  // the same, facing -x
+  Eigen::Matrix<double, 7, 1> upright = Eigen::Matrix<double, 7, 1>::Zero();
+  EXPECT_LE(motif::robot_clearance(wam.chain, wam.capsules, reach_front, scene), 0.0);
+  EXPECT_GT(motif::robot_clearance(wam.chain, wam.capsules, reach_back, scene), 0.0);
+  EXPECT_GT(motif::robot_clearance(wam.chain, wam.capsules, upright, scene), 0.0);
+
+  // Two waypoints, both clear: leaning back, then leaning sideways past the plank's end...
+  // the straight joint-space motion between them sweeps the forearm through the plank.
+  motif::Trajectory<7> x(7, 2);
+  Eigen::Matrix<double, 7, 1> a = reach_back, b = reach_back;
+  a(0) = 2.2;   // leaning to one side (clear)
+  b(0) = -2.2;  // the other side, swinging through +x
+  x.col(0) = a;
+  x.col(1) = b;
+  ASSERT_GT(motif::robot_clearance(wam.chain, wam.capsules, a, scene), 0.0);
+  ASSERT_GT(motif::robot_clearance(wam.chain, wam.capsules, b, scene), 0.0);
+  double hit = -1;
+  EXPECT_FALSE(motif::trajectory_collision_free(wam.chain, wam.capsules, x, scene, 0.01, &hit));
+  EXPECT_GT(hit, 0.0);
+  EXPECT_LT(hit, 1.0);
+  // Checked only at its waypoints the motion looks free: that is the tunnelling it prevents.
+  EXPECT_TRUE(motif::trajectory_collision_free(wam.chain, wam.capsules, x, scene, 10.0));
+}
+
+TEST(Collision, BadInput) {
+  motif::CollisionScene scene;
+  EXPECT_THROW(scene.add_box(Eigen::Vector3d(0.1, -0.1, 0.1), Eigen::Isometry3d::Identity()), std::invalid_argument);
+  EXPECT_THROW(scene.add_sphere(0.0, Eigen::Isometry3d::Identity()), std::invalid_argument);
+  EXPECT_THROW(scene.add_mesh(Eigen::Matrix3Xd::Zero(3, 3), Eigen::Matrix3Xi::Constant(3, 1, 5), Eigen::Isometry3d::Identity()),
+               std::invalid_argument);
+  const auto wam = motif::robots::barrett_wam();
+  motif::Trajectory<7> x = motif::Trajectory<7>::Zero(7, 2);
+  EXPECT_THROW(motif::trajectory_collision_free(wam.chain, wam.capsules, x, scene, 0.0), std::invalid_argument);
+  // An empty scene is clear everywhere.
+  EXPECT_TRUE(motif::trajectory_collision_free(wam.chain, wam.capsules, x, scene));
+}

@@ -15,3 +15,6 @@ endif()
 
 add_executable(motif_wam_model wam_model.cpp)
 target_link_libraries(motif_wam_model PRIVATE motif::motif motif_warnings)
+
+add_executable(motif_littledog_model littledog_model.cpp)
+target_link_libraries(motif_littledog_model PRIVATE motif::motif motif_warnings)

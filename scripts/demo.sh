@@ -6,11 +6,13 @@ cd "$(dirname "$0")/.."
 source scripts/common.sh
 motif_install_packages
 cmake --preset release >/dev/null
-cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart motif_wam_model
+cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model
 mkdir -p out
 ./build/release/examples/motif_quickstart
 ./build/release/examples/motif_wam_model --out out
 "$(motif_python)" examples/plot_wam_model.py out
+./build/release/examples/motif_littledog_model --out out
+"$(motif_python)" examples/plot_littledog_model.py out
 ./build/release/examples/motif_stomp_2d --out out "$@" | tee out/stomp_2d.txt
 "$(motif_python)" examples/plot_stomp_2d.py out
 # The same experiments with the acceleration-based R of the original code (docs/stomp.md).

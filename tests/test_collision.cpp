@@ -26,14 +26,22 @@ TEST(Collision, VoxelisedFieldMatchesFclDistances) {
   const motif::SignedDistanceField sdf(grid);
   motif::Xoshiro256 g(31);
   int compared = 0;
+  double worst_over = -1.0;
   for (int n = 0; n < 400; ++n) {
     const Eigen::Vector3d p(-0.55 + 1.1 * g.uniform(), -0.55 + 1.1 * g.uniform(), -0.05 + 0.9 * g.uniform());
     const double exact = scene.point_distance(p);
     if (exact <= 0.0) continue;
     ++compared;
-    EXPECT_NEAR(sdf.distance(p), exact, res * std::sqrt(3.0)) << p.transpose();
+    // Voxels touching an object count as occupied, so the field errs on the safe side: at
+    // most half a voxel above the exact distance, and at most 1.5 voxels below it (half a
+    // voxel diagonal of occupancy growth plus the half-voxel boundary shift).
+    const double err = sdf.distance(p) - exact;
+    EXPECT_LE(err, 0.5 * res) << p.transpose();
+    EXPECT_GE(err, -1.5 * res) << p.transpose();
+    worst_over = std::max(worst_over, err);
   }
   EXPECT_GT(compared, 300);
+  EXPECT_LT(worst_over, 0.5 * res);
 }
 
 // Capsule checks: an arm pose inside a box collides, one clear of it does not; a fast swing

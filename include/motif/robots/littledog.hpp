@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "motif/core/check.hpp"
+#include "motif/robot/body.hpp"
 #include "motif/robot/chain.hpp"
 
 namespace motif::robots {
@@ -44,6 +45,13 @@ struct LittleDog {
     ChainData<3> d;
     forward_kinematics(chain(l), q, d);
     return d.rotation[2] * foot[static_cast<std::size_t>(l)] + d.origin[2];
+  }
+
+  /// Collision geometry of one leg in its own link frames: the shin (knee to foot, a
+  /// capsule of radius 0.012) and the foot (a sphere of radius 0.0103, a zero-length capsule).
+  std::vector<LinkCapsule> capsules(Leg l) const {
+    const Eigen::Vector3d f = foot[static_cast<std::size_t>(l)];
+    return {LinkCapsule{3, Eigen::Vector3d::Zero(), f, shin_radius}, LinkCapsule{3, f, f, foot_radius}};
   }
 
   /// The nominal stance: roll 0.1 outward, pitch and knee bent (front +1.0 / -1.55, hind

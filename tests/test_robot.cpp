@@ -195,3 +195,18 @@ TEST(Wam, BadInputIsRejected) {
   motif::ChainData<Eigen::Dynamic> dd;
   EXPECT_THROW(motif::forward_kinematics(dyn, Eigen::VectorXd::Zero(6), dd), std::invalid_argument);
 }
+
+TEST(Chain, InlineSinCosMatchesLibm) {
+  motif::Xoshiro256 g(8);
+  double worst = 0.0;
+  for (int n = 0; n < 200000; ++n) {
+    const double q = (2 * g.uniform() - 1) * (n < 100000 ? 7.0 : 1e4);
+    double s, c;
+    motif::detail::sin_cos(q, s, c);
+    worst = std::max({worst, std::abs(s - std::sin(q)), std::abs(c - std::cos(q))});
+  }
+  EXPECT_LT(worst, 2e-15);
+  double s, c;
+  motif::detail::sin_cos(1e7, s, c);  // beyond the reduction's range: libm
+  EXPECT_EQ(s, std::sin(1e7));
+}

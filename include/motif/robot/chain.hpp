@@ -80,13 +80,15 @@ struct ChainData {
   // Link-frame quantities of the last inverse-dynamics call (workspace).
   FixedOrDynamicArray<Eigen::Matrix3d, Dof> relative_rotation{};
   FixedOrDynamicArray<Eigen::Vector3d, Dof> omega{}, omega_dot{}, accel{}, force{}, moment{};
+  FixedOrDynamicArray<Eigen::Vector3d, Dof> local_axis{}, local_offset{};  ///< axis, joint -> origin in link i
 
   ChainData() = default;
   explicit ChainData(Index dof) { resize(dof); }
   void resize(Index dof) {
     if constexpr (Dof == Eigen::Dynamic) {
       const auto n = static_cast<std::size_t>(dof);
-      for (auto* v : {&origin, &axis, &joint_point, &omega, &omega_dot, &accel, &force, &moment}) v->resize(n);
+      for (auto* v : {&origin, &axis, &joint_point, &omega, &omega_dot, &accel, &force, &moment, &local_axis, &local_offset})
+        v->resize(n);
       rotation.resize(n);
       relative_rotation.resize(n);
     } else {
@@ -107,12 +109,40 @@ inline Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& u, double q) noexcep
   return r;
 }
 
+// sin and cos together, inline: reduction by multiples of pi/2 (three-part Cody-Waite,
+// exact for |q| < 1e5) and Taylor polynomials on [-pi/4, pi/4] (truncation below 1e-16).
+// Independent of libm, so that the joints' evaluations overlap in the pipeline.
+inline void sin_cos(double q, double& s, double& c) noexcept {
+  constexpr double two_over_pi = 0.63661977236758134308;
+  constexpr double p1 = 1.5707963267341256e+00, p2 = 6.0771005065061922e-11, p3 = 2.0222662487959506e-21;
+  if (!(std::abs(q) < 1e5)) {  // rare: leave it to libm
+    s = std::sin(q);
+    c = std::cos(q);
+    return;
+  }
+  constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest, SSE2 only
+  const double k = (q * two_over_pi + round_magic) - round_magic;
+  const double r = ((q - k * p1) - k * p2) - k * p3;
+  const double r2 = r * r;
+  const double sr = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
+                    r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800 + r2 * (-1.0 / 1307674368000))))))));
+  const double cr = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
+                    r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200 + r2 * (1.0 / 20922789888000))))))));
+  switch (static_cast<long long>(k) & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr;
+  }
+}
+
 // Rotation of link i relative to link i-1: R_before Rot(axis, q) R_after. The DH case
 // (no `before` rotation, axis z) is a mix of two rows of R_after.
 inline void relative_rotation(const RevoluteJoint& j, double q, Eigen::Matrix3d& rel) noexcept {
   const Eigen::Matrix3d& ra = j.after.rotation;
   if (j.axis == Eigen::Vector3d::UnitZ()) {
-    const double c = std::cos(q), s = std::sin(q);
+    double c, s;
+    sin_cos(q, s, c);
     rel.row(0) = c * ra.row(0) - s * ra.row(1);
     rel.row(1) = s * ra.row(0) + c * ra.row(1);
     rel.row(2) = ra.row(2);
@@ -173,9 +203,8 @@ void jacobian(const SerialChain<Dof>& chain, const ChainData<Dof>& data, Index l
 }
 
 /// Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) by recursive Newton-Euler, in link
-/// frames. `gravity` is the gravitational acceleration in the base frame. Uses `data` as
-/// its workspace: afterwards data.axis and data.joint_point hold link-frame values, not the
-/// world values of forward_kinematics.
+/// frames. `gravity` is the gravitational acceleration in the base frame. Uses the
+/// link-frame fields of `data` as its workspace; the world-frame ones are left alone.
 template <int Dof, class Q, class Qd, class Qdd, class Tau>
 void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>& q,
                       const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd,
@@ -201,8 +230,8 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
                                   ? Eigen::Vector3d(j.after.rotation.row(2).transpose())
                                   : Eigen::Vector3d(j.after.rotation.transpose() * j.axis);
     const Eigen::Vector3d s = j.after.rotation.transpose() * j.after.translation;
-    data.axis[k] = z;          // reused by the inward pass (link-frame values here)
-    data.joint_point[k] = s;
+    data.local_axis[k] = z;  // reused by the inward pass
+    data.local_offset[k] = s;
     // Acceleration of the joint point (fixed in link i-1), moved into frame i. In DH chains
     // the joint point is the parent's origin.
     const Eigen::Vector3d& tb = j.before.translation;
@@ -228,14 +257,14 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
       const auto c = static_cast<std::size_t>(i + 1);
       const Eigen::Matrix3d& rc = data.relative_rotation[c];
       // Origin of frame i+1 in frame i: before.t + R_before R_q after.t = before.t + rel s.
-      const Eigen::Vector3d tc = chain.joints[c].before.translation + rc * data.joint_point[c];
+      const Eigen::Vector3d tc = chain.joints[c].before.translation + rc * data.local_offset[c];
       const Eigen::Vector3d fc = rc * f;
       m = rc * m + tc.cross(fc);
       f = fc;
     }
     f += data.force[k];
     m += data.moment[k];
-    tau(i) = data.axis[k].dot(m + data.joint_point[k].cross(f));
+    tau(i) = data.local_axis[k].dot(m + data.local_offset[k].cross(f));
   }
 }
 

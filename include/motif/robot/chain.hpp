@@ -276,24 +276,24 @@ void mass_matrix(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Derived>
   forward_kinematics(chain, q, data);
   const Index n = chain.dof();
   mass.setZero(n, n);
+  // Columns of the centre-of-mass Jacobians; only the first k + 1 are non-zero for link k.
+  Eigen::Matrix<double, 3, Dof> jv(3, n), jw(3, n), iw_jw(3, n);
+  for (Index a = 0; a < n; ++a) jw.col(a) = data.axis[static_cast<std::size_t>(a)];
   for (Index k = 0; k < n; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const LinkInertia& L = chain.links[kk];
     const Eigen::Vector3d c = data.rotation[kk] * L.com + data.origin[kk];
     const Eigen::Matrix3d iw = data.rotation[kk] * L.inertia * data.rotation[kk].transpose();
-    for (Index a = 0; a <= k; ++a) {
+    const Index m = k + 1;
+    for (Index a = 0; a < m; ++a) {
       const auto ka = static_cast<std::size_t>(a);
-      const Eigen::Vector3d va = data.axis[ka].cross(c - data.joint_point[ka]);
-      const Eigen::Vector3d ia = iw * data.axis[ka];
-      for (Index b = a; b <= k; ++b) {
-        const auto kb = static_cast<std::size_t>(b);
-        const Eigen::Vector3d vb = data.axis[kb].cross(c - data.joint_point[kb]);
-        mass(a, b) += L.mass * va.dot(vb) + ia.dot(data.axis[kb]);
-      }
+      jv.col(a) = data.axis[ka].cross(c - data.joint_point[ka]);
     }
+    iw_jw.leftCols(m).noalias() = iw * jw.leftCols(m);
+    mass.topLeftCorner(m, m).noalias() += L.mass * (jv.leftCols(m).transpose() * jv.leftCols(m));
+    mass.topLeftCorner(m, m).noalias() += jw.leftCols(m).transpose() * iw_jw.leftCols(m);
   }
-  for (Index a = 1; a < n; ++a)
-    for (Index b = 0; b < a; ++b) mass(a, b) = mass(b, a);
+  mass = (0.5 * (mass + mass.transpose())).eval();  // the two halves agree to rounding
 }
 
 }  // namespace motif

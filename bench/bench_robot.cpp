@@ -36,15 +36,7 @@ struct Inputs {
 };
 const Inputs inputs;
 
-motif::SerialChain<Eigen::Dynamic> dynamic_wam() {
-  const auto w = motif::robots::barrett_wam();
-  motif::SerialChain<Eigen::Dynamic> d;
-  d.joints.assign(w.chain.joints.begin(), w.chain.joints.end());
-  d.links.assign(w.chain.links.begin(), w.chain.links.end());
-  d.lower = w.chain.lower;
-  d.upper = w.chain.upper;
-  return d;
-}
+motif::SerialChain<Eigen::Dynamic> dynamic_wam() { return motif::dynamic_chain(motif::robots::barrett_wam().chain); }
 
 void WAM_ForwardKinematicsWithSpheres(benchmark::State& state) {
   const auto w = motif::robots::barrett_wam();

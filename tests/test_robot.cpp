@@ -139,11 +139,9 @@ TEST(Wam, MassMatrixConsistentWithInverseDynamics) {
 // Fixed and dynamic Dof give the same numbers.
 TEST(Wam, DynamicDofAgrees) {
   const auto wam = motif::robots::barrett_wam();
-  motif::SerialChain<Eigen::Dynamic> dyn;
-  dyn.joints.assign(wam.chain.joints.begin(), wam.chain.joints.end());
-  dyn.links.assign(wam.chain.links.begin(), wam.chain.links.end());
-  dyn.lower = wam.chain.lower;
-  dyn.upper = wam.chain.upper;
+  const auto dyn = motif::dynamic_chain(wam.chain);
+  EXPECT_EQ(dyn.dof(), 7);
+  EXPECT_EQ(Eigen::VectorXd(wam.chain.upper), dyn.upper);
   motif::ChainData<7> df;
   motif::ChainData<Eigen::Dynamic> dd(7);
   motif::Xoshiro256 g(5);
@@ -189,9 +187,7 @@ TEST(Wam, BadInputIsRejected) {
   motif::forward_kinematics(wam.chain, zero, data);
   EXPECT_THROW(motif::jacobian(wam.chain, data, 8, Eigen::Vector3d::Zero(), jac), std::invalid_argument);
   EXPECT_THROW(motif::jacobian(wam.chain, data, 0, Eigen::Vector3d::Zero(), jac), std::invalid_argument);
-  motif::SerialChain<Eigen::Dynamic> dyn;
-  dyn.joints.assign(wam.chain.joints.begin(), wam.chain.joints.end());
-  dyn.links.assign(wam.chain.links.begin(), wam.chain.links.end());
+  const auto dyn = motif::dynamic_chain(wam.chain);
   motif::ChainData<Eigen::Dynamic> dd;
   EXPECT_THROW(motif::forward_kinematics(dyn, Eigen::VectorXd::Zero(6), dd), std::invalid_argument);
 }

@@ -71,6 +71,17 @@ struct SerialChain {
   Index dof() const noexcept { return static_cast<Index>(joints.size()); }
 };
 
+/// The same chain with a runtime number of joints (for code that is not templated on Dof).
+template <int Dof>
+SerialChain<Eigen::Dynamic> dynamic_chain(const SerialChain<Dof>& chain) {
+  SerialChain<Eigen::Dynamic> d;
+  d.joints.assign(chain.joints.begin(), chain.joints.end());
+  d.links.assign(chain.links.begin(), chain.links.end());
+  d.lower = chain.lower;
+  d.upper = chain.upper;
+  return d;
+}
+
 /// Caller-owned results of forward kinematics: for every link i (1-based as in DH, stored at
 /// i - 1) its world rotation and origin, and the world axis and a point on the axis of joint i.
 template <int Dof>

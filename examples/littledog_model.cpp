@@ -8,17 +8,12 @@
 #include <motif/robots/littledog.hpp>
 #include <string>
 
+#include "out_dir.hpp"
+
 int main(int argc, char** argv) {
-  std::filesystem::path out = "out";
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    } else {
-      std::cerr << "usage: motif_littledog_model [--out DIR]\n";
-      return 2;
-    }
-  }
-  std::filesystem::create_directories(out);
+  const auto dir = motif::examples::out_dir(argc, argv, "motif_littledog_model");
+  if (!dir) return 2;
+  const std::filesystem::path& out = *dir;
   using motif::robots::Leg;
   const auto dog = motif::robots::littledog();
   const char* names[] = {"stance", "left front raised", "crouch"};

@@ -9,17 +9,12 @@
 #include <motif/robots/barrett_wam.hpp>
 #include <string>
 
+#include "out_dir.hpp"
+
 int main(int argc, char** argv) {
-  std::filesystem::path out = "out";
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    } else {
-      std::cerr << "usage: motif_wam_model [--out DIR]\n";
-      return 2;
-    }
-  }
-  std::filesystem::create_directories(out);
+  const auto dir = motif::examples::out_dir(argc, argv, "motif_wam_model");
+  if (!dir) return 2;
+  const std::filesystem::path& out = *dir;
   const auto wam = motif::robots::barrett_wam();
   struct Pose {
     const char* name;

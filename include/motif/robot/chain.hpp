@@ -90,7 +90,7 @@ struct ChainData {
   FixedOrDynamicArray<Eigen::Vector3d, Dof> origin{}, axis{}, joint_point{};
   // Link-frame quantities of the last inverse-dynamics call (workspace).
   FixedOrDynamicArray<Eigen::Matrix3d, Dof> relative_rotation{};
-  FixedOrDynamicArray<Eigen::Vector3d, Dof> omega{}, omega_dot{}, accel{}, force{}, moment{};
+  FixedOrDynamicArray<Eigen::Vector3d, Dof> force{}, moment{};  ///< per link, about its origin
   FixedOrDynamicArray<Eigen::Vector3d, Dof> local_axis{}, local_offset{};  ///< axis, joint -> origin in link i
 
   ChainData() = default;
@@ -98,7 +98,7 @@ struct ChainData {
   void resize(Index dof) {
     if constexpr (Dof == Eigen::Dynamic) {
       const auto n = static_cast<std::size_t>(dof);
-      for (auto* v : {&origin, &axis, &joint_point, &omega, &omega_dot, &accel, &force, &moment, &local_axis, &local_offset})
+      for (auto* v : {&origin, &axis, &joint_point, &force, &moment, &local_axis, &local_offset})
         v->resize(n);
       rotation.resize(n);
       relative_rotation.resize(n);
@@ -256,9 +256,6 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
     const Eigen::Vector3d ac = a + wd.cross(L.com) + w.cross(w.cross(L.com));
     data.force[k] = L.mass * ac;
     data.moment[k] = L.inertia * wd + w.cross(L.inertia * w) + L.com.cross(data.force[k]);
-    data.omega[k] = w;
-    data.omega_dot[k] = wd;
-    data.accel[k] = a;
   }
   // Inward: forces and moments (about each frame origin), projected on the joint axes.
   Eigen::Vector3d f = Eigen::Vector3d::Zero(), m = Eigen::Vector3d::Zero();

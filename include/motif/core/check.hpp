@@ -55,6 +55,9 @@ inline void require_in_range(std::string_view where, std::string_view what, doub
 template <class Derived>
 void require_finite(std::string_view where, std::string_view what,
                     const Eigen::DenseBase<Derived>& m) {
+  // x - x is 0 for finite x and NaN otherwise: one vectorised pass on the common path.
+  if (!(m.derived().array() - m.derived().array()).isNaN().any()) [[likely]]
+    return;
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
       if (!std::isfinite(m(i, j)))
@@ -63,12 +66,16 @@ void require_finite(std::string_view where, std::string_view what,
                           ") is " + describe(m(i, j)));
 }
 
+[[noreturn]] inline void fail_size(std::string_view where, std::string_view what, Eigen::Index got,
+                                   Eigen::Index expected, std::string_view dimension) {
+  fail_argument(where, what,
+                "has " + std::string(dimension) + " " + describe(got) + ", expected " + describe(expected));
+}
+
 inline void require_size(std::string_view where, std::string_view what, Eigen::Index got,
                          Eigen::Index expected, std::string_view dimension = "size") {
-  if (got != expected)
-    fail_argument(where, what,
-                  "has " + std::string(dimension) + " " + describe(got) + ", expected " +
-                      describe(expected));
+  if (got != expected) [[unlikely]]
+    fail_size(where, what, got, expected, dimension);
 }
 
 }  // namespace motif::detail

@@ -12,11 +12,8 @@
 #include <cstdint>
 #include <limits>
 
-#if defined(__GNUC__)
-#define MOTIF_ALWAYS_INLINE_MEMBER __attribute__((always_inline))
-#else
-#define MOTIF_ALWAYS_INLINE_MEMBER
-#endif
+#include "motif/core/config.hpp"
+
 
 namespace motif {
 
@@ -45,7 +42,7 @@ class Xoshiro256 {
   static constexpr result_type min() noexcept { return 0; }
   static constexpr result_type max() noexcept { return std::numeric_limits<result_type>::max(); }
 
-  MOTIF_ALWAYS_INLINE_MEMBER result_type operator()() noexcept {
+  MOTIF_ALWAYS_INLINE result_type operator()() noexcept {
     const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
     const std::uint64_t t = s_[1] << 17;
     s_[2] ^= s_[0];
@@ -100,14 +97,6 @@ struct ZigguratTables {
 inline const ZigguratTables ziggurat_tables{};
 
 }  // namespace detail
-
-#if defined(__GNUC__)
-#define MOTIF_ALWAYS_INLINE inline __attribute__((always_inline))
-#define MOTIF_NOINLINE __attribute__((noinline))
-#else
-#define MOTIF_ALWAYS_INLINE inline
-#define MOTIF_NOINLINE
-#endif
 
 namespace detail {
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "motif/core/check.hpp"
+#include "motif/core/config.hpp"
 #include "motif/core/types.hpp"
 
 namespace motif {
@@ -121,12 +122,12 @@ inline Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& u, double q) noexcep
 }
 
 // sin and cos together, inline: reduction by multiples of pi/2 (three-part Cody-Waite,
-// exact for |q| < 1e5) and Taylor polynomials on [-pi/4, pi/4] (truncation below 1e-16).
-// Independent of libm, so that the joints' evaluations overlap in the pipeline.
-inline void sin_cos(double q, double& s, double& c) noexcept {
+// exact for |q| < 1e5) and the minimax kernels of fdlibm on [-pi/4, pi/4] (error below one
+// ulp). Independent of libm, so that the joints' evaluations overlap in the pipeline.
+MOTIF_ALWAYS_INLINE void sin_cos(double q, double& s, double& c) noexcept {
   constexpr double two_over_pi = 0.63661977236758134308;
   constexpr double p1 = 1.5707963267341256e+00, p2 = 6.0771005065061922e-11, p3 = 2.0222662487959506e-21;
-  if (!(std::abs(q) < 1e5)) {  // rare: leave it to libm
+  if (!(std::abs(q) < 1e5)) [[unlikely]] {  // rare: leave it to libm
     s = std::sin(q);
     c = std::cos(q);
     return;
@@ -134,11 +135,16 @@ inline void sin_cos(double q, double& s, double& c) noexcept {
   constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest, SSE2 only
   const double k = (q * two_over_pi + round_magic) - round_magic;
   const double r = ((q - k * p1) - k * p2) - k * p3;
-  const double r2 = r * r;
-  const double sr = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
-                    r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800 + r2 * (-1.0 / 1307674368000))))))));
-  const double cr = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
-                    r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200 + r2 * (1.0 / 20922789888000))))))));
+  const double z = r * r, z2 = z * z;
+  // Even and odd halves of each polynomial in z^2 (Estrin) shorten the dependency chain.
+  const double sp = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
+                    z2 * ((-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
+                          z2 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10));
+  const double cp = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
+                    z2 * ((2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
+                          z2 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
+  const double sr = r + r * z * sp;
+  const double cr = (1.0 - 0.5 * z) + z2 * cp;
   switch (static_cast<long long>(k) & 3) {
     case 0: s = sr; c = cr; break;
     case 1: s = cr; c = -sr; break;
@@ -149,7 +155,7 @@ inline void sin_cos(double q, double& s, double& c) noexcept {
 
 // Rotation of link i relative to link i-1: R_before Rot(axis, q) R_after. The DH case
 // (no `before` rotation, axis z) is a mix of two rows of R_after.
-inline void relative_rotation(const RevoluteJoint& j, double q, Eigen::Matrix3d& rel) noexcept {
+MOTIF_ALWAYS_INLINE void relative_rotation(const RevoluteJoint& j, double q, Eigen::Matrix3d& rel) noexcept {
   const Eigen::Matrix3d& ra = j.after.rotation;
   if (j.axis == Eigen::Vector3d::UnitZ()) {
     double c, s;
@@ -160,7 +166,12 @@ inline void relative_rotation(const RevoluteJoint& j, double q, Eigen::Matrix3d&
   } else {
     rel.noalias() = axis_rotation(j.axis, q) * ra;
   }
-  if (!j.before.rotation.isIdentity(0.0)) rel = (j.before.rotation * rel).eval();
+  if (!(j.before.rotation.array() == Eigen::Matrix3d::Identity().array()).all()) rel = (j.before.rotation * rel).eval();
+}
+
+// R' v written out: Eigen leaves this 3 x 3 product as an out-of-line call here.
+MOTIF_ALWAYS_INLINE Eigen::Vector3d transpose_times(const Eigen::Matrix3d& r, const Eigen::Vector3d& v) noexcept {
+  return {r.col(0).dot(v), r.col(1).dot(v), r.col(2).dot(v)};
 }
 
 template <int Dof, class Derived>
@@ -229,28 +240,32 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
   detail::require_size(where, "tau", tau.size(), chain.dof());
   data.resize(chain.dof());
   const Index n = chain.dof();
+  // Joint-local geometry first: it does not depend on the recursion, so the joints'
+  // sin/cos and rotations overlap in the pipeline instead of waiting on each other.
+  for (Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const RevoluteJoint& j = chain.joints[k];
+    detail::relative_rotation(j, q(i), data.relative_rotation[k]);  // frame i-1 -> frame i
+    // Axis and joint-to-origin offset in frame i (for a z axis, R_after' e_z is its last row).
+    data.local_axis[k] = j.axis == Eigen::Vector3d::UnitZ() ? Eigen::Vector3d(j.after.rotation.row(2).transpose())
+                                                            : Eigen::Vector3d(j.after.rotation.transpose() * j.axis);
+    data.local_offset[k] = j.after.rotation.transpose() * j.after.translation;
+  }
   // Outward: velocities and accelerations of every link frame, in that frame.
   Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero(), a = -gravity;
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const RevoluteJoint& j = chain.joints[k];
-    Eigen::Matrix3d& rel = data.relative_rotation[k];  // frame i-1 -> frame i
-    detail::relative_rotation(j, q(i), rel);
-    // Axis and joint-to-origin offset in frame i (for a z axis, R_after' e_z is its last row).
-    const Eigen::Vector3d z = j.axis == Eigen::Vector3d::UnitZ()
-                                  ? Eigen::Vector3d(j.after.rotation.row(2).transpose())
-                                  : Eigen::Vector3d(j.after.rotation.transpose() * j.axis);
-    const Eigen::Vector3d s = j.after.rotation.transpose() * j.after.translation;
-    data.local_axis[k] = z;  // reused by the inward pass
-    data.local_offset[k] = s;
+    const Eigen::Matrix3d& rel = data.relative_rotation[k];
+    const Eigen::Vector3d& z = data.local_axis[k];
+    const Eigen::Vector3d& s = data.local_offset[k];
     // Acceleration of the joint point (fixed in link i-1), moved into frame i. In DH chains
     // the joint point is the parent's origin.
-    const Eigen::Vector3d& tb = j.before.translation;
-    const Eigen::Vector3d aj = tb.isZero(0.0) ? Eigen::Vector3d(rel.transpose() * a)
-                                              : Eigen::Vector3d(rel.transpose() * (a + wd.cross(tb) + w.cross(w.cross(tb))));
-    const Eigen::Vector3d w_in = rel.transpose() * w;
+    const Eigen::Vector3d& tb = chain.joints[k].before.translation;
+    const Eigen::Vector3d aj = tb.isZero(0.0) ? detail::transpose_times(rel, a)
+                                              : detail::transpose_times(rel, a + wd.cross(tb) + w.cross(w.cross(tb)));
+    const Eigen::Vector3d w_in = detail::transpose_times(rel, w);
     w = w_in + z * qd(i);
-    wd = rel.transpose() * wd + w_in.cross(z * qd(i)) + z * qdd(i);
+    wd = detail::transpose_times(rel, wd) + w_in.cross(z * qd(i)) + z * qdd(i);
     a = aj + wd.cross(s) + w.cross(w.cross(s));
     const LinkInertia& L = chain.links[k];
     const Eigen::Vector3d ac = a + wd.cross(L.com) + w.cross(w.cross(L.com));

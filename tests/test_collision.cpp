@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <motif/collision/scene.hpp>
 #include <motif/core/random.hpp>
 #include <motif/robots/barrett_wam.hpp>
@@ -26,22 +28,50 @@ TEST(Collision, VoxelisedFieldMatchesFclDistances) {
   const motif::SignedDistanceField sdf(grid);
   motif::Xoshiro256 g(31);
   int compared = 0;
-  double worst_over = -1.0;
-  for (int n = 0; n < 400; ++n) {
+  double worst_over = -1.0, worst_under = 1.0;
+  for (int n = 0; n < 4000; ++n) {
     const Eigen::Vector3d p(-0.55 + 1.1 * g.uniform(), -0.55 + 1.1 * g.uniform(), -0.05 + 0.9 * g.uniform());
     const double exact = scene.point_distance(p);
     if (exact <= 0.0) continue;
     ++compared;
-    // Voxels touching an object count as occupied, so the field errs on the safe side: at
-    // most half a voxel above the exact distance, and at most 1.5 voxels below it (half a
-    // voxel diagonal of occupancy growth plus the half-voxel boundary shift).
+    // Occupied voxel centres lie within half a voxel of an object, so the field is at most
+    // one voxel below the exact distance; above it by less than half a voxel.
     const double err = sdf.distance(p) - exact;
     EXPECT_LE(err, 0.5 * res) << p.transpose();
-    EXPECT_GE(err, -1.5 * res) << p.transpose();
+    EXPECT_GE(err, -1.0 * res) << p.transpose() << " exact " << exact;
     worst_over = std::max(worst_over, err);
+    worst_under = std::min(worst_under, err);
   }
-  EXPECT_GT(compared, 300);
-  EXPECT_LT(worst_over, 0.5 * res);
+  EXPECT_GT(compared, 3000);
+  std::printf("voxelised field - FCL distance: [%.3f, %.3f] voxels\n", worst_under / res, worst_over / res);
+}
+
+// A plate half a voxel thick, tilted in several ways, leaves no hole: every grid column
+// that crosses it well inside its edges holds an occupied voxel.
+TEST(Collision, VoxelisedThinPlateHasNoHoles) {
+  const double res = 0.02, half_side = 0.2;
+  for (const double tilt : {0.0, 0.3, 0.7, 1.1}) {
+    motif::CollisionScene scene;
+    Eigen::Isometry3d pose = at(0.0, 0.0, 0.2);
+    pose.rotate(Eigen::AngleAxisd(tilt, Eigen::Vector3d(1, 0.4, 0).normalized()));
+    scene.add_box(Eigen::Vector3d(2 * half_side, 2 * half_side, 0.5 * res), pose);
+    const motif::VoxelGrid grid = scene.voxelize(Eigen::Vector3d(-0.4, -0.4, -0.2), res, Eigen::Vector3i(40, 40, 40));
+    const Eigen::Vector3d normal = pose.rotation().col(2);
+    int columns = 0;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 40; ++j) {
+        // Where the column's centre line meets the plate's mid-plane, in plate coordinates.
+        Eigen::Vector3d c = grid.center(i, j, 0);
+        c.z() = pose.translation().z() - (normal.x() * c.x() + normal.y() * c.y()) / normal.z();
+        const Eigen::Vector3d local = pose.inverse() * c;
+        if (std::abs(local.x()) > half_side - 2 * res || std::abs(local.y()) > half_side - 2 * res) continue;
+        bool hit = false;
+        for (int k = 0; k < 40; ++k) hit = hit || grid.occupied(i, j, k);
+        EXPECT_TRUE(hit) << "tilt " << tilt << " column " << i << ", " << j;
+        ++columns;
+      }
+    EXPECT_GT(columns, 100);
+  }
 }
 
 // Capsule checks: an arm pose inside a box collides, one clear of it does not; a fast swing

@@ -169,8 +169,14 @@ TEST(Wam, SpheresFollowTheArm) {
   // 0.045 m elbow offset only after frame 3), at heights 0.2 .. 0.5.
   EXPECT_TRUE(c.col(1).isApprox(Eigen::Vector3d(0, 0, 0.2), 1e-12));
   EXPECT_TRUE(c.col(4).isApprox(Eigen::Vector3d(0, 0, 0.5), 1e-12));
-  // The hand sphere sits above the wrist, near the top of the arm (0.55 + 0.3 + 0.1).
-  EXPECT_NEAR(c.col(c.cols() - 1).z(), 0.95, 1e-9);
+  // The hand sphere sits above the wrist, near the top of the arm (0.55 + 0.3 + 0.1); the two
+  // fingers straddle the tool point (0.0609 flange + 0.12 tool past the wrist), 8 cm apart.
+  const Index n = c.cols();
+  EXPECT_NEAR(c.col(n - 3).z(), 0.95, 1e-9);
+  const Eigen::Vector3d tool = data.rotation[6] * wam.tool.translation + data.origin[6];
+  EXPECT_NEAR(tool.z(), 0.55 + 0.3 + 0.0609 + 0.12, 1e-9);
+  EXPECT_TRUE((0.5 * (c.col(n - 2) + c.col(n - 1))).isApprox(tool, 1e-12));
+  EXPECT_NEAR((c.col(n - 2) - c.col(n - 1)).norm(), 0.08, 1e-12);
 }
 
 TEST(Wam, BadInputIsRejected) {

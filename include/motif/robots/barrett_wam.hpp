@@ -50,18 +50,21 @@ inline BarrettWam barrett_wam() {
   w.home << 0, -1.9, 0, 3.14, 0, 0, 0;
 
   // Spheres: shoulder at the base origin; upper arm along frame 2's z; elbow at frame 3;
-  // forearm along frame 4's z; hand along frame 6's z (see docs/robots.md for the picture).
+  // forearm along frame 4's z; hand along frame 6's z; fingers on frame 7 (see docs/robots.md for the picture).
   w.spheres.push_back({0, Eigen::Vector3d::Zero(), 0.15});
   for (double z : {0.2, 0.3, 0.4, 0.5}) w.spheres.push_back({2, Eigen::Vector3d(0, 0, z), 0.06});
   w.spheres.push_back({3, Eigen::Vector3d::Zero(), 0.06});
   for (double z : {0.1, 0.2, 0.3}) w.spheres.push_back({4, Eigen::Vector3d(0, 0, z), 0.06});
   w.spheres.push_back({6, Eigen::Vector3d(0, 0, 0.1), 0.06});
+  // Fingers (r 0.04): one on each side of the grasp point, 12 cm past the flange of frame 7.
+  for (double y : {-0.04, 0.04}) w.spheres.push_back({7, Eigen::Vector3d(0, y, 0.12), 0.04});
   // Capsules that contain those spheres, for exact (FCL) checks.
   w.capsules.push_back({0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.15});
   w.capsules.push_back({2, Eigen::Vector3d(0, 0, 0.2), Eigen::Vector3d(0, 0, 0.5), 0.06});
   w.capsules.push_back({3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.06});
   w.capsules.push_back({4, Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0.3), 0.06});
   w.capsules.push_back({6, Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0.1), 0.06});
+  w.capsules.push_back({7, Eigen::Vector3d(0, -0.04, 0.12), Eigen::Vector3d(0, 0.04, 0.12), 0.04});
   w.tool.translation = Eigen::Vector3d(0, 0, 0.12);  // between the fingers, past the tool plate
   return w;
 }

@@ -51,6 +51,49 @@ TEST(WamAgainstKdl, ForwardKinematics) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// The tool pose and its roll/pitch/yaw against KDL's frame (with the tool segment) and
+// GetRPY; the angles rebuild the rotation.
+TEST(WamAgainstKdl, ToolPoseAndRollPitchYaw) {
+  const auto wam = motif::robots::barrett_wam();
+  KDL::Chain chain = motif::test::kdl_chain(wam);
+  const Eigen::Vector3d& t = wam.tool.translation;
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), KDL::Frame(KDL::Vector(t.x(), t.y(), t.z()))));
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  motif::ChainData<7> data;
+  motif::Xoshiro256 g(5);
+  double worst_pose = 0.0, worst_rpy = 0.0, worst_rebuilt = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    const auto q = random_q(g, wam);
+    motif::forward_kinematics(wam.chain, q, data);
+    const Eigen::Isometry3d pose = motif::link_pose(data, 7, wam.tool);
+    KDL::Frame f;
+    ASSERT_GE(fk.JntToCart(to_kdl(q), f), 0);
+    for (int r = 0; r < 3; ++r) {
+      worst_pose = std::max(worst_pose, std::abs(f.p(r) - pose.translation()(r)));
+      for (int c = 0; c < 3; ++c) worst_pose = std::max(worst_pose, std::abs(f.M(r, c) - pose.linear()(r, c)));
+    }
+    double roll, pitch, yaw;
+    f.M.GetRPY(roll, pitch, yaw);
+    const Eigen::Vector3d rpy = motif::roll_pitch_yaw(pose.linear());
+    worst_rpy = std::max(worst_rpy, (rpy - Eigen::Vector3d(roll, pitch, yaw)).cwiseAbs().maxCoeff());
+    const Eigen::Matrix3d rebuilt = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
+    worst_rebuilt = std::max(worst_rebuilt, (rebuilt - pose.linear()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst_pose, 1e-9);
+  EXPECT_LT(worst_rpy, 1e-9);
+  EXPECT_LT(worst_rebuilt, 1e-12);
+  // Gimbal lock: pitch +pi/2, roll folded into yaw.
+  const Eigen::Matrix3d locked = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY())).toRotationMatrix();
+  const Eigen::Vector3d rpy = motif::roll_pitch_yaw(locked);
+  EXPECT_EQ(rpy.x(), 0.0);
+  EXPECT_NEAR(rpy.y(), 0.5 * M_PI, 1e-12);
+  EXPECT_NEAR(rpy.z(), 0.4, 1e-12);
+  EXPECT_THROW(motif::link_pose(data, 8), std::invalid_argument);
+}
+
 // The end-effector Jacobian against KDL and against finite differences of FK.
 TEST(WamAgainstKdl, Jacobian) {
   const auto wam = motif::robots::barrett_wam();

@@ -207,6 +207,28 @@ void forward_kinematics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<D
   }
 }
 
+/// World pose of a frame fixed on `link` (1-based), e.g. a tool: link frame * `offset`.
+/// Needs forward kinematics.
+template <int Dof>
+Eigen::Isometry3d link_pose(const ChainData<Dof>& data, Index link, const RigidTransform& offset = {}) {
+  detail::require_in_range("motif::link_pose", "link", static_cast<double>(link), 1.0,
+                           static_cast<double>(data.rotation.size()));
+  const auto l = static_cast<std::size_t>(link - 1);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = data.rotation[l] * offset.rotation;
+  t.translation() = data.rotation[l] * offset.translation + data.origin[l];
+  return t;
+}
+
+/// Roll, pitch and yaw (about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll)), the convention
+/// of KDL's GetRPY. Pitch lies in [-pi/2, pi/2]; at pitch +-pi/2 roll is set to 0.
+inline Eigen::Vector3d roll_pitch_yaw(const Eigen::Matrix3d& r) {
+  constexpr double gimbal = 1e-12;
+  const double pitch = std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0)));
+  if (std::abs(pitch) > 0.5 * 3.14159265358979323846 - gimbal) return {0.0, pitch, std::atan2(-r(0, 1), r(1, 1))};
+  return {std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0))};
+}
+
 /// Geometric Jacobian (6 x dof: linear rows 0-2, angular rows 3-5) of a point given in the
 /// frame of `link` (1-based; joints after it have zero columns). Needs forward kinematics.
 template <int Dof>

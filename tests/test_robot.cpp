@@ -5,6 +5,7 @@
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <motif/core/random.hpp>
+#include <unsupported/Eigen/AutoDiff>
 #include <motif/robots/barrett_wam.hpp>
 
 #include "kdl_wam.hpp"
@@ -255,3 +256,68 @@ TEST(Chain, InlineSinCosMatchesLibm) {
   motif::detail::sin_cos(1e7, s, c);  // beyond the reduction's range: libm
   EXPECT_EQ(s, std::sin(1e7));
 }
+
+// The chain in other scalar types. float follows double to float precision; an autodiff
+// scalar differentiates through the same code: d(tool point)/dq is the Jacobian's linear
+// part and d(tau)/d(qdd) is the mass matrix, two independent checks of those.
+TEST(Chain, FloatScalarFollowsDouble) {
+  const auto wam = motif::robots::barrett_wam();
+  const motif::SerialChain<7, float> chain = wam.chain.cast<float>();
+  motif::ChainData<7> dd;
+  motif::ChainData<7, float> df;
+  motif::Xoshiro256 g(12);
+  double worst_fk = 0.0, worst_tau = 0.0;
+  for (int n = 0; n < 100; ++n) {
+    const auto q = random_q(g, wam);
+    const Eigen::Matrix<double, 7, 1> qd = Eigen::Matrix<double, 7, 1>::Random(), qdd = Eigen::Matrix<double, 7, 1>::Random();
+    motif::forward_kinematics(wam.chain, q, dd);
+    motif::forward_kinematics(chain, q.cast<float>(), df);
+    worst_fk = std::max(worst_fk, (df.origin[6].cast<double>() - dd.origin[6]).norm());
+    Eigen::Matrix<double, 7, 1> td;
+    Eigen::Matrix<float, 7, 1> tf;
+    motif::inverse_dynamics(wam.chain, q, qd, qdd, Eigen::Vector3d(0, 0, -9.81), dd, td);
+    motif::inverse_dynamics(chain, q.cast<float>(), qd.cast<float>(), qdd.cast<float>(), Eigen::Vector3f(0, 0, -9.81f), df, tf);
+    worst_tau = std::max(worst_tau, (tf.cast<double>() - td).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst_fk, 1e-5);
+  EXPECT_LT(worst_tau, 1e-3);  // torques of order 10 N m
+  EXPECT_GT(worst_tau, 0.0);   // it really ran in float
+}
+
+TEST(Chain, AutodiffScalarGivesJacobianAndMassMatrix) {
+  using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 7, 1>>;
+  const auto wam = motif::robots::barrett_wam();
+  const motif::SerialChain<7, Ad> chain = wam.chain.cast<Ad>();
+  motif::ChainData<7, Ad> da;
+  motif::ChainData<7> dd;
+  motif::Xoshiro256 g(13);
+  double worst_jac = 0.0, worst_mass = 0.0;
+  for (int n = 0; n < 50; ++n) {
+    const auto q = random_q(g, wam);
+    Eigen::Matrix<Ad, 7, 1> qa, zero;
+    for (Index i = 0; i < 7; ++i) {
+      qa(i) = Ad(q(i), 7, i);  // seeded: dq(i)/dq = e_i
+      zero(i) = Ad(0.0, Eigen::Matrix<double, 7, 1>::Zero());
+    }
+    motif::forward_kinematics(chain, qa, da);
+    const auto tool = motif::link_pose(da, 7, wam.tool.cast<Ad>()).translation();
+    motif::forward_kinematics(wam.chain, q, dd);
+    Eigen::Matrix<double, 6, 7> jac;
+    motif::jacobian(wam.chain, dd, 7, wam.tool.translation, jac);
+    for (int r = 0; r < 3; ++r) worst_jac = std::max(worst_jac, (tool(r).derivatives().transpose() - jac.row(r)).cwiseAbs().maxCoeff());
+
+    // tau is linear in qdd with slope M(q): seed the accelerations instead.
+    Eigen::Matrix<Ad, 7, 1> qc, qdd, tau;
+    for (Index i = 0; i < 7; ++i) {
+      qc(i) = Ad(q(i), Eigen::Matrix<double, 7, 1>::Zero());
+      qdd(i) = Ad(0.3, 7, i);
+    }
+    motif::inverse_dynamics(chain, qc, zero, qdd, motif::Vector3<Ad>(Ad(0.0), Ad(0.0), Ad(-9.81)), da, tau);
+    Eigen::Matrix<double, 7, 7> mass;
+    motif::mass_matrix(wam.chain, q, dd, mass);
+    for (Index r = 0; r < 7; ++r) worst_mass = std::max(worst_mass, (tau(r).derivatives().transpose() - mass.row(r)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst_jac, 1e-12);
+  EXPECT_LT(worst_mass, 1e-10);
+}
+

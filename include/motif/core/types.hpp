@@ -9,8 +9,8 @@ namespace motif {
 using Index = Eigen::Index;
 
 /// One configuration: Dof values (Dof may be Eigen::Dynamic).
-template <int Dof>
-using JointVector = Eigen::Matrix<double, Dof, 1>;
+template <int Dof, class Scalar = double>
+using JointVector = Eigen::Matrix<Scalar, Dof, 1>;
 
 /// A discretised trajectory: column t is the configuration at time t * dt. Trajectories in
 /// motif always include the fixed start (column 0) and goal (last column), so a problem

@@ -1,4 +1,5 @@
-// A serial chain of revolute joints with a compile-time number of joints (or Eigen::Dynamic):
+// A serial chain of revolute joints with a compile-time number of joints (or Eigen::Dynamic)
+// and any scalar type (double by default; float; autodiff types to differentiate through it):
 // forward kinematics of every link frame, geometric Jacobians, inverse dynamics by the
 // recursive Newton-Euler algorithm and the joint-space mass matrix (seed sec 3.4: the WAM's
 // obstacle and torque costs stand on these).
@@ -27,55 +28,101 @@ namespace motif {
 template <class T, int N>
 using FixedOrDynamicArray = std::conditional_t<N == Eigen::Dynamic, std::vector<T>, std::array<T, N>>;
 
-struct RigidTransform {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+template <class Scalar>
+using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+template <class Scalar>
+using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
 
-  static RigidTransform dh(double a, double alpha, double d) {
+/// A rotation and a translation. The `Basic...` types take the scalar (double by default;
+/// float, or an automatic-differentiation type to differentiate through the kinematics).
+template <class Scalar = double>
+struct BasicRigidTransform {
+  Matrix3<Scalar> rotation = Matrix3<Scalar>::Identity();
+  Vector3<Scalar> translation = Vector3<Scalar>::Zero();
+
+  static BasicRigidTransform dh(Scalar a, Scalar alpha, Scalar d) {
     // Tz(d) Tx(a) Rx(alpha): the fixed part of a standard DH link.
-    RigidTransform t;
-    const double ca = std::cos(alpha), sa = std::sin(alpha);
-    t.rotation << 1, 0, 0, 0, ca, -sa, 0, sa, ca;
-    t.translation = Eigen::Vector3d(a, 0, d);
+    using std::cos;
+    using std::sin;
+    BasicRigidTransform t;
+    const Scalar ca = cos(alpha), sa = sin(alpha);
+    t.rotation << Scalar(1), Scalar(0), Scalar(0), Scalar(0), ca, -sa, Scalar(0), sa, ca;
+    t.translation = Vector3<Scalar>(a, Scalar(0), d);
     return t;
   }
+  template <class T>
+  BasicRigidTransform<T> cast() const {
+    return {rotation.template cast<T>(), translation.template cast<T>()};
+  }
 };
+using RigidTransform = BasicRigidTransform<double>;
 
-struct RevoluteJoint {
-  RigidTransform before;                      ///< parent link frame -> joint frame
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit axis in the joint frame
-  RigidTransform after;                       ///< rotated joint frame -> link frame
+template <class Scalar = double>
+struct BasicRevoluteJoint {
+  BasicRigidTransform<Scalar> before;                          ///< parent link frame -> joint frame
+  Vector3<Scalar> axis = Vector3<Scalar>::UnitZ();             ///< unit axis in the joint frame
+  BasicRigidTransform<Scalar> after;                           ///< rotated joint frame -> link frame
+  template <class T>
+  BasicRevoluteJoint<T> cast() const {
+    return {before.template cast<T>(), axis.template cast<T>(), after.template cast<T>()};
+  }
 };
+using RevoluteJoint = BasicRevoluteJoint<double>;
 
 /// Mass, centre of mass and rotational inertia about the centre of mass, in the link frame.
-struct LinkInertia {
-  double mass = 0.0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+template <class Scalar = double>
+struct BasicLinkInertia {
+  Scalar mass = Scalar(0);
+  Vector3<Scalar> com = Vector3<Scalar>::Zero();
+  Matrix3<Scalar> inertia = Matrix3<Scalar>::Zero();
 
-  static LinkInertia from(double m, const Eigen::Vector3d& c, double ixx, double iyy, double izz,
-                          double ixy, double ixz, double iyz) {
-    LinkInertia l;
+  static BasicLinkInertia from(Scalar m, const Vector3<Scalar>& c, Scalar ixx, Scalar iyy, Scalar izz,
+                               Scalar ixy, Scalar ixz, Scalar iyz) {
+    BasicLinkInertia l;
     l.mass = m;
     l.com = c;
     l.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
     return l;
   }
+  template <class T>
+  BasicLinkInertia<T> cast() const {
+    return {T(mass), com.template cast<T>(), inertia.template cast<T>()};
+  }
 };
+using LinkInertia = BasicLinkInertia<double>;
 
-template <int Dof>
+/// A serial chain of revolute joints: Dof joints (or Eigen::Dynamic), numbers of type Scalar.
+template <int Dof, class Scalar = double>
 struct SerialChain {
-  FixedOrDynamicArray<RevoluteJoint, Dof> joints{};
-  FixedOrDynamicArray<LinkInertia, Dof> links{};
-  JointVector<Dof> lower, upper;  ///< joint position limits (rad)
+  using scalar_type = Scalar;
+  FixedOrDynamicArray<BasicRevoluteJoint<Scalar>, Dof> joints{};
+  FixedOrDynamicArray<BasicLinkInertia<Scalar>, Dof> links{};
+  JointVector<Dof, Scalar> lower, upper;  ///< joint position limits (rad)
 
   Index dof() const noexcept { return static_cast<Index>(joints.size()); }
+
+  /// The same chain in another scalar type (e.g. an autodiff type).
+  template <class T>
+  SerialChain<Dof, T> cast() const {
+    SerialChain<Dof, T> c;
+    if constexpr (Dof == Eigen::Dynamic) {
+      c.joints.resize(joints.size());
+      c.links.resize(links.size());
+    }
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      c.joints[i] = joints[i].template cast<T>();
+      c.links[i] = links[i].template cast<T>();
+    }
+    c.lower = lower.template cast<T>();
+    c.upper = upper.template cast<T>();
+    return c;
+  }
 };
 
 /// The same chain with a runtime number of joints (for code that is not templated on Dof).
-template <int Dof>
-SerialChain<Eigen::Dynamic> dynamic_chain(const SerialChain<Dof>& chain) {
-  SerialChain<Eigen::Dynamic> d;
+template <int Dof, class Scalar>
+SerialChain<Eigen::Dynamic, Scalar> dynamic_chain(const SerialChain<Dof, Scalar>& chain) {
+  SerialChain<Eigen::Dynamic, Scalar> d;
   d.joints.assign(chain.joints.begin(), chain.joints.end());
   d.links.assign(chain.links.begin(), chain.links.end());
   d.lower = chain.lower;
@@ -85,14 +132,14 @@ SerialChain<Eigen::Dynamic> dynamic_chain(const SerialChain<Dof>& chain) {
 
 /// Caller-owned results of forward kinematics: for every link i (1-based as in DH, stored at
 /// i - 1) its world rotation and origin, and the world axis and a point on the axis of joint i.
-template <int Dof>
+template <int Dof, class Scalar = double>
 struct ChainData {
-  FixedOrDynamicArray<Eigen::Matrix3d, Dof> rotation{};
-  FixedOrDynamicArray<Eigen::Vector3d, Dof> origin{}, axis{}, joint_point{};
+  FixedOrDynamicArray<Matrix3<Scalar>, Dof> rotation{};
+  FixedOrDynamicArray<Vector3<Scalar>, Dof> origin{}, axis{}, joint_point{};
   // Link-frame quantities of the last inverse-dynamics call (workspace).
-  FixedOrDynamicArray<Eigen::Matrix3d, Dof> relative_rotation{};
-  FixedOrDynamicArray<Eigen::Vector3d, Dof> force{}, moment{};  ///< per link, about its origin
-  FixedOrDynamicArray<Eigen::Vector3d, Dof> local_axis{}, local_offset{};  ///< axis, joint -> origin in link i
+  FixedOrDynamicArray<Matrix3<Scalar>, Dof> relative_rotation{};
+  FixedOrDynamicArray<Vector3<Scalar>, Dof> force{}, moment{};  ///< per link, about its origin
+  FixedOrDynamicArray<Vector3<Scalar>, Dof> local_axis{}, local_offset{};  ///< axis, joint -> origin in link i
 
   ChainData() = default;
   explicit ChainData(Index dof) { resize(dof); }
@@ -111,10 +158,13 @@ struct ChainData {
 
 namespace detail {
 
-inline Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& u, double q) noexcept {
+template <class Scalar>
+Matrix3<Scalar> axis_rotation(const Vector3<Scalar>& u, const Scalar& q) {
   // Rodrigues: I cos q + sin q [u]x + (1 - cos q) u u'.
-  const double c = std::cos(q), s = std::sin(q), v = 1.0 - c;
-  Eigen::Matrix3d r;
+  using std::cos;
+  using std::sin;
+  const Scalar c = cos(q), s = sin(q), v = Scalar(1) - c;
+  Matrix3<Scalar> r;
   r << c + u.x() * u.x() * v, u.x() * u.y() * v - u.z() * s, u.x() * u.z() * v + u.y() * s,
       u.y() * u.x() * v + u.z() * s, c + u.y() * u.y() * v, u.y() * u.z() * v - u.x() * s,
       u.z() * u.x() * v - u.y() * s, u.z() * u.y() * v + u.x() * s, c + u.z() * u.z() * v;
@@ -153,12 +203,21 @@ MOTIF_ALWAYS_INLINE void sin_cos(double q, double& s, double& c) noexcept {
   }
 }
 
+template <class Scalar>
+MOTIF_ALWAYS_INLINE void sin_cos(const Scalar& q, Scalar& s, Scalar& c) {
+  using std::cos;
+  using std::sin;
+  s = sin(q);
+  c = cos(q);
+}
+
 // Rotation of link i relative to link i-1: R_before Rot(axis, q) R_after. The DH case
 // (no `before` rotation, axis z) is a mix of two rows of R_after.
-MOTIF_ALWAYS_INLINE void relative_rotation(const RevoluteJoint& j, double q, Eigen::Matrix3d& rel) noexcept {
-  const Eigen::Matrix3d& ra = j.after.rotation;
-  if (j.axis == Eigen::Vector3d::UnitZ()) {
-    double c, s;
+template <class Scalar>
+MOTIF_ALWAYS_INLINE void relative_rotation(const BasicRevoluteJoint<Scalar>& j, const Scalar& q, Matrix3<Scalar>& rel) {
+  const Matrix3<Scalar>& ra = j.after.rotation;
+  if (j.axis == Vector3<Scalar>::UnitZ()) {
+    Scalar c, s;
     sin_cos(q, s, c);
     rel.row(0) = c * ra.row(0) - s * ra.row(1);
     rel.row(1) = s * ra.row(0) + c * ra.row(1);
@@ -166,37 +225,54 @@ MOTIF_ALWAYS_INLINE void relative_rotation(const RevoluteJoint& j, double q, Eig
   } else {
     rel.noalias() = axis_rotation(j.axis, q) * ra;
   }
-  if (!(j.before.rotation.array() == Eigen::Matrix3d::Identity().array()).all()) rel = (j.before.rotation * rel).eval();
+  if (!(j.before.rotation.array() == Matrix3<Scalar>::Identity().array()).all()) rel = (j.before.rotation * rel).eval();
 }
 
 // R' v written out: Eigen leaves this 3 x 3 product as an out-of-line call here.
-MOTIF_ALWAYS_INLINE Eigen::Vector3d transpose_times(const Eigen::Matrix3d& r, const Eigen::Vector3d& v) noexcept {
+template <class Scalar>
+MOTIF_ALWAYS_INLINE Vector3<Scalar> transpose_times(const Matrix3<Scalar>& r, const Vector3<Scalar>& v) {
   return {r.col(0).dot(v), r.col(1).dot(v), r.col(2).dot(v)};
 }
 
-template <int Dof, class Derived>
-void check_configuration(std::string_view where, std::string_view what, const SerialChain<Dof>& chain,
+// Values must be finite; for scalar types that are not floating point (autodiff) the check
+// runs on their values.
+template <class Derived>
+void require_finite_values(std::string_view where, std::string_view what, const Eigen::MatrixBase<Derived>& v) {
+  using Scalar = typename Derived::Scalar;
+  if constexpr (std::is_floating_point_v<Scalar>) {
+    require_finite(where, what, v);
+  } else {
+    Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> values(v.rows(), v.cols());
+    for (Index c = 0; c < v.cols(); ++c)
+      for (Index r = 0; r < v.rows(); ++r) values(r, c) = static_cast<double>(v(r, c).value());
+    require_finite(where, what, values);
+  }
+}
+
+template <int Dof, class Scalar, class Derived>
+void check_configuration(std::string_view where, std::string_view what, const SerialChain<Dof, Scalar>& chain,
                          const Eigen::MatrixBase<Derived>& q) {
+  static_assert(std::is_same_v<typename Derived::Scalar, Scalar>, "joint values must have the chain's scalar type");
   require_size(where, what, q.size(), chain.dof());
-  require_finite(where, what, q);
+  require_finite_values(where, what, q);
 }
 
 }  // namespace detail
 
 /// Forward kinematics of every link frame, axis and joint point into `data` (world = base).
-template <int Dof, class Derived>
-void forward_kinematics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Derived>& q,
-                        ChainData<Dof>& data) {
+template <int Dof, class Scalar, class Derived>
+void forward_kinematics(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<Derived>& q,
+                        ChainData<Dof, Scalar>& data) {
   detail::check_configuration("motif::forward_kinematics", "q", chain, q);
   data.resize(chain.dof());
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity(), rel;
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Matrix3<Scalar> r = Matrix3<Scalar>::Identity(), rel;
+  Vector3<Scalar> p = Vector3<Scalar>::Zero();
   for (Index i = 0; i < chain.dof(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const RevoluteJoint& j = chain.joints[k];
-    detail::relative_rotation(j, q(i), rel);
-    const Eigen::Vector3d pj = p + r * j.before.translation;  // the joint point
-    const Eigen::Matrix3d rn = r * rel;
+    const BasicRevoluteJoint<Scalar>& j = chain.joints[k];
+    detail::relative_rotation(j, Scalar(q(i)), rel);
+    const Vector3<Scalar> pj = p + r * j.before.translation;  // the joint point
+    const Matrix3<Scalar> rn = r * rel;
     // The axis and the joint-to-origin offset are fixed in link i: R_after' axis, R_after' t_after.
     data.axis[k] = rn * (j.after.rotation.transpose() * j.axis);
     data.joint_point[k] = pj;
@@ -209,12 +285,13 @@ void forward_kinematics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<D
 
 /// World pose of a frame fixed on `link` (1-based), e.g. a tool: link frame * `offset`.
 /// Needs forward kinematics.
-template <int Dof>
-Eigen::Isometry3d link_pose(const ChainData<Dof>& data, Index link, const RigidTransform& offset = {}) {
+template <int Dof, class Scalar>
+Eigen::Transform<Scalar, 3, Eigen::Isometry> link_pose(const ChainData<Dof, Scalar>& data, Index link,
+                                                       const std::type_identity_t<BasicRigidTransform<Scalar>>& offset = {}) {
   detail::require_in_range("motif::link_pose", "link", static_cast<double>(link), 1.0,
                            static_cast<double>(data.rotation.size()));
   const auto l = static_cast<std::size_t>(link - 1);
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  Eigen::Transform<Scalar, 3, Eigen::Isometry> t = Eigen::Transform<Scalar, 3, Eigen::Isometry>::Identity();
   t.linear() = data.rotation[l] * offset.rotation;
   t.translation() = data.rotation[l] * offset.translation + data.origin[l];
   return t;
@@ -222,22 +299,27 @@ Eigen::Isometry3d link_pose(const ChainData<Dof>& data, Index link, const RigidT
 
 /// Roll, pitch and yaw (about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll)), the convention
 /// of KDL's GetRPY. Pitch lies in [-pi/2, pi/2]; at pitch +-pi/2 roll is set to 0.
-inline Eigen::Vector3d roll_pitch_yaw(const Eigen::Matrix3d& r) {
+template <class Derived>
+Vector3<typename Derived::Scalar> roll_pitch_yaw(const Eigen::MatrixBase<Derived>& r) {
+  using Scalar = typename Derived::Scalar;
+  using std::abs;
+  using std::atan2;
+  using std::sqrt;
   constexpr double gimbal = 1e-12;
-  const double pitch = std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0)));
-  if (std::abs(pitch) > 0.5 * 3.14159265358979323846 - gimbal) return {0.0, pitch, std::atan2(-r(0, 1), r(1, 1))};
-  return {std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0))};
+  const Scalar pitch = atan2(-r(2, 0), sqrt(r(0, 0) * r(0, 0) + r(1, 0) * r(1, 0)));
+  if (abs(pitch) > 0.5 * 3.14159265358979323846 - gimbal) return {Scalar(0), pitch, atan2(-r(0, 1), r(1, 1))};
+  return {atan2(r(2, 1), r(2, 2)), pitch, atan2(r(1, 0), r(0, 0))};
 }
 
 /// Geometric Jacobian (6 x dof: linear rows 0-2, angular rows 3-5) of a point given in the
 /// frame of `link` (1-based; joints after it have zero columns). Needs forward kinematics.
-template <int Dof>
-void jacobian(const SerialChain<Dof>& chain, const ChainData<Dof>& data, Index link,
-              const Eigen::Vector3d& point_in_link, Eigen::Matrix<double, 6, Dof>& jac) {
+template <int Dof, class Scalar>
+void jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
+              const std::type_identity_t<Vector3<Scalar>>& point_in_link, Eigen::Matrix<Scalar, 6, Dof>& jac) {
   detail::require_in_range("motif::jacobian", "link", static_cast<double>(link), 1.0,
                            static_cast<double>(chain.dof()));
   const auto l = static_cast<std::size_t>(link - 1);
-  const Eigen::Vector3d p = data.rotation[l] * point_in_link + data.origin[l];
+  const Vector3<Scalar> p = data.rotation[l] * point_in_link + data.origin[l];
   jac.setZero(6, chain.dof());
   for (Index i = 0; i < link; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -249,16 +331,17 @@ void jacobian(const SerialChain<Dof>& chain, const ChainData<Dof>& data, Index l
 /// Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) by recursive Newton-Euler, in link
 /// frames. `gravity` is the gravitational acceleration in the base frame. Uses the
 /// link-frame fields of `data` as its workspace; the world-frame ones are left alone.
-template <int Dof, class Q, class Qd, class Qdd, class Tau>
-void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>& q,
+template <int Dof, class Scalar, class Q, class Qd, class Qdd, class Tau>
+void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<Q>& q,
                       const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd,
-                      const Eigen::Vector3d& gravity, ChainData<Dof>& data,
+                      const std::type_identity_t<Vector3<Scalar>>& gravity, ChainData<Dof, Scalar>& data,
                       Eigen::MatrixBase<Tau>& tau) {
+  using V3 = Vector3<Scalar>;
   constexpr std::string_view where = "motif::inverse_dynamics";
   detail::check_configuration(where, "q", chain, q);
   detail::check_configuration(where, "qd", chain, qd);
   detail::check_configuration(where, "qdd", chain, qdd);
-  detail::require_finite(where, "gravity", gravity);
+  detail::require_finite_values(where, "gravity", gravity);
   detail::require_size(where, "tau", tau.size(), chain.dof());
   data.resize(chain.dof());
   const Index n = chain.dof();
@@ -266,44 +349,44 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
   // sin/cos and rotations overlap in the pipeline instead of waiting on each other.
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const RevoluteJoint& j = chain.joints[k];
-    detail::relative_rotation(j, q(i), data.relative_rotation[k]);  // frame i-1 -> frame i
+    const BasicRevoluteJoint<Scalar>& j = chain.joints[k];
+    detail::relative_rotation(j, Scalar(q(i)), data.relative_rotation[k]);  // frame i-1 -> frame i
     // Axis and joint-to-origin offset in frame i (for a z axis, R_after' e_z is its last row).
-    data.local_axis[k] = j.axis == Eigen::Vector3d::UnitZ() ? Eigen::Vector3d(j.after.rotation.row(2).transpose())
-                                                            : Eigen::Vector3d(j.after.rotation.transpose() * j.axis);
+    data.local_axis[k] = j.axis == V3::UnitZ() ? V3(j.after.rotation.row(2).transpose())
+                                               : V3(j.after.rotation.transpose() * j.axis);
     data.local_offset[k] = j.after.rotation.transpose() * j.after.translation;
   }
   // Outward: velocities and accelerations of every link frame, in that frame.
-  Eigen::Vector3d w = Eigen::Vector3d::Zero(), wd = Eigen::Vector3d::Zero(), a = -gravity;
+  V3 w = V3::Zero(), wd = V3::Zero(), a = -gravity;
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Eigen::Matrix3d& rel = data.relative_rotation[k];
-    const Eigen::Vector3d& z = data.local_axis[k];
-    const Eigen::Vector3d& s = data.local_offset[k];
+    const Matrix3<Scalar>& rel = data.relative_rotation[k];
+    const V3& z = data.local_axis[k];
+    const V3& s = data.local_offset[k];
     // Acceleration of the joint point (fixed in link i-1), moved into frame i. In DH chains
     // the joint point is the parent's origin.
-    const Eigen::Vector3d& tb = chain.joints[k].before.translation;
-    const Eigen::Vector3d aj = tb.isZero(0.0) ? detail::transpose_times(rel, a)
-                                              : detail::transpose_times(rel, a + wd.cross(tb) + w.cross(w.cross(tb)));
-    const Eigen::Vector3d w_in = detail::transpose_times(rel, w);
+    const V3& tb = chain.joints[k].before.translation;
+    const V3 aj = tb.isZero(0.0) ? detail::transpose_times(rel, a)
+                                 : detail::transpose_times(rel, V3(a + wd.cross(tb) + w.cross(w.cross(tb))));
+    const V3 w_in = detail::transpose_times(rel, w);
     w = w_in + z * qd(i);
     wd = detail::transpose_times(rel, wd) + w_in.cross(z * qd(i)) + z * qdd(i);
     a = aj + wd.cross(s) + w.cross(w.cross(s));
-    const LinkInertia& L = chain.links[k];
-    const Eigen::Vector3d ac = a + wd.cross(L.com) + w.cross(w.cross(L.com));
+    const BasicLinkInertia<Scalar>& L = chain.links[k];
+    const V3 ac = a + wd.cross(L.com) + w.cross(w.cross(L.com));
     data.force[k] = L.mass * ac;
     data.moment[k] = L.inertia * wd + w.cross(L.inertia * w) + L.com.cross(data.force[k]);
   }
   // Inward: forces and moments (about each frame origin), projected on the joint axes.
-  Eigen::Vector3d f = Eigen::Vector3d::Zero(), m = Eigen::Vector3d::Zero();
+  V3 f = V3::Zero(), m = V3::Zero();
   for (Index i = n - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     if (i + 1 < n) {
       const auto c = static_cast<std::size_t>(i + 1);
-      const Eigen::Matrix3d& rc = data.relative_rotation[c];
+      const Matrix3<Scalar>& rc = data.relative_rotation[c];
       // Origin of frame i+1 in frame i: before.t + R_before R_q after.t = before.t + rel s.
-      const Eigen::Vector3d tc = chain.joints[c].before.translation + rc * data.local_offset[c];
-      const Eigen::Vector3d fc = rc * f;
+      const V3 tc = chain.joints[c].before.translation + rc * data.local_offset[c];
+      const V3 fc = rc * f;
       m = rc * m + tc.cross(fc);
       f = fc;
     }
@@ -315,20 +398,20 @@ void inverse_dynamics(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Q>&
 
 /// The joint-space mass matrix M(q) = sum_k m_k Jv_k' Jv_k + Jw_k' I_k Jw_k over the links'
 /// centre-of-mass Jacobians (world frame), upper triangle then mirrored.
-template <int Dof, class Derived>
-void mass_matrix(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Derived>& q, ChainData<Dof>& data,
-                 Eigen::Matrix<double, Dof, Dof>& mass) {
+template <int Dof, class Scalar, class Derived>
+void mass_matrix(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<Derived>& q,
+                 ChainData<Dof, Scalar>& data, Eigen::Matrix<Scalar, Dof, Dof>& mass) {
   forward_kinematics(chain, q, data);
   const Index n = chain.dof();
   mass.setZero(n, n);
   // Columns of the centre-of-mass Jacobians; only the first k + 1 are non-zero for link k.
-  Eigen::Matrix<double, 3, Dof> jv(3, n), jw(3, n), iw_jw(3, n);
+  Eigen::Matrix<Scalar, 3, Dof> jv(3, n), jw(3, n), iw_jw(3, n);
   for (Index a = 0; a < n; ++a) jw.col(a) = data.axis[static_cast<std::size_t>(a)];
   for (Index k = 0; k < n; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const LinkInertia& L = chain.links[kk];
-    const Eigen::Vector3d c = data.rotation[kk] * L.com + data.origin[kk];
-    const Eigen::Matrix3d iw = data.rotation[kk] * L.inertia * data.rotation[kk].transpose();
+    const BasicLinkInertia<Scalar>& L = chain.links[kk];
+    const Vector3<Scalar> c = data.rotation[kk] * L.com + data.origin[kk];
+    const Matrix3<Scalar> iw = data.rotation[kk] * L.inertia * data.rotation[kk].transpose();
     const Index m = k + 1;
     for (Index a = 0; a < m; ++a) {
       const auto ka = static_cast<std::size_t>(a);
@@ -338,7 +421,7 @@ void mass_matrix(const SerialChain<Dof>& chain, const Eigen::MatrixBase<Derived>
     mass.topLeftCorner(m, m).noalias() += L.mass * (jv.leftCols(m).transpose() * jv.leftCols(m));
     mass.topLeftCorner(m, m).noalias() += jw.leftCols(m).transpose() * iw_jw.leftCols(m);
   }
-  mass = (0.5 * (mass + mass.transpose())).eval();  // the two halves agree to rounding
+  mass = (Scalar(0.5) * (mass + mass.transpose())).eval();  // the two halves agree to rounding
 }
 
 }  // namespace motif

@@ -16,6 +16,7 @@ motif_test(test_distance_field test_distance_field.cpp)
 motif_test(test_littledog test_littledog.cpp)
 motif_test(test_ik test_ik.cpp)
 motif_test(test_height_map test_height_map.cpp)
+motif_test(test_arm_costs test_arm_costs.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on
 # Eigen's malloc guard.
 motif_test(test_no_allocation test_no_allocation.cpp)

@@ -16,6 +16,12 @@
 // A DifferentiableCost also has
 //   double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad) const;
 // returning the summed cost and writing its gradient with respect to every entry of x.
+//
+// A FeatureCost also has
+//   Index feature_count() const;
+//   void features(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f) const;
+// writing its unweighted terms per column (feature_count() x (N + 2)), so that inverse RL
+// learns exactly the weights that the planner then uses.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,6 +42,14 @@ concept DifferentiableCost =
     TrajectoryCost<C, Dof> &&
     requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> g) {
       { c.gradient(x, dt, g) } -> std::convertible_to<double>;
+    };
+
+template <class C, int Dof>
+concept FeatureCost =
+    TrajectoryCost<C, Dof> &&
+    requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f) {
+      { c.feature_count() } -> std::convertible_to<Index>;
+      { c.features(x, dt, f) };
     };
 
 }  // namespace motif

@@ -20,7 +20,11 @@ struct BarrettWam {
   JointVector<7> velocity_limit, torque_limit, home;
   std::vector<BodySphere> spheres;
   std::vector<LinkCapsule> capsules;  ///< contain the spheres: for exact checks
-  RigidTransform tool;  ///< tool (grasp) frame in link frame 7
+  RigidTransform tool;  ///< tool frame in link frame 7: z along the approach, between the fingers
+  /// The gripper frame of the seed's task constraint, at the tool point: x along the approach
+  /// (tool z), z across the fingers (tool x). Roll = pitch = 0 holds the approach
+  /// horizontal with the fingers either side, as when carrying a glass upright.
+  RigidTransform grasp;
 };
 
 inline BarrettWam barrett_wam() {
@@ -66,6 +70,8 @@ inline BarrettWam barrett_wam() {
   w.capsules.push_back({6, Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0.1), 0.06});
   w.capsules.push_back({7, Eigen::Vector3d(0, -0.04, 0.12), Eigen::Vector3d(0, 0.04, 0.12), 0.04});
   w.tool.translation = Eigen::Vector3d(0, 0, 0.12);  // between the fingers, past the tool plate
+  w.grasp.translation = w.tool.translation;
+  w.grasp.rotation << 0, 0, 1, 0, -1, 0, 1, 0, 0;  // columns: tool z, -tool y, tool x
   return w;
 }
 

@@ -17,6 +17,7 @@ motif_test(test_littledog test_littledog.cpp)
 motif_test(test_ik test_ik.cpp)
 motif_test(test_height_map test_height_map.cpp)
 motif_test(test_arm_costs test_arm_costs.cpp)
+motif_test(test_arm_planner test_arm_planner.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on
 # Eigen's malloc guard.
 motif_test(test_no_allocation test_no_allocation.cpp)

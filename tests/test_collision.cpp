@@ -6,6 +6,8 @@
 #include <motif/core/random.hpp>
 #include <motif/robots/barrett_wam.hpp>
 
+using motif::Index;
+
 namespace {
 Eigen::Isometry3d at(double x, double y, double z) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -118,4 +120,25 @@ TEST(Collision, BadInput) {
   EXPECT_THROW(motif::trajectory_collision_free(wam.chain, wam.capsules, x, scene, 0.0), std::invalid_argument);
   // An empty scene is clear everywhere.
   EXPECT_TRUE(motif::trajectory_collision_free(wam.chain, wam.capsules, x, scene));
+}
+
+// The boolean test agrees with the distance query at random arm poses around a plank.
+TEST(Collision, RobotCollidesAgreesWithClearance) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::CollisionScene scene;
+  scene.add_box(Eigen::Vector3d(0.03, 1.2, 1.6), at(0.5, 0.0, 0.6));
+  scene.add_sphere(0.1, at(-0.3, 0.3, 0.6));
+  motif::Xoshiro256 g(77);
+  int hits = 0, misses = 0;
+  for (int n = 0; n < 300; ++n) {
+    Eigen::Matrix<double, 7, 1> q;
+    for (Index j = 0; j < 7; ++j) q(j) = wam.chain.lower(j) + g.uniform() * (wam.chain.upper(j) - wam.chain.lower(j));
+    const double clearance = motif::robot_clearance(wam.chain, wam.capsules, q, scene);
+    if (std::abs(clearance) < 1e-9) continue;
+    const bool collides = motif::robot_collides(wam.chain, wam.capsules, q, scene);
+    EXPECT_EQ(collides, clearance <= 0.0) << q.transpose();
+    (collides ? hits : misses)++;
+  }
+  EXPECT_GT(hits, 20);
+  EXPECT_GT(misses, 20);
 }

@@ -61,7 +61,9 @@ class CollisionScene {
   /// bounding box, hence the non-const reference.)
   bool collides(fcl::CollisionGeometryd& geom, const fcl::Transform3d& pose) const {
     fcl::CollisionObjectd probe(borrow(geom), pose);
+    probe.computeAABB();
     for (const auto& o : objects_) {
+      if (!probe.getAABB().overlap(o->getAABB())) continue;  // cheap reject first
       fcl::CollisionRequestd req;
       fcl::CollisionResultd res;
       if (fcl::collide(&probe, o.get(), req, res) > 0) return true;
@@ -149,16 +151,17 @@ inline fcl::Transform3d capsule_pose(const Eigen::Vector3d& a, const Eigen::Vect
   return t;
 }
 
-/// Smallest distance between the robot's capsules and the scene at configuration q
-/// (<= 0 means collision).
-template <int Dof>
-double robot_clearance(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules,
-                       const JointVector<Dof>& q, const CollisionScene& scene) {
-  ChainData<Dof> data(chain.dof());
+namespace detail {
+
+// Calls f(geometry, pose) for every capsule of the robot at configuration q (a capsule of
+// zero length is a sphere).
+template <int Dof, class F>
+void for_each_capsule(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules, const JointVector<Dof>& q,
+                      F&& f) {
+  thread_local ChainData<Dof> data;
   forward_kinematics(chain, q, data);
-  double best = std::numeric_limits<double>::infinity();
   for (const auto& c : capsules) {
-    detail::require_in_range("motif::robot_clearance", "capsule.link", double(c.link), 0.0, double(chain.dof()));
+    require_in_range("motif::collision", "capsule.link", double(c.link), 0.0, double(chain.dof()));
     Eigen::Vector3d a = c.p0, b = c.p1;
     if (c.link > 0) {
       const auto k = static_cast<std::size_t>(c.link - 1);
@@ -168,14 +171,40 @@ double robot_clearance(const SerialChain<Dof>& chain, const std::vector<LinkCaps
     const double length = (b - a).norm();
     if (length > 0.0) {
       fcl::Capsuled cap(c.radius, length);
-      best = std::min(best, scene.distance(cap, capsule_pose(a, b)));
+      if (!f(static_cast<fcl::CollisionGeometryd&>(cap), capsule_pose(a, b))) return;
     } else {
       fcl::Sphered sphere(c.radius);
-      best = std::min(best, scene.distance(sphere, capsule_pose(a, b)));
+      if (!f(static_cast<fcl::CollisionGeometryd&>(sphere), capsule_pose(a, b))) return;
     }
-    if (best <= 0.0) return best;
   }
+}
+
+}  // namespace detail
+
+/// Smallest distance between the robot's capsules and the scene at configuration q
+/// (<= 0 means collision).
+template <int Dof>
+double robot_clearance(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules,
+                       const JointVector<Dof>& q, const CollisionScene& scene) {
+  double best = std::numeric_limits<double>::infinity();
+  detail::for_each_capsule(chain, capsules, q, [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
+    best = std::min(best, scene.distance(g, pose));
+    return best > 0.0;
+  });
   return best;
+}
+
+/// Whether any of the robot's capsules touches the scene at configuration q (FCL's boolean
+/// test: several times cheaper than robot_clearance).
+template <int Dof>
+bool robot_collides(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules,
+                    const JointVector<Dof>& q, const CollisionScene& scene) {
+  bool hit = false;
+  detail::for_each_capsule(chain, capsules, q, [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
+    hit = scene.collides(g, pose);
+    return !hit;
+  });
+  return hit;
 }
 
 /// Whether a joint-space trajectory (Dof x T) stays collision-free, checking every segment at
@@ -193,7 +222,7 @@ bool trajectory_collision_free(const SerialChain<Dof>& chain, const std::vector<
     for (Index s = (t == 0 ? 0 : 1); s <= (t == 0 ? 0 : steps); ++s) {
       const double a = t == 0 ? 1.0 : double(s) / double(steps);
       const JointVector<Dof> q = t == 0 ? JointVector<Dof>(x.col(0)) : JointVector<Dof>((1 - a) * x.col(t - 1) + a * x.col(t));
-      if (robot_clearance(chain, capsules, q, scene) <= 0.0) {
+      if (robot_collides(chain, capsules, q, scene)) {
         if (where_hit) *where_hit = t == 0 ? 0.0 : double(t - 1) + a;
         return false;
       }

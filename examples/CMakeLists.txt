@@ -18,3 +18,10 @@ target_link_libraries(motif_wam_model PRIVATE motif::motif motif_warnings)
 
 add_executable(motif_littledog_model littledog_model.cpp)
 target_link_libraries(motif_littledog_model PRIVATE motif::motif motif_warnings)
+
+if(TARGET motif::fcl)
+  add_executable(motif_wam_shelf wam_shelf.cpp)
+  target_link_libraries(motif_wam_shelf PRIVATE motif::fcl motif_warnings)
+else()
+  message(STATUS "motif: FCL not found; motif_wam_shelf (the shelf experiment) is skipped")
+endif()

@@ -300,7 +300,7 @@ TEST(Chain, AutodiffScalarGivesJacobianAndMassMatrix) {
       zero(i) = Ad(0.0, Eigen::Matrix<double, 7, 1>::Zero());
     }
     motif::forward_kinematics(chain, qa, da);
-    const auto tool = motif::link_pose(da, 7, wam.tool.cast<Ad>()).translation();
+    const motif::Vector3<Ad> tool = motif::link_pose(da, 7, wam.tool.cast<Ad>()).translation();
     motif::forward_kinematics(wam.chain, q, dd);
     Eigen::Matrix<double, 6, 7> jac;
     motif::jacobian(wam.chain, dd, 7, wam.tool.translation, jac);

@@ -18,13 +18,20 @@ namespace motif {
 /// Violation: callable as v(const JointVector<Dof>& q) returning an Eigen vector of
 /// violation magnitudes (any size; zero when satisfied). It must be safe to call from
 /// several threads at once.
+///
+/// `deadband` (default 0: eq 3.32 as written) charges only max(|v_c| - deadband, 0): when
+/// success means "within a tolerance", a deadband below it stops the constraint from
+/// competing with the other terms where it is already met (docs/arm_planning.md).
 template <int Dof, class Violation>
 class TaskConstraintCost {
  public:
-  explicit TaskConstraintCost(Violation violation, Index dof = Dof)
-      : violation_(std::move(violation)), dof_(dof) {
+  explicit TaskConstraintCost(Violation violation, Index dof = Dof, double deadband = 0.0)
+      : violation_(std::move(violation)), dof_(dof), deadband_(deadband) {
     detail::require_at_least("motif::TaskConstraintCost", "dof", dof, 1);
+    detail::require_non_negative("motif::TaskConstraintCost", "deadband", deadband);
   }
+
+  double deadband() const noexcept { return deadband_; }
 
   void evaluate(const Trajectory<Dof>& x, double /*dt*/, Eigen::Ref<Eigen::VectorXd> cost) const {
     check(x);
@@ -49,13 +56,14 @@ class TaskConstraintCost {
 
  private:
   double column(const Trajectory<Dof>& x, Index t) const {
-    return violation_(JointVector<Dof>(x.col(t))).cwiseAbs().sum();
+    return (violation_(JointVector<Dof>(x.col(t))).cwiseAbs().array() - deadband_).cwiseMax(0.0).sum();
   }
   void check(const Trajectory<Dof>& x) const {
     detail::require_size("motif::TaskConstraintCost", "x", x.rows(), dof_, "rows");
   }
   Violation violation_;
   Index dof_;
+  double deadband_;
 };
 
 /// Roll and pitch of a frame fixed on a link (`offset` in that link's frame): zero when the

@@ -52,6 +52,7 @@ struct ArmPlanningParameters {
   double control_weight = 1e-4;
   ArmCostWeights weights{};
   double constraint_tolerance = 0.2;  ///< rad, for the seed's upright gripper
+  double constraint_deadband = 0.0;   ///< violations below this cost nothing (0: eq 3.32)
   int extra_iterations = 20;          ///< run on after the first valid plan (original STOMP)
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
 
@@ -65,6 +66,7 @@ struct ArmPlanningParameters {
     detail::require_non_negative(where, "params.weights.torque", weights.torque);
     detail::require_non_negative(where, "params.weights.joint_limits", weights.joint_limits);
     detail::require_positive(where, "params.constraint_tolerance", constraint_tolerance);
+    detail::require_non_negative(where, "params.constraint_deadband", constraint_deadband);
     detail::require_at_least(where, "params.extra_iterations", extra_iterations, 0);
   }
 };
@@ -94,7 +96,7 @@ class ArmPlanner {
       : chain_(chain), params_((params.validate(where), params)),
         cost_(weight_vector(params.weights),
               ObstacleCost<Dof, Field>(chain, std::move(spheres), field, params.clearance),
-              TaskConstraintCost<Dof, Violation>(std::move(violation), chain.dof()),
+              TaskConstraintCost<Dof, Violation>(std::move(violation), chain.dof(), params.constraint_deadband),
               TorqueCost<Dof>(chain, params.gravity), JointLimitCost<Dof>(chain.lower, chain.upper)) {}
 
   const Cost& cost() const noexcept { return cost_; }
@@ -167,7 +169,14 @@ class ArmPlanner {
       plan.trajectory = p.minimum_control();
       return plan;
     }
-    auto is_valid = [this](const Trajectory<Dof>& x) { return valid(x); };
+    // With only obstacles and limits weighted, a valid mean has zero state cost at every
+    // column: a free first test that spares most full checks.
+    const bool zero_when_valid = params_.weights.constraint == 0.0 && params_.weights.torque == 0.0 &&
+                                 params_.weights.obstacle > 0.0 && params_.weights.joint_limits > 0.0;
+    auto is_valid = [this, zero_when_valid](const IterationInfo<Dof>& info) {
+      if (zero_when_valid && info.state_costs && !info.state_costs->isZero(0.0)) return false;
+      return valid(info.trajectory);
+    };
     StopAfterValid<Dof, decltype(is_valid)> callback(is_valid, params_.extra_iterations);
     Result<Dof> r = solve(p, callback);
     plan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

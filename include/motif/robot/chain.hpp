@@ -272,7 +272,8 @@ void forward_kinematics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matr
     const BasicRevoluteJoint<Scalar>& j = chain.joints[k];
     detail::relative_rotation(j, Scalar(q(i)), rel);
     const Vector3<Scalar> pj = p + r * j.before.translation;  // the joint point
-    const Matrix3<Scalar> rn = r * rel;
+    Matrix3<Scalar> rn;  // r * rel, column by column (Eigen leaves the 3 x 3 product out of line)
+    for (int c = 0; c < 3; ++c) rn.col(c) = r.col(0) * rel(0, c) + r.col(1) * rel(1, c) + r.col(2) * rel(2, c);
     // The axis and the joint-to-origin offset are fixed in link i: R_after' axis, R_after' t_after.
     data.axis[k] = rn * (j.after.rotation.transpose() * j.axis);
     data.joint_point[k] = pj;

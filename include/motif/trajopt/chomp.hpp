@@ -145,7 +145,7 @@ class Chomp {
                                        [](Result<Dof>&) {});
   }
 
-  IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, nullptr}; }
+  IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, nullptr, &cost_vector_}; }
   int iteration() const noexcept { return iteration_; }
   const Trajectory<Dof>& trajectory() const noexcept { return theta_; }
   double cost() const noexcept { return cost_; }

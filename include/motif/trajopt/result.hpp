@@ -1,6 +1,7 @@
 // What the trajectory optimisers return, and what their callbacks see.
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -27,6 +28,7 @@ struct IterationInfo {
   double cost;                        ///< total cost of the current mean trajectory
   const Trajectory<Dof>& trajectory;  ///< current mean trajectory
   const JointVector<Dof>* sigma;      ///< STOMP's noise for the next iteration; null for CHOMP
+  const Eigen::VectorXd* state_costs;  ///< the mean's state cost per column (N + 2)
 };
 
 /// The default callback: never stops a run.

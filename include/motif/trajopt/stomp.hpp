@@ -52,7 +52,10 @@ enum class ProbabilityScaling {
 
 struct StompParameters {
   int rollouts = 20;                ///< K: new noisy rollouts per iteration
-  int reused_rollouts = 0;          ///< best earlier rollouts kept and re-evaluated
+  int reused_rollouts = 0;          ///< best earlier rollouts kept for the next iterations
+  /// Evaluate kept rollouts again in every iteration (sec 3.5.1: on a stochastic cost a lucky
+  /// rollout must not dominate). A deterministic cost may skip it and reuse their costs.
+  bool reevaluate_reused = true;
   double sigma0 = 1.0;              ///< initial noise standard deviation (all dimensions)
   NoiseUpdate noise_update = NoiseUpdate::Adaptive;
   double adaptation_inertia = 0.2;  ///< gamma of eq 3.27
@@ -122,6 +125,7 @@ class Stomp {
     pool_.assign(static_cast<std::size_t>(params_.reused_rollouts), initial);
     pool_count_ = 0;
     costs_.setZero(n + 2, static_cast<Index>(slots));
+    pool_costs_.setZero(n + 2, params_.reused_rollouts);
     spread_.setZero(n);
     totals_.setZero(static_cast<Index>(slots));
     whitened_.setZero(dims, static_cast<Index>(slots));
@@ -158,8 +162,12 @@ class Stomp {
         eps = x.middleCols(1, n) - theta_.middleCols(1, n);
       }
       const auto kk = static_cast<Index>(k);
-      state_cost_->evaluate(x, dt, costs_.col(kk));
-      control_.add_per_column(x, cw, costs_.col(kk));  // costs_ now holds state + control
+      if (k < fresh || params_.reevaluate_reused) {
+        state_cost_->evaluate(x, dt, costs_.col(kk));
+        control_.add_per_column(x, cw, costs_.col(kk));  // costs_ now holds state + control
+      } else {
+        costs_.col(kk) = pool_costs_.col(static_cast<Index>(k - fresh));
+      }
       totals_(kk) = costs_.col(kk).sum();
       // ||L^{-1} eps||^2 = eps' R^{-1} eps per dimension, for the noise fit.
       if (params_.noise_update != NoiseUpdate::Adaptive) return;
@@ -244,7 +252,10 @@ class Stomp {
                           const double cb = totals_(static_cast<Index>(b));
                           return ca < cb || (ca == cb && a < b);
                         });
-      for (std::size_t j = 0; j < keep; ++j) pool_[j] = rollouts_[order_[j]];
+      for (std::size_t j = 0; j < keep; ++j) {
+        pool_[j] = rollouts_[order_[j]];
+        pool_costs_.col(static_cast<Index>(j)) = costs_.col(static_cast<Index>(order_[j]));
+      }
       pool_count_ = keep;
     }
 
@@ -277,7 +288,7 @@ class Stomp {
         });
   }
 
-  IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, &sigma_}; }
+  IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, &sigma_, &mean_cost_vector_}; }
   const Trajectory<Dof>& trajectory() const noexcept { return theta_; }
   double cost() const noexcept { return cost_; }
   const JointVector<Dof>& sigma() const noexcept { return sigma_; }
@@ -322,6 +333,7 @@ class Stomp {
   std::size_t pool_count_ = 0;
   std::vector<Matrix> noise_, scratch_;
   Eigen::MatrixXd costs_;          // (N + 2) x slots: column k = per-column cost of rollout k
+  Eigen::MatrixXd pool_costs_;     // the same for the kept rollouts
   Eigen::VectorXd totals_, traj_prob_, mean_cost_vector_, spread_;
   Matrix whitened_;                // Dof x slots: eps' R^{-1} eps per dimension
   Eigen::MatrixXd prob_;           // N x slots

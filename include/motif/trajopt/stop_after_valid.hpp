@@ -16,7 +16,8 @@
 
 namespace motif {
 
-/// Valid: callable as valid(const Trajectory<Dof>&) -> bool.
+/// Valid: callable as valid(const IterationInfo<Dof>&) -> bool (the info carries the mean
+/// trajectory and its per-column state costs, which allow a cheap first test).
 template <int Dof, class Valid>
 class StopAfterValid {
  public:
@@ -34,7 +35,7 @@ class StopAfterValid {
   }
 
   Control operator()(const IterationInfo<Dof>& info) {
-    if (valid_(info.trajectory)) {
+    if (valid_(info)) {
       if (first_valid_ < 0) {
         first_valid_ = info.iteration;
         seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

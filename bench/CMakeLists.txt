@@ -10,3 +10,10 @@ if(orocos_kdl_FOUND)
   target_include_directories(motif_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(motif_bench PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
+
+# The arm-planning benchmarks need FCL (to voxelise the shelf).
+if(TARGET motif::fcl)
+  target_sources(motif_bench PRIVATE bench_arm.cpp)
+  target_include_directories(motif_bench PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+  target_link_libraries(motif_bench PRIVATE motif::fcl)
+endif()

@@ -22,6 +22,11 @@ target_link_libraries(motif_littledog_model PRIVATE motif::motif motif_warnings)
 if(TARGET motif::fcl)
   add_executable(motif_wam_shelf wam_shelf.cpp)
   target_link_libraries(motif_wam_shelf PRIVATE motif::fcl motif_warnings)
+  if(MOTIF_BUILD_TESTS)
+    add_test(NAME example_wam_shelf
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_wam_shelf> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_shelf
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_wam_shelf.cmake)
+  endif()
 else()
   message(STATUS "motif: FCL not found; motif_wam_shelf (the shelf experiment) is skipped")
 endif()

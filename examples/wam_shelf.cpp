@@ -5,7 +5,7 @@
 // constrained, for the gripper's roll and pitch at the same interpolation. Then Fig 3.10(b):
 // summed |tau| with and without the torque term on a slow reach past a pole.
 //
-//   motif_wam_shelf [--out DIR] [--threads T] [--repeats R] [--scan]
+//   motif_wam_shelf [--out DIR] [--threads T] [--repeats R] [--chomp-step S] [--scan]
 //
 // writes DIR/wam_shelf.json (read by examples/plot_wam_shelf.py) and prints Table 3.3.
 #include <algorithm>
@@ -33,6 +33,7 @@ struct Options {
   std::filesystem::path out = "out";
   int threads = 1;
   int repeats = 5;
+  double chomp_step = 0.1;
   bool scan = false;
 };
 
@@ -43,14 +44,15 @@ std::optional<Options> parse(int argc, char** argv) {
     if (a == "--out" && i + 1 < argc) o.out = argv[++i];
     else if (a == "--threads" && i + 1 < argc) o.threads = std::stoi(argv[++i]);
     else if (a == "--repeats" && i + 1 < argc) o.repeats = std::stoi(argv[++i]);
+    else if (a == "--chomp-step" && i + 1 < argc) o.chomp_step = std::stod(argv[++i]);
     else if (a == "--scan") o.scan = true;
     else {
-      std::cerr << "usage: motif_wam_shelf [--out DIR] [--threads T] [--repeats R] [--scan]\n";
+      std::cerr << "usage: motif_wam_shelf [--out DIR] [--threads T] [--repeats R] [--chomp-step S] [--scan]\n";
       return std::nullopt;
     }
   }
-  if (o.threads < 1 || o.repeats < 1) {
-    std::cerr << "motif_wam_shelf: --threads and --repeats must be at least 1\n";
+  if (o.threads < 1 || o.repeats < 1 || !(o.chomp_step > 0.0)) {
+    std::cerr << "motif_wam_shelf: --threads and --repeats must be at least 1, --chomp-step positive\n";
     return std::nullopt;
   }
   return o;
@@ -64,14 +66,21 @@ motif::ArmPlanningParameters planning_parameters() {
   p.waypoints = 100;
   p.control_weight = 1e-4;
   p.extra_iterations = 20;
+  p.constraint_deadband = 0.15;  // only the constrained scenario weights the constraint
   return p;
 }
 
-motif::StompParameters stomp_parameters() {
+// K = 5 new rollouts and 5 reused ones, as the original; the cost is deterministic, so the
+// reused ones keep their costs. Constant noise: the adaptive update shrinks it too fast with
+// K = 5 here (docs/arm_planning.md has the measurements).
+motif::StompParameters stomp_parameters(bool constrained) {
   motif::StompParameters s;
   s.rollouts = 5;
   s.reused_rollouts = 5;
-  s.sigma0 = 0.5;
+  s.reevaluate_reused = false;
+  s.noise_update = motif::NoiseUpdate::GeometricDecay;
+  s.decay = constrained ? 0.995 : 1.0;
+  s.sigma0 = constrained ? 0.3 : 0.4;
   s.max_iterations = 500;
   return s;
 }
@@ -88,10 +97,11 @@ void scan(const motif::robots::BarrettWam& wam) {
                               planning_parameters());
         std::string which;
         int n = 0;
-        for (const shelf::Cabinet& c : world.cabinets)
-          if (shelf::find_goal(wam, planner, scene, c)) {
+        const auto goals = shelf::find_goals(wam, planner, scene, world);
+        for (std::size_t c = 0; c < goals.size(); ++c)
+          if (goals[c]) {
             ++n;
-            which += " " + c.name();
+            which += " " + world.cabinets[c].name();
           }
         std::printf("front %.2f bottom %.2f lateral %.2f: %2d reachable:%s\n", front, bottom, lateral, n, which.c_str());
         std::fflush(stdout);
@@ -213,8 +223,9 @@ int main(int argc, char** argv) {
   std::vector<Vec7> goals(world.cabinets.size());
   std::printf("Shelf: front %.2f m, bottom %.2f m, lateral %.2f m from the shoulder\n", world.placement.front,
               world.placement.bottom, world.placement.lateral);
+  const auto found = shelf::find_goals(wam, planner, scene, world);
   for (std::size_t c = 0; c < world.cabinets.size(); ++c) {
-    const auto goal = shelf::find_goal(wam, planner, scene, world.cabinets[c]);
+    const auto& goal = found[c];
     std::printf("  cabinet %s: %s", world.cabinets[c].name().c_str(), goal ? "reachable" : "unreachable\n");
     if (goal) {
       std::printf(" (capsules %.3f m from the shelf)\n", goal->clearance);
@@ -230,9 +241,9 @@ int main(int argc, char** argv) {
                                            {"chomp_unconstrained", true, false},
                                            {"stomp_constrained", false, true}};
   motif::ChompParameters chomp;
-  chomp.step_size = 0.05;
+  chomp.step_size = options->chomp_step;
   chomp.max_iterations = 500;
-  const double constraint_weight = 0.05;
+  const double constraint_weight = 0.5;
   std::ofstream json(options->out / "wam_shelf.json");
   json.precision(6);
   json << "{\n  \"machine_threads\": " << options->threads << ",\n  \"reachable\": [";
@@ -268,7 +279,7 @@ int main(int argc, char** argv) {
           const motif::ArmPlan<7> plan =
               sc.chomp ? planner.plan_chomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)], chomp, pool)
                        : planner.plan_stomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
-                                            stomp_parameters(), seed, pool);
+                                            stomp_parameters(sc.constrained), seed, pool);
           ++trials;
           planner_valid += plan.valid;
           if (exact_success(wam, scene, plan, sc.constrained, base.constraint_tolerance)) {
@@ -317,7 +328,7 @@ int main(int argc, char** argv) {
     w.constraint = constraint_weight;
     planner.set_weights(w);
     const std::size_t a = static_cast<std::size_t>(reachable.front()), b = static_cast<std::size_t>(reachable.back());
-    motif::StompParameters s = stomp_parameters();
+    motif::StompParameters s = stomp_parameters(true);
     s.max_iterations = 200;
     json << "  \"constrained_costs\": {\"problem\": \"" << world.cabinets[a].name() << "->" << world.cabinets[b].name()
          << "\", \"runs\": [";
@@ -349,6 +360,7 @@ int main(int argc, char** argv) {
         shelf::make_field(pole_scene, Eigen::Vector3d(0.4, -0.35, -1.3), Eigen::Vector3d(1.1, 0.35, 1.3));
     motif::ArmPlanningParameters tp = base;
     tp.duration = 4.0;
+    tp.control_weight = 1e-2;  // slow, smooth: keeps the torque term from rushing the arm down
     tp.extra_iterations = 500;  // optimise the whole budget: torques improve long after validity
     Vec7 start, goal;
     start << -0.8, 1.45, 0.0, 0.25, 0.0, 0.0, 0.0;
@@ -364,7 +376,7 @@ int main(int argc, char** argv) {
       std::vector<double> totals;
       int ok = 0;
       for (int r = 0; r < 10; ++r) {
-        const motif::ArmPlan<7> plan = tplanner.plan_stomp(start, goal, stomp_parameters(), 500 + static_cast<std::uint64_t>(r), pool);
+        const motif::ArmPlan<7> plan = tplanner.plan_stomp(start, goal, stomp_parameters(false), 500 + static_cast<std::uint64_t>(r), pool);
         ok += plan.valid && motif::trajectory_collision_free(wam.chain, wam.capsules, plan.trajectory, pole_scene, 0.01);
         const std::vector<double> tau = summed_torque(torque, plan.trajectory, tp.duration / static_cast<double>(tp.waypoints + 1));
         totals.push_back(std::accumulate(tau.begin(), tau.end(), 0.0));

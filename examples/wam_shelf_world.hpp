@@ -40,7 +40,7 @@ struct Cabinet {
 struct Placement {
   double front = 0.55;
   double bottom = -0.75;
-  double lateral = 0.2;
+  double lateral = 0.0;
 };
 
 struct World {
@@ -165,6 +165,27 @@ std::optional<Goal> find_goal(const motif::robots::BarrettWam& wam, const Planne
     }
   }
   return best;
+}
+
+}  // namespace shelf
+
+namespace shelf {
+
+/// Goals for all 15 cabinets (none where out of reach), in one arm and wrist branch: the
+/// middle cabinet's goal (largest clearance) is the reference that the others stay near,
+/// so that straight lines between goals do not swing the wrist through a flip.
+template <class Planner>
+std::vector<std::optional<Goal>> find_goals(const motif::robots::BarrettWam& wam, const Planner& planner,
+                                            const motif::CollisionScene& scene, const World& world) {
+  std::optional<Vec7> reference;
+  for (const std::size_t c : {std::size_t{7}, std::size_t{4}, std::size_t{10}, std::size_t{6}, std::size_t{8}})
+    if (const auto g = find_goal(wam, planner, scene, world.cabinets[c])) {
+      reference = g->q;
+      break;
+    }
+  std::vector<std::optional<Goal>> goals;
+  for (const Cabinet& c : world.cabinets) goals.push_back(find_goal(wam, planner, scene, c, reference));
+  return goals;
 }
 
 }  // namespace shelf

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 source scripts/common.sh
 motif_install_packages
 cmake --preset release >/dev/null
-cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model
+cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_wam_shelf
 mkdir -p out
 ./build/release/examples/motif_quickstart
 ./build/release/examples/motif_wam_model --out out
@@ -20,4 +20,9 @@ mkdir -p out/acceleration
 ./build/release/examples/motif_stomp_2d --out out/acceleration --smoothness acceleration "$@" \
   | tee out/acceleration/stomp_2d.txt
 "$(motif_python)" examples/plot_stomp_2d.py out/acceleration
-echo "Figures: out/fig3_3.png ... out/fig3_6.png, and the same under out/acceleration/"
+# The shelf experiment (Table 3.3, Fig 3.10), on one thread and then on two (same results).
+./build/release/examples/motif_wam_shelf --out out | tee out/wam_shelf.txt
+"$(motif_python)" examples/plot_wam_shelf.py out
+mkdir -p out/two_threads
+./build/release/examples/motif_wam_shelf --out out/two_threads --threads 2 | tee out/two_threads/wam_shelf.txt
+echo "Figures: out/fig3_3.png ... out/fig3_6.png (and under out/acceleration/), out/wam_shelf*.png"

@@ -1,15 +1,23 @@
 // Umbrella header: everything in motif except collision/ (which needs FCL).
 #pragma once
 
+#include "motif/concepts/distance_field.hpp"
 #include "motif/concepts/trajectory_cost.hpp"
 #include "motif/core/check.hpp"
+#include "motif/core/config.hpp"
 #include "motif/core/executor.hpp"
 #include "motif/core/random.hpp"
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
 #include "motif/costs/cost_map_2d.hpp"
+#include "motif/costs/joint_limits.hpp"
+#include "motif/costs/obstacle.hpp"
+#include "motif/costs/task_constraint.hpp"
+#include "motif/costs/torque.hpp"
+#include "motif/costs/weighted_sum.hpp"
 #include "motif/geometry/distance_field.hpp"
 #include "motif/geometry/height_map.hpp"
+#include "motif/planning/arm_planner.hpp"
 #include "motif/robot/body.hpp"
 #include "motif/robot/chain.hpp"
 #include "motif/robot/ik.hpp"
@@ -23,3 +31,4 @@
 #include "motif/trajopt/problem.hpp"
 #include "motif/trajopt/result.hpp"
 #include "motif/trajopt/stomp.hpp"
+#include "motif/trajopt/stop_after_valid.hpp"

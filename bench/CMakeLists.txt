@@ -1,5 +1,5 @@
 # One benchmark binary; the robot benchmarks join it when Orocos KDL (their baseline) exists.
-set(motif_bench_sources bench_stomp.cpp bench_geometry.cpp)
+set(motif_bench_sources bench_stomp.cpp bench_geometry.cpp bench_pi2.cpp)
 find_package(orocos_kdl QUIET)
 if(orocos_kdl_FOUND)
   list(APPEND motif_bench_sources bench_robot.cpp)

@@ -22,7 +22,7 @@ struct Shelf {
   shelf::Vec7 from = goals[3]->q, to = goals[11]->q;  // L1C0 -> L3C2, across the shelf
   motif::Trajectory<7> line = planner.problem(from, to).minimum_control();
   static motif::ArmPlanningParameters params() {
-    motif::ArmPlanningParameters p;
+    motif::ArmPlanningParameters p = shelf::planning_parameters();
     p.extra_iterations = 0;  // time to the first valid plan
     return p;
   }
@@ -30,17 +30,6 @@ struct Shelf {
 
 const Shelf& shelf_world() {
   static const Shelf s;
-  return s;
-}
-
-motif::StompParameters stomp_parameters() {
-  motif::StompParameters s;
-  s.rollouts = 5;
-  s.reused_rollouts = 5;
-  s.reevaluate_reused = false;
-  s.noise_update = motif::NoiseUpdate::GeometricDecay;
-  s.decay = 1.0;
-  s.sigma0 = 0.4;
   return s;
 }
 
@@ -124,7 +113,7 @@ void WAM_ShelfPlanStomp(benchmark::State& state) {
   motif::ThreadPool pool(static_cast<std::size_t>(state.range(0)));
   int iterations = 0;
   for (auto _ : state) {
-    const motif::ArmPlan<7> plan = s.planner.plan_stomp(s.from, s.to, stomp_parameters(), 7, pool);
+    const motif::ArmPlan<7> plan = s.planner.plan_stomp(s.from, s.to, shelf::stomp_parameters(false), 7, pool);
     if (!plan.valid) state.SkipWithError("no valid plan");
     iterations = plan.iterations_to_valid;
   }

@@ -58,33 +58,6 @@ std::optional<Options> parse(int argc, char** argv) {
   return o;
 }
 
-// The planner's parameters for the shelf (docs/arm_planning.md explains each value).
-motif::ArmPlanningParameters planning_parameters() {
-  motif::ArmPlanningParameters p;
-  p.clearance = 0.04;
-  p.duration = 5.0;
-  p.waypoints = 100;
-  p.control_weight = 1e-4;
-  p.extra_iterations = 20;
-  p.constraint_deadband = 0.15;  // only the constrained scenario weights the constraint
-  return p;
-}
-
-// K = 5 new rollouts and 5 reused ones, as the original; the cost is deterministic, so the
-// reused ones keep their costs. Constant noise: the adaptive update shrinks it too fast with
-// K = 5 here (docs/arm_planning.md has the measurements).
-motif::StompParameters stomp_parameters(bool constrained) {
-  motif::StompParameters s;
-  s.rollouts = 5;
-  s.reused_rollouts = 5;
-  s.reevaluate_reused = false;
-  s.noise_update = motif::NoiseUpdate::GeometricDecay;
-  s.decay = constrained ? 0.995 : 1.0;
-  s.sigma0 = constrained ? 0.3 : 0.4;
-  s.max_iterations = 500;
-  return s;
-}
-
 // The counts of the reachable cabinets for a grid of placements (to choose one).
 void scan(const motif::robots::BarrettWam& wam) {
   for (double front : {0.35, 0.45, 0.55})
@@ -94,7 +67,7 @@ void scan(const motif::robots::BarrettWam& wam) {
         const motif::CollisionScene scene = shelf::make_scene(world);
         const motif::SignedDistanceField field = shelf::make_field(world, scene);
         const Planner planner(wam.chain, wam.spheres, field, motif::UprightViolation<7>(wam.chain, 7, wam.grasp),
-                              planning_parameters());
+                              shelf::planning_parameters());
         std::string which;
         int n = 0;
         const auto goals = shelf::find_goals(wam, planner, scene, world);
@@ -216,7 +189,7 @@ int main(int argc, char** argv) {
   const shelf::World world = shelf::make_world();
   const motif::CollisionScene scene = shelf::make_scene(world);
   const motif::SignedDistanceField field = shelf::make_field(world, scene);
-  const motif::ArmPlanningParameters base = planning_parameters();
+  const motif::ArmPlanningParameters base = shelf::planning_parameters();
   const motif::UprightViolation<7> upright(wam.chain, 7, wam.grasp);
   Planner planner(wam.chain, wam.spheres, field, upright, base);
   std::vector<int> reachable;
@@ -279,7 +252,7 @@ int main(int argc, char** argv) {
           const motif::ArmPlan<7> plan =
               sc.chomp ? planner.plan_chomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)], chomp, pool)
                        : planner.plan_stomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
-                                            stomp_parameters(sc.constrained), seed, pool);
+                                            shelf::stomp_parameters(sc.constrained), seed, pool);
           ++trials;
           planner_valid += plan.valid;
           if (exact_success(wam, scene, plan, sc.constrained, base.constraint_tolerance)) {
@@ -328,7 +301,7 @@ int main(int argc, char** argv) {
     w.constraint = constraint_weight;
     planner.set_weights(w);
     const std::size_t a = static_cast<std::size_t>(reachable.front()), b = static_cast<std::size_t>(reachable.back());
-    motif::StompParameters s = stomp_parameters(true);
+    motif::StompParameters s = shelf::stomp_parameters(true);
     s.max_iterations = 200;
     json << "  \"constrained_costs\": {\"problem\": \"" << world.cabinets[a].name() << "->" << world.cabinets[b].name()
          << "\", \"runs\": [";
@@ -376,7 +349,7 @@ int main(int argc, char** argv) {
       std::vector<double> totals;
       int ok = 0;
       for (int r = 0; r < 10; ++r) {
-        const motif::ArmPlan<7> plan = tplanner.plan_stomp(start, goal, stomp_parameters(false), 500 + static_cast<std::uint64_t>(r), pool);
+        const motif::ArmPlan<7> plan = tplanner.plan_stomp(start, goal, shelf::stomp_parameters(false), 500 + static_cast<std::uint64_t>(r), pool);
         ok += plan.valid && motif::trajectory_collision_free(wam.chain, wam.capsules, plan.trajectory, pole_scene, 0.01);
         const std::vector<double> tau = summed_torque(torque, plan.trajectory, tp.duration / static_cast<double>(tp.waypoints + 1));
         totals.push_back(std::accumulate(tau.begin(), tau.end(), 0.0));

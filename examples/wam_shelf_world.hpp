@@ -2,7 +2,8 @@
 // columns (planks 3 cm thick, 0.4 m deep, 1.2 m wide, 1.6 m tall, plank heights
 // 0.015 + 0.314 i, dividers 0.39 m apart) in front of the arm, its FCL scene and signed
 // distance field, and goal configurations with the gripper upright inside each cabinet.
-// Shared by examples/motif_wam_shelf.cpp and tests/test_wam_shelf.cpp.
+// Also the planner parameters of the experiment. Shared by examples/wam_shelf.cpp,
+// tests/test_wam_shelf.cpp and bench/bench_arm.cpp.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -186,6 +187,37 @@ std::vector<std::optional<Goal>> find_goals(const motif::robots::BarrettWam& wam
   std::vector<std::optional<Goal>> goals;
   for (const Cabinet& c : world.cabinets) goals.push_back(find_goal(wam, planner, scene, c, reference));
   return goals;
+}
+
+}  // namespace shelf
+
+namespace shelf {
+
+// The planner's parameters for the shelf (docs/arm_planning.md explains each value).
+inline motif::ArmPlanningParameters planning_parameters() {
+  motif::ArmPlanningParameters p;
+  p.clearance = 0.04;
+  p.duration = 5.0;
+  p.waypoints = 100;
+  p.control_weight = 1e-4;
+  p.extra_iterations = 20;
+  p.constraint_deadband = 0.15;  // only the constrained scenario weights the constraint
+  return p;
+}
+
+// K = 5 new rollouts and 5 reused ones, as the original; the cost is deterministic, so the
+// reused ones keep their costs. Constant noise: the adaptive update shrinks it too fast with
+// K = 5 here (docs/arm_planning.md has the measurements).
+inline motif::StompParameters stomp_parameters(bool constrained) {
+  motif::StompParameters s;
+  s.rollouts = 5;
+  s.reused_rollouts = 5;
+  s.reevaluate_reused = false;
+  s.noise_update = motif::NoiseUpdate::GeometricDecay;
+  s.decay = constrained ? 0.995 : 1.0;
+  s.sigma0 = constrained ? 0.3 : 0.4;
+  s.max_iterations = 500;
+  return s;
 }
 
 }  // namespace shelf

@@ -31,14 +31,8 @@ TEST(WamShelf, SevenCabinetsReachableTheRestReported) {
   EXPECT_EQ(reachable.size(), 7u);
 
   // A plan from the first reachable cabinet to the last passes FCL's fine check.
-  motif::StompParameters stomp;
-  stomp.rollouts = 5;
-  stomp.reused_rollouts = 5;
-  stomp.reevaluate_reused = false;
-  stomp.noise_update = motif::NoiseUpdate::GeometricDecay;
-  stomp.decay = 1.0;
-  stomp.sigma0 = 0.4;
-  const motif::ArmPlan<7> plan = planner.plan_stomp(goals[reachable.front()]->q, goals[reachable.back()]->q, stomp, 3);
+  const motif::ArmPlan<7> plan =
+      planner.plan_stomp(goals[reachable.front()]->q, goals[reachable.back()]->q, shelf::stomp_parameters(false), 3);
   ASSERT_TRUE(plan.valid);
   EXPECT_FALSE(motif::trajectory_collision_free(wam.chain, wam.capsules, planner.problem(goals[reachable.front()]->q,
                                                 goals[reachable.back()]->q).minimum_control(), scene))

@@ -1,0 +1,297 @@
+// PI2, policy improvement with path integrals (Theodorou, Buchli & Schaal 2010; seed sec
+// 3.2.3, eqs 3.15-3.21), with the seed's additions of sec 3.5.1: exploration noise adapted
+// from the probability-weighted rollouts (in the manner of PI2-CMA, Stulp & Sigaud 2012) and
+// reuse of the best rollouts, re-run at every iteration so that on a stochastic task a lucky
+// rollout cannot dominate.
+//
+// The policy has D dimensions, each a parameter vector theta_d in R^B acting through
+// per-timestep basis vectors g_t in R^B (t = 0..N-1; g_t are the rows of the N x B matrix G).
+// A rollout k runs the task with theta + eps_k (eps_k fixed over the episode) and reports a
+// cost per timestep q_{k,t} and a terminal cost phi_k. Then, per timestep,
+//   M_t = R^-1 g_t g_t' / (g_t' R^-1 g_t)                                      (3.18)
+//   J_{k,t} = phi_k + sum_{j>=t} q_{k,j} + 1/2 sum_{j>=t} sum_d (theta_d + M_j eps_{k,d})' R (...)  (3.19)
+//   P_{k,t} = exp(-h (J_{k,t} - min_k J) / (max_k J - min_k J)), normalised over k   (3.20)
+//   dtheta_t = sum_k P_{k,t} M_t eps_k,   dtheta = (1/N) sum_t dtheta_t             (3.21)
+// The min-max form of (3.20) replaces the temperature lambda, as in STOMP and the original
+// code. With CostToGo::PerTimestep the sums over j >= t in (3.19) shrink to j = t: on the
+// tracking system of eq 3.22 the update is then STOMP's (tested).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <numeric>
+#include <string_view>
+#include <vector>
+
+#include "motif/core/check.hpp"
+#include "motif/core/executor.hpp"
+#include "motif/core/random.hpp"
+#include "motif/core/status.hpp"
+#include "motif/core/types.hpp"
+
+namespace motif {
+
+/// Plug-in point: one episode of the user's task. run() executes the policy with parameters
+/// theta (D x B) and writes N + 1 costs: q_0 .. q_{N-1}, then the terminal cost. It may be
+/// stochastic, drawing only from `rng`; it must be const and safe to call concurrently.
+template <class T>
+concept Episode = requires(const T& task, const Eigen::MatrixXd& theta, Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> c) {
+  { task.run(theta, rng, c) };
+};
+
+enum class CostToGo {
+  Cumulative,   ///< eq 3.19: the current and all later costs (PI2 proper)
+  PerTimestep,  ///< the current cost only (STOMP's simplification, sec 3.2.3)
+};
+
+enum class Pi2Noise {
+  Constant,  ///< sigma stays sigma0
+  Shaped,    ///< adapted, eps_d ~ N(0, sigma_d^2 R^-1): one scale per dimension
+  Diagonal,  ///< adapted, eps_{d,b} ~ N(0, sigma_{d,b}^2): one scale per parameter
+};
+
+struct Pi2Parameters {
+  int rollouts = 10;             ///< K: new rollouts per iteration
+  int reused_rollouts = 0;       ///< best earlier rollouts kept ...
+  bool reevaluate_reused = true; ///< ... and run again every iteration (sec 3.5.1)
+  double sigma0 = 1.0;
+  Pi2Noise noise = Pi2Noise::Constant;
+  double adaptation_inertia = 0.5;  ///< weight of the new fit in the noise update
+  double min_sigma = 1e-6;
+  double h = 10.0;
+  double control_weight = 1.0;  ///< factor on the quadratic control term of eq 3.19
+  CostToGo cost_to_go = CostToGo::Cumulative;
+
+  void validate(std::string_view where) const {
+    detail::require_at_least(where, "params.rollouts", rollouts, 1);
+    detail::require_at_least(where, "params.reused_rollouts", reused_rollouts, 0);
+    detail::require_positive(where, "params.sigma0", sigma0);
+    detail::require_in_range(where, "params.adaptation_inertia", adaptation_inertia, 0.0, 1.0);
+    detail::require_non_negative(where, "params.min_sigma", min_sigma);
+    detail::require_positive(where, "params.h", h);
+    detail::require_non_negative(where, "params.control_weight", control_weight);
+  }
+};
+
+/// The PI2 update from given rollouts (no sampling, no task): the parameter change of eqs
+/// 3.18-3.21 for exploration noise `noise[k]` (D x B) and costs `costs` ((N + 1) x K, the
+/// last row terminal; PerTimestep ignores it), written into `update` (D x B). Also returns
+/// the per-timestep probabilities in `prob` (N x K) if given. r is R, r_inverse its inverse.
+inline void pi2_update(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r, const Eigen::MatrixXd& r_inverse,
+                       const Eigen::MatrixXd& theta,
+                       const std::vector<Eigen::MatrixXd>& noise, const Eigen::MatrixXd& costs,
+                       const Pi2Parameters& params, Eigen::MatrixXd& update, Eigen::MatrixXd* prob = nullptr) {
+  const Index n = basis.rows(), b = basis.cols(), d = theta.rows();
+  const auto k_count = static_cast<Index>(noise.size());
+  // u_t = R^-1 g_t and s_t = g_t' R^-1 g_t: M_t eps = u_t (g_t' eps) / s_t, and
+  // (theta + M_t eps)' R (theta + M_t eps) = theta' R theta + 2 (theta' g_t)(g_t' eps) / s_t + (g_t' eps)^2 / s_t.
+  const Eigen::MatrixXd u = r_inverse * basis.transpose();  // B x N
+  Eigen::VectorXd s(n);
+  for (Index t = 0; t < n; ++t) s(t) = basis.row(t).dot(u.col(t));
+  double theta_r_theta = 0.0;
+  for (Index i = 0; i < d; ++i) theta_r_theta += theta.row(i) * r * theta.row(i).transpose();
+  const Eigen::MatrixXd theta_g = theta * basis.transpose();  // D x N: theta_d' g_t
+  // Per-timestep cost of each rollout, control term included, then the cost-to-go.
+  Eigen::MatrixXd j(n, k_count);
+  for (Index k = 0; k < k_count; ++k) {
+    const Eigen::MatrixXd g_eps = noise[static_cast<std::size_t>(k)] * basis.transpose();  // D x N: g_t' eps_d
+    for (Index t = 0; t < n; ++t) {
+      double control = theta_r_theta;
+      for (Index i = 0; i < d; ++i) control += (2.0 * theta_g(i, t) * g_eps(i, t) + g_eps(i, t) * g_eps(i, t)) / s(t);
+      j(t, k) = costs(t, k) + 0.5 * params.control_weight * control;
+    }
+    if (params.cost_to_go == CostToGo::Cumulative) {
+      double acc = costs(n, k);  // terminal
+      for (Index t = n - 1; t >= 0; --t) j(t, k) = acc += j(t, k);
+    }
+  }
+  Eigen::MatrixXd p(n, k_count);
+  for (Index t = 0; t < n; ++t) {
+    const double lo = j.row(t).minCoeff(), range = j.row(t).maxCoeff() - lo;
+    for (Index k = 0; k < k_count; ++k) p(t, k) = range > 0.0 ? std::exp(-params.h * (j(t, k) - lo) / range) : 1.0;
+    p.row(t) /= p.row(t).sum();
+  }
+  // dtheta = (1/N) sum_t u_t sum_k P_{k,t} (g_t' eps_k) / s_t.
+  update.setZero(d, b);
+  for (Index k = 0; k < k_count; ++k) {
+    const Eigen::MatrixXd g_eps = noise[static_cast<std::size_t>(k)] * basis.transpose();  // D x N
+    for (Index t = 0; t < n; ++t) update += (p(t, k) / (s(t) * static_cast<double>(n))) * g_eps.col(t) * u.col(t).transpose();
+  }
+  if (prob) *prob = p;
+}
+
+template <class Task>
+class Pi2 {
+  static_assert(Episode<Task>,
+                "motif::Pi2: Task must have `void run(const Eigen::MatrixXd& theta, motif::Xoshiro256& rng, "
+                "Eigen::Ref<Eigen::VectorXd> costs) const` writing N + 1 costs");
+
+ public:
+  static constexpr std::string_view where = "motif::Pi2";
+
+  /// basis: N x B (row t is g_t); control: B x B symmetric positive definite R. The task is
+  /// held by reference and must outlive the optimiser.
+  Pi2(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& control, const Task& task, const Pi2Parameters& params = {})
+      : basis_(basis), task_(&task), params_(params) {
+    params_.validate(where);
+    if (basis.rows() < 1 || basis.cols() < 1) detail::fail_argument(where, "basis", "is empty");
+    detail::require_finite(where, "basis", basis);
+    detail::require_size(where, "control", control.rows(), basis.cols(), "rows");
+    detail::require_size(where, "control", control.cols(), basis.cols(), "columns");
+    detail::require_finite(where, "control", control);
+    Eigen::LLT<Eigen::MatrixXd> llt(control);
+    if (llt.info() != Eigen::Success || !control.isApprox(control.transpose()))
+      detail::fail_argument(where, "control", "must be symmetric positive definite");
+    for (Index t = 0; t < basis.rows(); ++t)
+      if (basis.row(t).isZero(0.0)) detail::fail_argument(where, "basis", "has a zero row " + detail::describe(t));
+    control_llt_ = llt;
+    r_ = control;
+    r_inverse_ = llt.solve(Eigen::MatrixXd::Identity(basis.cols(), basis.cols()));
+  }
+
+  /// Starts from theta0 (D x B) with the given seed.
+  void reset(const Eigen::MatrixXd& theta0, std::uint64_t seed) {
+    detail::require_size(where, "theta0", theta0.cols(), basis_.cols(), "columns");
+    detail::require_at_least(where, "theta0.rows()", theta0.rows(), 1);
+    detail::require_finite(where, "theta0", theta0);
+    theta_ = theta0;
+    seed_ = seed;
+    iteration_ = 0;
+    sigma_ = Eigen::MatrixXd::Constant(theta0.rows(), params_.noise == Pi2Noise::Diagonal ? basis_.cols() : 1, params_.sigma0);
+    const auto slots = static_cast<std::size_t>(params_.rollouts + params_.reused_rollouts);
+    noise_.assign(slots, Eigen::MatrixXd::Zero(theta0.rows(), basis_.cols()));
+    params_of_.assign(slots, theta0);
+    costs_.setZero(basis_.rows() + 1, static_cast<Index>(slots));
+    pool_.clear();
+    pool_costs_.clear();
+    evaluations_ = 0;
+  }
+
+  /// One iteration: sample, run the episodes (through the executor), update theta and the
+  /// noise, keep the best rollouts. Returns false if a cost was not finite (theta unchanged).
+  template <class Executor = SequentialExecutor>
+  bool step(Executor&& executor = {}) {
+    const auto fresh = static_cast<std::size_t>(params_.rollouts);
+    const std::size_t active = fresh + pool_.size();
+    for (std::size_t j = 0; j < pool_.size(); ++j) params_of_[fresh + j] = pool_[j];
+    executor.parallel_for(active, [&](std::size_t k, std::size_t) {
+      Xoshiro256 gen = rollout_stream(seed_, static_cast<std::uint64_t>(iteration_), k);
+      Eigen::MatrixXd& eps = noise_[k];
+      if (k < fresh) {
+        sample(gen, eps);
+        params_of_[k] = theta_ + eps;
+      } else {
+        eps = params_of_[k] - theta_;
+      }
+      if (k < fresh || params_.reevaluate_reused) {
+        Xoshiro256 episode = rollout_stream(~seed_, static_cast<std::uint64_t>(iteration_), k);
+        task_->run(params_of_[k], episode, costs_.col(static_cast<Index>(k)));
+      } else {
+        costs_.col(static_cast<Index>(k)) = pool_costs_[k - fresh];
+      }
+    });
+    evaluations_ += static_cast<long>(fresh + (params_.reevaluate_reused ? pool_.size() : 0));
+    if (!costs_.leftCols(static_cast<Index>(active)).allFinite()) return false;
+    const std::vector<Eigen::MatrixXd> noise(noise_.begin(), noise_.begin() + static_cast<std::ptrdiff_t>(active));
+    Eigen::MatrixXd prob;
+    pi2_update(basis_, r_, r_inverse_, theta_, noise, costs_.leftCols(static_cast<Index>(active)), params_, update_,
+               &prob);
+    // Trajectory probabilities from the rollouts' total costs (min-max, as per timestep),
+    // for the noise fit; the update above has moved theta, the fit uses the noise drawn.
+    const Eigen::VectorXd totals = costs_.leftCols(static_cast<Index>(active)).colwise().sum().transpose();
+    Eigen::VectorXd p(static_cast<Index>(active));
+    const double lo = totals.minCoeff(), range = totals.maxCoeff() - lo;
+    for (Index k = 0; k < p.size(); ++k) p(k) = range > 0.0 ? std::exp(-params_.h * (totals(k) - lo) / range) : 1.0;
+    p /= p.sum();
+    theta_ += update_;
+    adapt_noise(noise, p);
+    // Keep the best rollouts by their total cost, ties by index.
+    const std::size_t keep = std::min<std::size_t>(static_cast<std::size_t>(params_.reused_rollouts), active);
+    std::vector<std::size_t> order(active);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return totals(static_cast<Index>(a)) < totals(static_cast<Index>(b));
+    });
+    std::vector<Eigen::MatrixXd> pool;
+    std::vector<Eigen::VectorXd> pool_costs;
+    for (std::size_t j = 0; j < keep; ++j) {
+      pool.push_back(params_of_[order[j]]);
+      pool_costs.push_back(costs_.col(static_cast<Index>(order[j])));
+    }
+    pool_ = std::move(pool);
+    pool_costs_ = std::move(pool_costs);
+    ++iteration_;
+    return true;
+  }
+
+  /// Runs one noise-free episode of the current policy (for learning curves).
+  Eigen::VectorXd evaluate(std::uint64_t episode_seed) const {
+    Eigen::VectorXd c(basis_.rows() + 1);
+    Xoshiro256 rng(episode_seed);
+    task_->run(theta_, rng, c);
+    return c;
+  }
+
+  const Eigen::MatrixXd& theta() const noexcept { return theta_; }
+  const Eigen::MatrixXd& sigma() const noexcept { return sigma_; }  ///< D x 1, or D x B (Diagonal)
+  int iteration() const noexcept { return iteration_; }
+  long evaluations() const noexcept { return evaluations_; }  ///< episodes run so far
+  std::size_t kept() const noexcept { return pool_.size(); }
+  const Eigen::MatrixXd& r_inverse() const noexcept { return r_inverse_; }
+
+ private:
+  void sample(Xoshiro256& gen, Eigen::MatrixXd& eps) const {
+    for (Index i = 0; i < eps.rows(); ++i)
+      for (Index b = 0; b < eps.cols(); ++b) eps(i, b) = standard_normal(gen);
+    if (params_.noise == Pi2Noise::Diagonal) {
+      eps.array() *= sigma_.array();
+      return;
+    }
+    // eps_d = sigma_d L^-T z with R = L L': covariance sigma_d^2 R^-1.
+    for (Index i = 0; i < eps.rows(); ++i) {
+      Eigen::VectorXd z = eps.row(i).transpose();
+      control_llt_.matrixU().solveInPlace(z);
+      eps.row(i) = sigma_(i, 0) * z.transpose();
+    }
+  }
+
+  // PI2-CMA: the probability-weighted second moment of the noise, constrained to the shape
+  // of R^-1 (E[eps' R eps] = sigma^2 B) or to a diagonal.
+  void adapt_noise(const std::vector<Eigen::MatrixXd>& noise, const Eigen::VectorXd& p) {
+    if (params_.noise == Pi2Noise::Constant) return;
+    const double g = params_.adaptation_inertia;
+    const Eigen::MatrixXd& r = r_;
+    for (Index i = 0; i < theta_.rows(); ++i) {
+      if (params_.noise == Pi2Noise::Shaped) {
+        double fit = 0.0;
+        for (std::size_t k = 0; k < noise.size(); ++k)
+          fit += p(static_cast<Index>(k)) * noise[k].row(i) * r * noise[k].row(i).transpose();
+        fit = std::sqrt(fit / static_cast<double>(basis_.cols()));
+        sigma_(i, 0) = std::max(g * fit + (1.0 - g) * sigma_(i, 0), params_.min_sigma);
+      } else {
+        for (Index b = 0; b < basis_.cols(); ++b) {
+          double fit = 0.0;
+          for (std::size_t k = 0; k < noise.size(); ++k) fit += p(static_cast<Index>(k)) * noise[k](i, b) * noise[k](i, b);
+          sigma_(i, b) = std::max(g * std::sqrt(fit) + (1.0 - g) * sigma_(i, b), params_.min_sigma);
+        }
+      }
+    }
+  }
+
+  Eigen::MatrixXd basis_;
+  const Task* task_;
+  Pi2Parameters params_;
+  Eigen::LLT<Eigen::MatrixXd> control_llt_;
+  Eigen::MatrixXd r_, r_inverse_, theta_, sigma_, costs_, update_;
+  std::vector<Eigen::MatrixXd> noise_, params_of_, pool_;
+  std::vector<Eigen::VectorXd> pool_costs_;
+  std::uint64_t seed_ = 0;
+  int iteration_ = 0;
+  long evaluations_ = 0;
+};
+
+}  // namespace motif

@@ -18,6 +18,7 @@
 #include "motif/geometry/distance_field.hpp"
 #include "motif/geometry/height_map.hpp"
 #include "motif/planning/arm_planner.hpp"
+#include "motif/policy/pi2.hpp"
 #include "motif/robot/body.hpp"
 #include "motif/robot/chain.hpp"
 #include "motif/robot/ik.hpp"

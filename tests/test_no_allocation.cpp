@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <new>
 
+#include <motif/policy/pi2.hpp>
+
 #include "test_helpers.hpp"
 
 namespace {
@@ -54,6 +56,41 @@ TEST(NoAllocation, StompStepDynamicDof) {
 TEST(NoAllocation, StompStepThreadPool) {
   motif::ThreadPool pool(2);
   expect_no_allocation_in_step<7>(pool, 5);
+}
+
+// An episode that allocates nothing itself: q_t = sum_d (g_t' theta_d - 1)^2.
+struct LoopTask {
+  Eigen::MatrixXd basis;
+  void run(const Eigen::MatrixXd& theta, motif::Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> c) const {
+    for (Eigen::Index t = 0; t < basis.rows(); ++t) {
+      c(t) = 0.0;
+      for (Eigen::Index d = 0; d < theta.rows(); ++d) {
+        const double y = basis.row(t).dot(theta.row(d)) - 1.0;
+        c(t) += y * y;
+      }
+    }
+    c(basis.rows()) = 0.01 * rng.uniform();
+  }
+};
+
+TEST(NoAllocation, Pi2Step) {
+  for (const auto noise : {motif::Pi2Noise::Shaped, motif::Pi2Noise::Diagonal}) {
+    const LoopTask task{Eigen::MatrixXd::Constant(30, 6, 0.2)};
+    motif::Pi2Parameters p;
+    p.rollouts = 8;
+    p.reused_rollouts = 3;
+    p.noise = noise;
+    motif::Pi2<LoopTask> pi2(task.basis, Eigen::MatrixXd::Identity(6, 6), task, p);
+    pi2.reset(Eigen::MatrixXd::Zero(3, 6), 1);
+    ASSERT_TRUE(pi2.step());
+    const long before = allocations.load();
+    Eigen::internal::set_is_malloc_allowed(false);
+    bool ok = true;
+    for (int i = 0; i < 5; ++i) ok = ok && pi2.step();
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(allocations.load() - before, 0);
+  }
 }
 
 TEST(NoAllocation, CounterWorks) {

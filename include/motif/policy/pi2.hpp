@@ -77,51 +77,89 @@ struct Pi2Parameters {
   }
 };
 
+namespace detail {
+
+/// Scratch of the PI2 update, sized once (no allocation per iteration).
+struct Pi2Workspace {
+  Eigen::MatrixXd u;        // B x N: R^-1 g_t
+  Eigen::VectorXd s;        // N: g_t' R^-1 g_t
+  Eigen::MatrixXd theta_g;  // D x N: theta_d' g_t
+  Eigen::MatrixXd j, p;     // N x K: cost-to-go, probabilities
+  Eigen::VectorXd r_theta;  // B: R theta_d
+  std::vector<Eigen::MatrixXd> g_eps;  // per rollout, D x N: g_t' eps_d
+
+  void prepare(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r_inverse, Index dims, std::size_t rollouts) {
+    const Index n = basis.rows();
+    u = r_inverse * basis.transpose();
+    s.resize(n);
+    for (Index t = 0; t < n; ++t) s(t) = basis.row(t).dot(u.col(t));
+    theta_g.resize(dims, n);
+    r_theta.resize(basis.cols());
+    j.resize(n, static_cast<Index>(rollouts));
+    p.resize(n, static_cast<Index>(rollouts));
+    g_eps.assign(rollouts, Eigen::MatrixXd(dims, n));
+  }
+};
+
+// The update of eqs 3.18-3.21 for the first `count` rollouts; the workspace must be prepared.
+template <class Noise, class Costs>
+void pi2_update_into(Pi2Workspace& w, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r, const Eigen::MatrixXd& theta,
+                     const Noise& noise, std::size_t count, const Eigen::MatrixBase<Costs>& costs,
+                     const Pi2Parameters& params, Eigen::MatrixXd& update) {
+  const Index n = basis.rows(), d = theta.rows();
+  const auto k_count = static_cast<Index>(count);
+  // M_t eps = u_t (g_t' eps) / s_t, and (theta + M_t eps)' R (theta + M_t eps) =
+  // theta' R theta + 2 (theta' g_t)(g_t' eps) / s_t + (g_t' eps)^2 / s_t.
+  double theta_r_theta = 0.0;
+  for (Index i = 0; i < d; ++i) {
+    w.r_theta.noalias() = r * theta.row(i).transpose();
+    theta_r_theta += theta.row(i).dot(w.r_theta.transpose());
+  }
+  w.theta_g.noalias() = theta * basis.transpose();
+  for (Index k = 0; k < k_count; ++k) {
+    Eigen::MatrixXd& g_eps = w.g_eps[static_cast<std::size_t>(k)];
+    g_eps.noalias() = noise[static_cast<std::size_t>(k)] * basis.transpose();
+    for (Index t = 0; t < n; ++t) {
+      double control = theta_r_theta;
+      for (Index i = 0; i < d; ++i) control += (2.0 * w.theta_g(i, t) * g_eps(i, t) + g_eps(i, t) * g_eps(i, t)) / w.s(t);
+      w.j(t, k) = costs(t, k) + 0.5 * params.control_weight * control;
+    }
+    if (params.cost_to_go == CostToGo::Cumulative) {
+      double acc = costs(n, k);  // terminal
+      for (Index t = n - 1; t >= 0; --t) w.j(t, k) = acc += w.j(t, k);
+    }
+  }
+  for (Index t = 0; t < n; ++t) {
+    const double lo = w.j.row(t).head(k_count).minCoeff(), range = w.j.row(t).head(k_count).maxCoeff() - lo;
+    double sum = 0.0;
+    for (Index k = 0; k < k_count; ++k) sum += w.p(t, k) = range > 0.0 ? std::exp(-params.h * (w.j(t, k) - lo) / range) : 1.0;
+    w.p.row(t).head(k_count) /= sum;
+  }
+  // dtheta = (1/N) sum_t u_t sum_k P_{k,t} (g_t' eps_k) / s_t, one rank-one term per t.
+  update.setZero(d, basis.cols());
+  for (Index t = 0; t < n; ++t) {
+    const double scale = 1.0 / (w.s(t) * static_cast<double>(n));
+    for (Index i = 0; i < d; ++i) {
+      double a = 0.0;
+      for (Index k = 0; k < k_count; ++k) a += w.p(t, k) * w.g_eps[static_cast<std::size_t>(k)](i, t);
+      update.row(i) += (scale * a) * w.u.col(t).transpose();
+    }
+  }
+}
+
+}  // namespace detail
+
 /// The PI2 update from given rollouts (no sampling, no task): the parameter change of eqs
 /// 3.18-3.21 for exploration noise `noise[k]` (D x B) and costs `costs` ((N + 1) x K, the
 /// last row terminal; PerTimestep ignores it), written into `update` (D x B). Also returns
 /// the per-timestep probabilities in `prob` (N x K) if given. r is R, r_inverse its inverse.
 inline void pi2_update(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r, const Eigen::MatrixXd& r_inverse,
-                       const Eigen::MatrixXd& theta,
-                       const std::vector<Eigen::MatrixXd>& noise, const Eigen::MatrixXd& costs,
+                       const Eigen::MatrixXd& theta, const std::vector<Eigen::MatrixXd>& noise, const Eigen::MatrixXd& costs,
                        const Pi2Parameters& params, Eigen::MatrixXd& update, Eigen::MatrixXd* prob = nullptr) {
-  const Index n = basis.rows(), b = basis.cols(), d = theta.rows();
-  const auto k_count = static_cast<Index>(noise.size());
-  // u_t = R^-1 g_t and s_t = g_t' R^-1 g_t: M_t eps = u_t (g_t' eps) / s_t, and
-  // (theta + M_t eps)' R (theta + M_t eps) = theta' R theta + 2 (theta' g_t)(g_t' eps) / s_t + (g_t' eps)^2 / s_t.
-  const Eigen::MatrixXd u = r_inverse * basis.transpose();  // B x N
-  Eigen::VectorXd s(n);
-  for (Index t = 0; t < n; ++t) s(t) = basis.row(t).dot(u.col(t));
-  double theta_r_theta = 0.0;
-  for (Index i = 0; i < d; ++i) theta_r_theta += theta.row(i) * r * theta.row(i).transpose();
-  const Eigen::MatrixXd theta_g = theta * basis.transpose();  // D x N: theta_d' g_t
-  // Per-timestep cost of each rollout, control term included, then the cost-to-go.
-  Eigen::MatrixXd j(n, k_count);
-  for (Index k = 0; k < k_count; ++k) {
-    const Eigen::MatrixXd g_eps = noise[static_cast<std::size_t>(k)] * basis.transpose();  // D x N: g_t' eps_d
-    for (Index t = 0; t < n; ++t) {
-      double control = theta_r_theta;
-      for (Index i = 0; i < d; ++i) control += (2.0 * theta_g(i, t) * g_eps(i, t) + g_eps(i, t) * g_eps(i, t)) / s(t);
-      j(t, k) = costs(t, k) + 0.5 * params.control_weight * control;
-    }
-    if (params.cost_to_go == CostToGo::Cumulative) {
-      double acc = costs(n, k);  // terminal
-      for (Index t = n - 1; t >= 0; --t) j(t, k) = acc += j(t, k);
-    }
-  }
-  Eigen::MatrixXd p(n, k_count);
-  for (Index t = 0; t < n; ++t) {
-    const double lo = j.row(t).minCoeff(), range = j.row(t).maxCoeff() - lo;
-    for (Index k = 0; k < k_count; ++k) p(t, k) = range > 0.0 ? std::exp(-params.h * (j(t, k) - lo) / range) : 1.0;
-    p.row(t) /= p.row(t).sum();
-  }
-  // dtheta = (1/N) sum_t u_t sum_k P_{k,t} (g_t' eps_k) / s_t.
-  update.setZero(d, b);
-  for (Index k = 0; k < k_count; ++k) {
-    const Eigen::MatrixXd g_eps = noise[static_cast<std::size_t>(k)] * basis.transpose();  // D x N
-    for (Index t = 0; t < n; ++t) update += (p(t, k) / (s(t) * static_cast<double>(n))) * g_eps.col(t) * u.col(t).transpose();
-  }
-  if (prob) *prob = p;
+  detail::Pi2Workspace w;
+  w.prepare(basis, r_inverse, theta.rows(), noise.size());
+  detail::pi2_update_into(w, basis, r, theta, noise, noise.size(), costs, params, update);
+  if (prob) *prob = w.p;
 }
 
 template <class Task>
@@ -153,7 +191,8 @@ class Pi2 {
     r_inverse_ = llt.solve(Eigen::MatrixXd::Identity(basis.cols(), basis.cols()));
   }
 
-  /// Starts from theta0 (D x B) with the given seed.
+  /// Starts from theta0 (D x B) with the given seed. Sizes the workspace; step() then
+  /// allocates nothing (the task's own episodes aside).
   void reset(const Eigen::MatrixXd& theta0, std::uint64_t seed) {
     detail::require_size(where, "theta0", theta0.cols(), basis_.cols(), "columns");
     detail::require_at_least(where, "theta0.rows()", theta0.rows(), 1);
@@ -163,11 +202,19 @@ class Pi2 {
     iteration_ = 0;
     sigma_ = Eigen::MatrixXd::Constant(theta0.rows(), params_.noise == Pi2Noise::Diagonal ? basis_.cols() : 1, params_.sigma0);
     const auto slots = static_cast<std::size_t>(params_.rollouts + params_.reused_rollouts);
-    noise_.assign(slots, Eigen::MatrixXd::Zero(theta0.rows(), basis_.cols()));
+    const Index b = basis_.cols();
+    noise_.assign(slots, Eigen::MatrixXd::Zero(theta0.rows(), b));
     params_of_.assign(slots, theta0);
+    scratch_.assign(slots, Eigen::VectorXd::Zero(b));
     costs_.setZero(basis_.rows() + 1, static_cast<Index>(slots));
-    pool_.clear();
-    pool_costs_.clear();
+    pool_.assign(static_cast<std::size_t>(params_.reused_rollouts), theta0);
+    pool_costs_.setZero(basis_.rows() + 1, params_.reused_rollouts);
+    pool_count_ = 0;
+    totals_.setZero(static_cast<Index>(slots));
+    traj_prob_.setZero(static_cast<Index>(slots));
+    order_.resize(slots);
+    update_.setZero(theta0.rows(), b);
+    work_.prepare(basis_, r_inverse_, theta0.rows(), slots);
     evaluations_ = 0;
   }
 
@@ -176,13 +223,14 @@ class Pi2 {
   template <class Executor = SequentialExecutor>
   bool step(Executor&& executor = {}) {
     const auto fresh = static_cast<std::size_t>(params_.rollouts);
-    const std::size_t active = fresh + pool_.size();
-    for (std::size_t j = 0; j < pool_.size(); ++j) params_of_[fresh + j] = pool_[j];
+    const std::size_t active = fresh + pool_count_;
+    const auto act = static_cast<Index>(active);
+    for (std::size_t j = 0; j < pool_count_; ++j) params_of_[fresh + j] = pool_[j];
     executor.parallel_for(active, [&](std::size_t k, std::size_t) {
       Xoshiro256 gen = rollout_stream(seed_, static_cast<std::uint64_t>(iteration_), k);
       Eigen::MatrixXd& eps = noise_[k];
       if (k < fresh) {
-        sample(gen, eps);
+        sample(gen, eps, scratch_[k]);
         params_of_[k] = theta_ + eps;
       } else {
         eps = params_of_[k] - theta_;
@@ -191,39 +239,33 @@ class Pi2 {
         Xoshiro256 episode = rollout_stream(~seed_, static_cast<std::uint64_t>(iteration_), k);
         task_->run(params_of_[k], episode, costs_.col(static_cast<Index>(k)));
       } else {
-        costs_.col(static_cast<Index>(k)) = pool_costs_[k - fresh];
+        costs_.col(static_cast<Index>(k)) = pool_costs_.col(static_cast<Index>(k - fresh));
       }
     });
-    evaluations_ += static_cast<long>(fresh + (params_.reevaluate_reused ? pool_.size() : 0));
-    if (!costs_.leftCols(static_cast<Index>(active)).allFinite()) return false;
-    const std::vector<Eigen::MatrixXd> noise(noise_.begin(), noise_.begin() + static_cast<std::ptrdiff_t>(active));
-    Eigen::MatrixXd prob;
-    pi2_update(basis_, r_, r_inverse_, theta_, noise, costs_.leftCols(static_cast<Index>(active)), params_, update_,
-               &prob);
-    // Trajectory probabilities from the rollouts' total costs (min-max, as per timestep),
-    // for the noise fit; the update above has moved theta, the fit uses the noise drawn.
-    const Eigen::VectorXd totals = costs_.leftCols(static_cast<Index>(active)).colwise().sum().transpose();
-    Eigen::VectorXd p(static_cast<Index>(active));
-    const double lo = totals.minCoeff(), range = totals.maxCoeff() - lo;
-    for (Index k = 0; k < p.size(); ++k) p(k) = range > 0.0 ? std::exp(-params_.h * (totals(k) - lo) / range) : 1.0;
-    p /= p.sum();
+    evaluations_ += static_cast<long>(fresh + (params_.reevaluate_reused ? pool_count_ : 0));
+    if (!costs_.leftCols(act).allFinite()) return false;
+    detail::pi2_update_into(work_, basis_, r_, theta_, noise_, active, costs_.leftCols(act), params_, update_);
+    // Trajectory probabilities of the rollouts' total costs (min-max, as per timestep), for
+    // the noise fit and the choice of rollouts to keep.
+    totals_.head(act) = costs_.leftCols(act).colwise().sum().transpose();
+    const double lo = totals_.head(act).minCoeff(), range = totals_.head(act).maxCoeff() - lo;
+    for (Index k = 0; k < act; ++k) traj_prob_(k) = range > 0.0 ? std::exp(-params_.h * (totals_(k) - lo) / range) : 1.0;
+    traj_prob_.head(act) /= traj_prob_.head(act).sum();
     theta_ += update_;
-    adapt_noise(noise, p);
+    adapt_noise(active);
     // Keep the best rollouts by their total cost, ties by index.
-    const std::size_t keep = std::min<std::size_t>(static_cast<std::size_t>(params_.reused_rollouts), active);
-    std::vector<std::size_t> order(active);
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return totals(static_cast<Index>(a)) < totals(static_cast<Index>(b));
+    const std::size_t keep = std::min<std::size_t>(pool_.size(), active);
+    std::iota(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(active), std::size_t{0});
+    // (std::sort with an index tie-break: stable_sort would allocate a buffer.)
+    std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(active), [&](std::size_t a, std::size_t b) {
+      const double ca = totals_(static_cast<Index>(a)), cb = totals_(static_cast<Index>(b));
+      return ca < cb || (ca == cb && a < b);
     });
-    std::vector<Eigen::MatrixXd> pool;
-    std::vector<Eigen::VectorXd> pool_costs;
     for (std::size_t j = 0; j < keep; ++j) {
-      pool.push_back(params_of_[order[j]]);
-      pool_costs.push_back(costs_.col(static_cast<Index>(order[j])));
+      pool_[j] = params_of_[order_[j]];
+      pool_costs_.col(static_cast<Index>(j)) = costs_.col(static_cast<Index>(order_[j]));
     }
-    pool_ = std::move(pool);
-    pool_costs_ = std::move(pool_costs);
+    pool_count_ = keep;
     ++iteration_;
     return true;
   }
@@ -240,11 +282,11 @@ class Pi2 {
   const Eigen::MatrixXd& sigma() const noexcept { return sigma_; }  ///< D x 1, or D x B (Diagonal)
   int iteration() const noexcept { return iteration_; }
   long evaluations() const noexcept { return evaluations_; }  ///< episodes run so far
-  std::size_t kept() const noexcept { return pool_.size(); }
+  std::size_t kept() const noexcept { return pool_count_; }
   const Eigen::MatrixXd& r_inverse() const noexcept { return r_inverse_; }
 
  private:
-  void sample(Xoshiro256& gen, Eigen::MatrixXd& eps) const {
+  void sample(Xoshiro256& gen, Eigen::MatrixXd& eps, Eigen::VectorXd& z) const {
     for (Index i = 0; i < eps.rows(); ++i)
       for (Index b = 0; b < eps.cols(); ++b) eps(i, b) = standard_normal(gen);
     if (params_.noise == Pi2Noise::Diagonal) {
@@ -253,7 +295,7 @@ class Pi2 {
     }
     // eps_d = sigma_d L^-T z with R = L L': covariance sigma_d^2 R^-1.
     for (Index i = 0; i < eps.rows(); ++i) {
-      Eigen::VectorXd z = eps.row(i).transpose();
+      z = eps.row(i).transpose();
       control_llt_.matrixU().solveInPlace(z);
       eps.row(i) = sigma_(i, 0) * z.transpose();
     }
@@ -261,21 +303,24 @@ class Pi2 {
 
   // PI2-CMA: the probability-weighted second moment of the noise, constrained to the shape
   // of R^-1 (E[eps' R eps] = sigma^2 B) or to a diagonal.
-  void adapt_noise(const std::vector<Eigen::MatrixXd>& noise, const Eigen::VectorXd& p) {
+  void adapt_noise(std::size_t active) {
     if (params_.noise == Pi2Noise::Constant) return;
     const double g = params_.adaptation_inertia;
-    const Eigen::MatrixXd& r = r_;
+    Eigen::VectorXd& r_eps = scratch_[0];  // free again after the rollouts
     for (Index i = 0; i < theta_.rows(); ++i) {
       if (params_.noise == Pi2Noise::Shaped) {
         double fit = 0.0;
-        for (std::size_t k = 0; k < noise.size(); ++k)
-          fit += p(static_cast<Index>(k)) * noise[k].row(i) * r * noise[k].row(i).transpose();
+        for (std::size_t k = 0; k < active; ++k) {
+          r_eps.noalias() = r_ * noise_[k].row(i).transpose();
+          fit += traj_prob_(static_cast<Index>(k)) * noise_[k].row(i).dot(r_eps.transpose());
+        }
         fit = std::sqrt(fit / static_cast<double>(basis_.cols()));
         sigma_(i, 0) = std::max(g * fit + (1.0 - g) * sigma_(i, 0), params_.min_sigma);
       } else {
         for (Index b = 0; b < basis_.cols(); ++b) {
           double fit = 0.0;
-          for (std::size_t k = 0; k < noise.size(); ++k) fit += p(static_cast<Index>(k)) * noise[k](i, b) * noise[k](i, b);
+          for (std::size_t k = 0; k < active; ++k)
+            fit += traj_prob_(static_cast<Index>(k)) * noise_[k](i, b) * noise_[k](i, b);
           sigma_(i, b) = std::max(g * std::sqrt(fit) + (1.0 - g) * sigma_(i, b), params_.min_sigma);
         }
       }
@@ -286,9 +331,13 @@ class Pi2 {
   const Task* task_;
   Pi2Parameters params_;
   Eigen::LLT<Eigen::MatrixXd> control_llt_;
-  Eigen::MatrixXd r_, r_inverse_, theta_, sigma_, costs_, update_;
+  Eigen::MatrixXd r_, r_inverse_, theta_, sigma_, costs_, pool_costs_, update_;
+  Eigen::VectorXd totals_, traj_prob_;
   std::vector<Eigen::MatrixXd> noise_, params_of_, pool_;
-  std::vector<Eigen::VectorXd> pool_costs_;
+  std::vector<Eigen::VectorXd> scratch_;  // per rollout
+  std::vector<std::size_t> order_;
+  std::size_t pool_count_ = 0;
+  detail::Pi2Workspace work_;
   std::uint64_t seed_ = 0;
   int iteration_ = 0;
   long evaluations_ = 0;

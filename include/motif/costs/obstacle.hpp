@@ -74,19 +74,18 @@ class ObstacleCost {
         ws.dcenter.template block<3, 1>(3 * s, next) += k * u;
         ws.dcenter.template block<3, 1>(3 * s, prev) -= k * u;
       }
-    // Chain rule through each column's sphere Jacobians.
+    // Chain rule through each column's sphere Jacobians (axes and joint points kept by fill).
     grad.setZero();
     for (Index t = 0; t < T; ++t) {
       if (ws.dcenter.col(t).isZero(0.0)) continue;
-      forward_kinematics(chain_, x.col(t), ws.data);
       for (Index s = 0; s < S(); ++s) {
         const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
         const Eigen::Vector3d gc = ws.dcenter.template block<3, 1>(3 * s, t);
         if (b.link == 0 || gc.isZero(0.0)) continue;
         const Eigen::Vector3d c = ws.centers.template block<3, 1>(3 * s, t);
         for (Index i = 0; i < b.link; ++i) {
-          const auto k = static_cast<std::size_t>(i);
-          grad(i, t) += gc.dot(ws.data.axis[k].cross(c - ws.data.joint_point[k]));
+          const Eigen::Vector3d axis = ws.axes.template block<3, 1>(3 * i, t);
+          grad(i, t) += gc.dot(axis.cross(c - ws.joint_points.template block<3, 1>(3 * i, t)));
         }
       }
     }
@@ -104,6 +103,7 @@ class ObstacleCost {
   struct Workspace {
     ChainData<Dof> data;
     Eigen::MatrixXd centers, depth, field_gradient, dcenter;
+    Eigen::MatrixXd axes, joint_points;  // 3 Dof x T, for the gradient
   };
   Index S() const noexcept { return static_cast<Index>(spheres_.size()); }
 
@@ -120,10 +120,19 @@ class ObstacleCost {
     ws.data.resize(chain_.dof());
     ws.centers.resize(3 * S(), T);
     ws.depth.resize(S(), T);
-    if (gradients) ws.field_gradient.resize(3 * S(), T);
+    if (gradients) {
+      ws.field_gradient.resize(3 * S(), T);
+      ws.axes.resize(3 * chain_.dof(), T);
+      ws.joint_points.resize(3 * chain_.dof(), T);
+    }
     Eigen::Vector3d g;
     for (Index t = 0; t < T; ++t) {
       forward_kinematics(chain_, x.col(t), ws.data);
+      if (gradients)
+        for (Index i = 0; i < chain_.dof(); ++i) {
+          ws.axes.template block<3, 1>(3 * i, t) = ws.data.axis[static_cast<std::size_t>(i)];
+          ws.joint_points.template block<3, 1>(3 * i, t) = ws.data.joint_point[static_cast<std::size_t>(i)];
+        }
       for (Index s = 0; s < S(); ++s) {
         const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
         const Eigen::Vector3d c = b.link == 0 ? b.center

@@ -31,6 +31,19 @@ else()
   message(STATUS "motif: FCL not found; motif::fcl and the collision tests are not available")
 endif()
 
+# MuJoCo (Debian's libmujoco-dev) runs the contact tasks of motif_pi2_tasks: an optional
+# dependency of the examples, their tests and benchmarks only, never of the library.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  add_library(motif_mujoco INTERFACE)
+  target_include_directories(motif_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+  target_link_libraries(motif_mujoco INTERFACE motif ${MUJOCO_LIBRARY})
+  target_compile_definitions(motif_mujoco INTERFACE MOTIF_MUJOCO_MODELS="${PROJECT_SOURCE_DIR}/examples/mujoco")
+else()
+  message(STATUS "motif: MuJoCo not found; motif_pi2_tasks and its tests are skipped")
+endif()
+
 install(TARGETS motif EXPORT motifTargets)
 install(DIRECTORY include/motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT motifTargets NAMESPACE motif:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motif)

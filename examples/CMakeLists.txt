@@ -30,3 +30,13 @@ if(TARGET motif::fcl)
 else()
   message(STATUS "motif: FCL not found; motif_wam_shelf (the shelf experiment) is skipped")
 endif()
+
+if(TARGET motif_mujoco)
+  add_executable(motif_pi2_tasks pi2_tasks.cpp)
+  target_link_libraries(motif_pi2_tasks PRIVATE motif_mujoco motif_warnings)
+  if(MOTIF_BUILD_TESTS)
+    add_test(NAME example_pi2_tasks
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_pi2_tasks> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_pi2
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pi2_tasks.cmake)
+  endif()
+endif()

@@ -49,3 +49,9 @@ if(TARGET motif::fcl)
   target_link_libraries(test_wam_shelf PRIVATE motif::fcl motif_warnings GTest::gtest GTest::gtest_main)
   gtest_discover_tests(test_wam_shelf DISCOVERY_TIMEOUT 60)
 endif()
+
+# The MuJoCo contact tasks of motif_pi2_tasks (examples/), when MuJoCo is installed.
+if(TARGET motif_mujoco)
+  motif_test(test_pi2_tasks test_pi2_tasks.cpp)
+  target_link_libraries(test_pi2_tasks PRIVATE motif_mujoco)
+endif()

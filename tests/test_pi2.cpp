@@ -156,6 +156,8 @@ TEST(Pi2, ConvergesToTheQuadraticOptimum) {
     for (int i = 0; i < 400; ++i) ASSERT_TRUE(pi2.step());
     const Eigen::VectorXd theta = pi2.theta().row(0).transpose();
     const double found = cost(theta);
+    // Eq 3.26's fit shrinks the exploration as the policy settles.
+    EXPECT_LT(pi2.sigma()(0, 0), 0.2 * p.sigma0);
     std::printf("quadratic (%s): start %.4f, PI2 %.6f, optimum %.6f\n",
                 mode == motif::CostToGo::Cumulative ? "cumulative" : "per timestep", start, found, optimum);
     // Cumulative costs make early timesteps' probabilities depend on all later noise, so PI2
@@ -214,4 +216,38 @@ TEST(Pi2, BadInput) {
   motif::Pi2<Tracking> pi2(task.basis, Eigen::MatrixXd::Identity(3, 3), task);
   EXPECT_THROW(pi2.reset(Eigen::MatrixXd::Zero(1, 4), 1), std::invalid_argument);
   EXPECT_THROW(pi2.reset(Eigen::MatrixXd::Constant(1, 3, std::nan("")), 1), std::invalid_argument);
+}
+
+// Shaped noise adaptation (eq 3.26, as STOMP's) with a non-trivial R. The task only cares
+// about the profile's mean (like a force that only has to be large enough on average), so
+// the winning rollouts differ from the losers in their slow components. Eq 3.26 weighs the
+// noise by R^-1, i.e. by exactly those components, and shrinks sigma as the policy settles; a
+// fit of eps' R eps / B (a chi-square of B degrees of freedom for every rollout, whichever
+// wins) stays near sigma0.
+struct MeanTarget {
+  Index n;
+  void run(const Eigen::MatrixXd& theta, motif::Xoshiro256&, Eigen::Ref<Eigen::VectorXd> c) const {
+    const double e = theta.row(0).mean() - 1.0;
+    c.head(n).setConstant(e * e);
+    c(n) = 0.0;
+  }
+};
+
+TEST(Pi2, ShapedNoiseShrinksWithAnAccelerationControlCost) {
+  const Index n = 30;
+  motif::ControlCost<1> control(Eigen::Matrix<double, 1, 1>(0.0), Eigen::Matrix<double, 1, 1>(0.0), n, 1.0,
+                                motif::Smoothness{});
+  const Eigen::MatrixXd r = control.dense();
+  const MeanTarget task{n};
+  motif::Pi2Parameters p;
+  p.rollouts = 10;
+  p.sigma0 = 0.02;  // R^-1 of this acceleration cost has diagonal entries of order 10^3
+  p.noise = motif::Pi2Noise::Shaped;
+  p.control_weight = 0.0;
+  motif::Pi2<MeanTarget> pi2(Eigen::MatrixXd::Identity(n, n), r, task, p);
+  pi2.reset(Eigen::MatrixXd::Zero(1, n), 5);
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(pi2.step());
+  std::printf("mean target: sigma %.5f of %.5f, mean %.4f\n", pi2.sigma()(0, 0), p.sigma0, pi2.theta().mean());
+  EXPECT_LT(pi2.sigma()(0, 0), 0.3 * p.sigma0);
+  EXPECT_NEAR(pi2.theta().mean(), 1.0, 0.05);
 }

@@ -189,6 +189,7 @@ class Pi2 {
     control_llt_ = llt;
     r_ = control;
     r_inverse_ = llt.solve(Eigen::MatrixXd::Identity(basis.cols(), basis.cols()));
+    r_inverse_frobenius_squared_ = r_inverse_.squaredNorm();
   }
 
   /// Starts from theta0 (D x B) with the given seed. Sizes the workspace; step() then
@@ -302,19 +303,23 @@ class Pi2 {
   }
 
   // PI2-CMA: the probability-weighted second moment of the noise, constrained to the shape
-  // of R^-1 (E[eps' R eps] = sigma^2 B) or to a diagonal.
+  // of R^-1 as STOMP's (eq 3.26) or to a diagonal.
   void adapt_noise(std::size_t active) {
     if (params_.noise == Pi2Noise::Constant) return;
     const double g = params_.adaptation_inertia;
     Eigen::VectorXd& r_eps = scratch_[0];  // free again after the rollouts
     for (Index i = 0; i < theta_.rows(); ++i) {
       if (params_.noise == Pi2Noise::Shaped) {
+        // Eqs 3.25-3.26: the least-squares sigma^2 with sum_k P_k eps_k eps_k' ~ sigma^2 R^-1
+        // (Frobenius), i.e. sum_k P_k eps_k' R^-1 eps_k / ||R^-1||_F^2. (The likelihood form
+        // eps' R eps / B would hardly move: it is a chi-square of B degrees of freedom for
+        // every rollout, whichever the probabilities favour.)
         double fit = 0.0;
         for (std::size_t k = 0; k < active; ++k) {
-          r_eps.noalias() = r_ * noise_[k].row(i).transpose();
+          r_eps.noalias() = r_inverse_ * noise_[k].row(i).transpose();
           fit += traj_prob_(static_cast<Index>(k)) * noise_[k].row(i).dot(r_eps.transpose());
         }
-        fit = std::sqrt(fit / static_cast<double>(basis_.cols()));
+        fit = std::sqrt(fit / r_inverse_frobenius_squared_);
         sigma_(i, 0) = std::max(g * fit + (1.0 - g) * sigma_(i, 0), params_.min_sigma);
       } else {
         for (Index b = 0; b < basis_.cols(); ++b) {
@@ -333,6 +338,7 @@ class Pi2 {
   Eigen::LLT<Eigen::MatrixXd> control_llt_;
   Eigen::MatrixXd r_, r_inverse_, theta_, sigma_, costs_, pool_costs_, update_;
   Eigen::VectorXd totals_, traj_prob_;
+  double r_inverse_frobenius_squared_ = 1.0;
   std::vector<Eigen::MatrixXd> noise_, params_of_, pool_;
   std::vector<Eigen::VectorXd> scratch_;  // per rollout
   std::vector<std::size_t> order_;

@@ -33,9 +33,12 @@ endif()
 
 # MuJoCo (Debian's libmujoco-dev) runs the contact tasks of motif_pi2_tasks: an optional
 # dependency of the examples, their tests and benchmarks only, never of the library.
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-find_library(MUJOCO_LIBRARY mujoco)
-if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+option(MOTIF_USE_MUJOCO "Build the MuJoCo examples, tests and benchmarks if MuJoCo is found" ON)
+if(MOTIF_USE_MUJOCO)
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(MUJOCO_LIBRARY mujoco)
+endif()
+if(MOTIF_USE_MUJOCO AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
   add_library(motif_mujoco INTERFACE)
   target_include_directories(motif_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(motif_mujoco INTERFACE motif ${MUJOCO_LIBRARY})

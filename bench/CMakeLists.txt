@@ -17,3 +17,9 @@ if(TARGET motif::fcl)
   target_include_directories(motif_bench PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(motif_bench PRIVATE motif::fcl)
 endif()
+
+# The MuJoCo contact tasks (examples/) when MuJoCo is installed.
+if(TARGET motif_mujoco)
+  target_sources(motif_bench PRIVATE bench_mujoco.cpp)
+  target_link_libraries(motif_bench PRIVATE motif_mujoco)
+endif()

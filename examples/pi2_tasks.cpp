@@ -1,15 +1,16 @@
 // motif_pi2_tasks: PI2 learns force-control policies for two contact tasks in MuJoCo (seed
 // sec 3.5.2): opening a door with a lever handle and grasping a thin pen from a table.
 //
-//   motif_pi2_tasks [--out DIR] [--threads T] [--runs R] [--iterations I] [--quick]
+//   motif_pi2_tasks [--out DIR] [--threads T] [--runs R] [--iterations I]
+//                   [--stochastic-iterations I] [--quick]
 //
 // writes DIR/pi2_tasks.json (read by examples/plot_pi2_tasks.py) and prints the seed's numbers
 // beside ours. Per task: the zero-force replay of the demonstration (baseline), learning until
 // every rollout of an iteration succeeds (the seed's stopping rule) with a learning curve of
 // the noise-free policy, and the final policy evaluated on fresh episodes. The stochastic pen
-// (random pen offset and friction) is learned R times with and without re-evaluating the
-// reused rollouts (sec 3.5.1); the fixed-pen policy is tested on a grid of pen offsets and
-// yaw errors (Fig 3.17).
+// (random pen offset and friction) is learned R times for a fixed number of iterations with
+// and without re-evaluating the reused rollouts (sec 3.5.1); the fixed-pen policy is tested
+// on a grid of pen offsets and yaw errors (Fig 3.17).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,7 +44,8 @@ struct Options {
   std::filesystem::path models = MOTIF_MUJOCO_MODELS;
   std::size_t threads = 1;
   int runs = 5;             ///< learning runs per variant of the stochastic pen
-  int iterations = 40;      ///< the most PI2 iterations of one learning run
+  int iterations = 40;      ///< the most PI2 iterations of a run on the fixed tasks
+  int stochastic_iterations = 30;  ///< PI2 iterations of each run on the stochastic pen
   bool quick = false;       ///< the test suite's smoke run: fewer runs and evaluations
 };
 
@@ -66,7 +68,9 @@ struct CurvePoint {
 };
 
 struct Evaluation {
+  int successes = 0, episodes = 0;
   double success_rate = 0.0, cost_mean = 0.0, cost_sd = 0.0;
+  bool all() const noexcept { return successes == episodes; }
 };
 
 struct LearningRun {
@@ -91,20 +95,24 @@ Evaluation evaluate(const Eigen::MatrixXd& theta, int episodes, std::uint64_t fi
     cost[i] = c;
   });
   Evaluation e;
+  e.episodes = episodes;
   for (std::size_t i = 0; i < cost.size(); ++i) {
-    e.success_rate += ok[i] / static_cast<double>(episodes);
+    e.successes += ok[i];
     e.cost_mean += cost[i] / static_cast<double>(episodes);
   }
+  e.success_rate = static_cast<double>(e.successes) / static_cast<double>(episodes);
   for (double c : cost) e.cost_sd += (c - e.cost_mean) * (c - e.cost_mean);
   e.cost_sd = episodes > 1 ? std::sqrt(e.cost_sd / (episodes - 1)) : 0.0;
   return e;
 }
 
-/// PI2 from theta = 0 until every rollout of an iteration succeeds and so does the noise-free
-/// policy on the curve's episodes (or `iterations` are spent), then the final evaluation.
+/// PI2 from theta = 0 for `iterations`, or (stop_when_solved) until every rollout of an
+/// iteration succeeds and so does the noise-free policy on the curve's episodes, the seed's
+/// rule; then the final evaluation.
 template <class Task, class Episode>
-LearningRun learn(const Task& task, int dims, const motif::Pi2Parameters& params, std::uint64_t seed, const Options& o,
-                  int curve_episodes, int final_episodes, Episode&& episode, motif::ThreadPool& pool) {
+LearningRun learn(const Task& task, int dims, const motif::Pi2Parameters& params, std::uint64_t seed, int iterations,
+                  bool stop_when_solved, int curve_episodes, int final_episodes, Episode&& episode,
+                  motif::ThreadPool& pool) {
   const int n = Task::steps;
   motif::Pi2 pi2(Eigen::MatrixXd::Identity(n, n), force_profile_control(n), task, params);
   pi2.reset(Eigen::MatrixXd::Zero(dims, n), seed);
@@ -115,16 +123,16 @@ LearningRun learn(const Task& task, int dims, const motif::Pi2Parameters& params
     return e;
   };
   point(0.0);
-  for (int it = 0; it < o.iterations; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     const long before_runs = pi2.evaluations(), before_ok = task.successes.load();
     if (!pi2.step(pool)) throw std::runtime_error("a PI2 episode returned a non-finite cost");
     const long ran = pi2.evaluations() - before_runs, ok = task.successes.load() - before_ok;
     const bool all_rollouts = ok == ran;
     const Evaluation e = point(static_cast<double>(ok) / static_cast<double>(ran));
     run.iterations = it + 1;
-    if (all_rollouts && e.success_rate == 1.0) {
+    if (all_rollouts && e.all() && run.trials_to_success < 0) {
       run.trials_to_success = pi2.evaluations();
-      break;
+      if (stop_when_solved) break;
     }
   }
   run.evaluations = pi2.evaluations();
@@ -180,14 +188,16 @@ std::optional<Options> parse(int argc, char** argv) {
     else if (a == "--threads" && has) o.threads = static_cast<std::size_t>(std::stoul(argv[++i]));
     else if (a == "--runs" && has) o.runs = std::stoi(argv[++i]);
     else if (a == "--iterations" && has) o.iterations = std::stoi(argv[++i]);
+    else if (a == "--stochastic-iterations" && has) o.stochastic_iterations = std::stoi(argv[++i]);
     else if (a == "--quick") o.quick = true;
     else {
-      std::cerr << "usage: motif_pi2_tasks [--out DIR] [--models DIR] [--threads T] [--runs R] [--iterations I] [--quick]\n";
+      std::cerr << "usage: motif_pi2_tasks [--out DIR] [--models DIR] [--threads T] [--runs R] [--iterations I]\n"
+                   "                       [--stochastic-iterations I] [--quick]\n";
       return std::nullopt;
     }
   }
-  if (o.threads < 1 || o.runs < 1 || o.iterations < 1) {
-    std::cerr << "motif_pi2_tasks: --threads, --runs and --iterations must be at least 1\n";
+  if (o.threads < 1 || o.runs < 1 || o.iterations < 1 || o.stochastic_iterations < 1) {
+    std::cerr << "motif_pi2_tasks: --threads, --runs and the iteration counts must be at least 1\n";
     return std::nullopt;
   }
   return o;
@@ -222,8 +232,11 @@ int main(int argc, char** argv) {
   door_params.sigma0 = 6.0;
   door_params.noise = motif::Pi2Noise::Shaped;
   door_params.control_weight = 2e-4;  // 1e-4 theta' R theta per timestep (seed)
+  // Eq 3.27's floor on the adapted noise. It matters on the stochastic pen: with a floor of
+  // 0.5 N re-evaluated runs ended at 95% success (3 runs), with 1 N at 100% (docs/pi2.md).
+  door_params.min_sigma = 1.0;
   const Evaluation door_baseline = evaluate(Eigen::MatrixXd::Zero(6, DoorTask::steps), final_door, 1000, door_episode, pool);
-  const LearningRun door_run = learn(door, 6, door_params, 1, o, 1, final_door, door_episode, pool);
+  const LearningRun door_run = learn(door, 6, door_params, 1, o.iterations, true, 1, final_door, door_episode, pool);
   std::cout << "door: zero-force replay " << door_baseline.success_rate * 100 << "% success; learned in "
             << door_run.trials_to_success << " trials (" << door_run.iterations << " iterations), final "
             << door_run.final_eval.success_rate * 100 << "% of " << final_door << ", cost " << door_run.final_eval.cost_mean
@@ -243,39 +256,49 @@ int main(int argc, char** argv) {
   motif::Pi2Parameters pen_params = door_params;
   pen_params.sigma0 = 3.0;
   const Evaluation pen_baseline = evaluate(Eigen::MatrixXd::Zero(1, PenTask::steps), final_pen, 1000, pen_episode(pen), pool);
-  const LearningRun pen_run = learn(pen, 1, pen_params, 1, o, 1, final_pen, pen_episode(pen), pool);
+  const LearningRun pen_run = learn(pen, 1, pen_params, 1, o.iterations, true, 1, final_pen, pen_episode(pen), pool);
   std::cout << "pen: zero-force replay " << pen_baseline.success_rate * 100 << "% success; learned in "
             << pen_run.trials_to_success << " trials (" << pen_run.iterations << " iterations), final "
             << pen_run.final_eval.success_rate * 100 << "% of " << final_pen << ", cost " << pen_run.final_eval.cost_mean
             << " +- " << pen_run.final_eval.cost_sd << "   [seed: 100% after 90 trials, 47.1 +- 0.8 over 21]  ("
             << seconds_since(t0) << " s)\n";
 
-  // Fig 3.17: the fixed-pen policy against pen offsets along the closing direction and yaw.
+  // Fig 3.17: a pen policy against pen offsets along the closing direction and yaw errors.
   const std::vector<double> offsets = {-0.02, -0.015, -0.01, -0.005, 0.0, 0.005, 0.01, 0.015, 0.02};
   const std::vector<double> yaws = {-30, -20, -10, 0, 10, 20, 30};  // degrees
-  std::vector<char> grid(offsets.size() * yaws.size());
-  pool.parallel_for(grid.size(), [&](std::size_t i, std::size_t) {
-    PenSetup s = pen.nominal;
-    s.offset = offsets[i % offsets.size()];
-    s.yaw = yaws[i / offsets.size()] * std::numbers::pi / 180.0;
-    motif::Xoshiro256 rng(7000 + i);
-    Eigen::VectorXd c(PenTask::steps + 1);
-    grid[i] = pen.simulate(pen_run.theta, s, rng, c, nullptr).success;
-  });
-  std::cout << "pen robustness (rows: yaw deg, columns: offset mm; O success, X failure)\n       ";
-  for (double off : offsets) std::cout << std::setw(4) << off * 1000;
-  std::cout << '\n';
-  for (std::size_t y = 0; y < yaws.size(); ++y) {
-    std::cout << std::setw(6) << yaws[y] << ' ';
-    for (std::size_t x = 0; x < offsets.size(); ++x) std::cout << "   " << (grid[y * offsets.size() + x] ? 'O' : 'X');
+  auto robustness = [&](const Eigen::MatrixXd& theta) {
+    std::vector<char> grid(offsets.size() * yaws.size());
+    pool.parallel_for(grid.size(), [&](std::size_t i, std::size_t) {
+      PenSetup s = pen.nominal;
+      s.offset = offsets[i % offsets.size()];
+      s.yaw = yaws[i / offsets.size()] * std::numbers::pi / 180.0;
+      motif::Xoshiro256 rng(7000 + i);
+      Eigen::VectorXd c(PenTask::steps + 1);
+      grid[i] = pen.simulate(theta, s, rng, c, nullptr).success;
+    });
+    return grid;
+  };
+  auto print_grid = [&](const char* title, const std::vector<char>& grid) {
+    std::cout << title << " (rows: yaw deg, columns: offset mm; O success, X failure)\n       ";
+    for (double off : offsets) std::cout << std::setw(4) << off * 1000;
     std::cout << '\n';
-  }
+    for (std::size_t y = 0; y < yaws.size(); ++y) {
+      std::cout << std::setw(6) << yaws[y] << ' ';
+      for (std::size_t x = 0; x < offsets.size(); ++x) std::cout << "   " << (grid[y * offsets.size() + x] ? 'O' : 'X');
+      std::cout << '\n';
+    }
+  };
+  const std::vector<char> grid = robustness(pen_run.theta);
+  print_grid("pen robustness, policy learned on the fixed pen", grid);
 
   // The stochastic pen, with and without re-evaluation of the reused rollouts.
   PenTask noisy_pen((o.models / "pen.xml").string());
   noisy_pen.random_offset = 0.008;
   noisy_pen.random_friction = 0.25;
+  // A fixed budget here: stopping at the first iteration whose rollouts all succeed would
+  // reward luck on a stochastic task, which is what the comparison is about.
   const int runs = o.quick ? 1 : o.runs;
+  const int budget = o.quick ? std::min(o.stochastic_iterations, 10) : o.stochastic_iterations;
   std::vector<LearningRun> stochastic[2];
   Evaluation noisy_baseline =
       evaluate(Eigen::MatrixXd::Zero(1, PenTask::steps), final_pen, 1000, pen_episode(noisy_pen), pool);
@@ -284,12 +307,25 @@ int main(int argc, char** argv) {
     p.reevaluate_reused = variant == 0;
     for (int r = 0; r < runs; ++r)
       stochastic[variant].push_back(
-          learn(noisy_pen, 1, p, 100 + static_cast<std::uint64_t>(r), o, o.quick ? 2 : 5, final_pen, pen_episode(noisy_pen), pool));
-    double rate = 0.0;
-    for (const auto& run : stochastic[variant]) rate += run.final_eval.success_rate / runs;
+          learn(noisy_pen, 1, p, 100 + static_cast<std::uint64_t>(r), budget, false, o.quick ? 2 : 5, final_pen,
+                pen_episode(noisy_pen), pool));
+    double rate = 0.0, worst = 1.0, cost = 0.0;
+    int perfect = 0;
+    for (const auto& run : stochastic[variant]) {
+      rate += run.final_eval.success_rate / runs;
+      cost += run.final_eval.cost_mean / runs;
+      worst = std::min(worst, run.final_eval.success_rate);
+      perfect += run.final_eval.all();
+    }
     std::cout << "stochastic pen, " << (variant == 0 ? "re-evaluating" : "not re-evaluating") << " reused rollouts: "
-              << runs << " runs, mean final success " << rate * 100 << "%  (" << seconds_since(t0) << " s)\n";
+              << runs << " runs of " << budget << " iterations, final success " << rate * 100 << "% on average, "
+              << perfect << "/" << runs << " runs always successful, worst run " << worst * 100 << "%, mean cost "
+              << cost << "  (" << seconds_since(t0) << " s)\n";
   }
+
+  // Beyond the seed: the same grid for the first policy learned on the stochastic pen.
+  const std::vector<char> grid_stochastic = robustness(stochastic[0].front().theta);
+  print_grid("pen robustness, policy learned on the stochastic pen (re-evaluating)", grid_stochastic);
 
   std::ofstream json(o.out / "pi2_tasks.json");
   json.precision(6);
@@ -315,13 +351,16 @@ int main(int argc, char** argv) {
   write_array(json, offsets);
   json << ", \"yaw_degrees\": ";
   write_array(json, yaws);
-  json << ", \"success\": [";
-  for (std::size_t y = 0; y < yaws.size(); ++y) {
-    json << (y ? ", " : "") << '[';
-    for (std::size_t x = 0; x < offsets.size(); ++x) json << (x ? ", " : "") << int(grid[y * offsets.size() + x]);
+  for (const auto& [name, g] : {std::pair{"success", &grid}, std::pair{"success_stochastic_policy", &grid_stochastic}}) {
+    json << ", \"" << name << "\": [";
+    for (std::size_t y = 0; y < yaws.size(); ++y) {
+      json << (y ? ", " : "") << '[';
+      for (std::size_t x = 0; x < offsets.size(); ++x) json << (x ? ", " : "") << int((*g)[y * offsets.size() + x]);
+      json << ']';
+    }
     json << ']';
   }
-  json << "]},\n";
+  json << "},\n";
 
   // Executions of the final policies (every 50 ms), for Figs 3.14 and 3.16.
   {

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 source scripts/common.sh
 motif_install_packages
 cmake --preset release >/dev/null
-cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_wam_shelf
+cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_wam_shelf motif_pi2_tasks
 mkdir -p out
 ./build/release/examples/motif_quickstart
 ./build/release/examples/motif_wam_model --out out
@@ -25,4 +25,8 @@ mkdir -p out/acceleration
 "$(motif_python)" examples/plot_wam_shelf.py out
 mkdir -p out/two_threads
 ./build/release/examples/motif_wam_shelf --out out/two_threads --threads 2 | tee out/two_threads/wam_shelf.txt
-echo "Figures: out/fig3_3.png ... out/fig3_6.png (and under out/acceleration/), out/wam_shelf*.png"
+# PI2 learning force control in MuJoCo: door and pen (Figs 3.14-3.17), 10 stochastic-pen runs
+# per variant (about 10 minutes on 2 threads).
+./build/release/examples/motif_pi2_tasks --out out --threads "$(nproc)" --runs 10 | tee out/pi2_tasks.txt
+"$(motif_python)" examples/plot_pi2_tasks.py out
+echo "Figures: out/fig3_3.png ... out/fig3_6.png (and under out/acceleration/), out/wam_shelf*.png, out/pi2_*.png"

@@ -1,0 +1,72 @@
+// The simulation behind motif_pi2_tasks: MuJoCo's step alone (the baseline) against a step
+// of each task with its controller and cost, whole episodes, and one PI2 iteration of the
+// door on one and two threads.
+#include <benchmark/benchmark.h>
+
+#include <motif/core/executor.hpp>
+#include <motif/policy/pi2.hpp>
+
+#include "pi2_door_task.hpp"
+#include "pi2_pen_task.hpp"
+
+namespace {
+
+namespace ex = motif::examples;
+const std::string models = MOTIF_MUJOCO_MODELS;
+
+// mj_step of a model at rest (nothing applied): what the physics costs by itself.
+void MuJoCoStep(benchmark::State& state, const char* file) {
+  ex::sim::ModelPtr m = ex::sim::load_model(models + "/" + file);
+  ex::sim::DataPtr d = ex::sim::make_data(m.get());
+  for (auto _ : state) mj_step(m.get(), d.get());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(MuJoCoStep, door, "door.xml")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(MuJoCoStep, pen, "pen.xml")->Unit(benchmark::kMicrosecond);
+
+Eigen::MatrixXd door_policy() {
+  Eigen::MatrixXd theta = Eigen::MatrixXd::Zero(6, ex::DoorTask::steps);
+  for (int i = 5; i < 45; ++i) theta(2, i) = -15.0, theta(3, i) = -20.0;
+  for (int i = 30; i < 95; ++i) theta(0, i) = -10.0;
+  return theta;
+}
+
+// A whole episode: items are simulation steps (5,000 for the door, 6,000 for the pen).
+void DoorEpisode(benchmark::State& state) {
+  const ex::DoorTask task(models + "/door.xml");
+  const Eigen::MatrixXd theta = door_policy();
+  Eigen::VectorXd costs(ex::DoorTask::steps + 1);
+  motif::Xoshiro256 rng(1);
+  for (auto _ : state) task.run(theta, rng, costs);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(ex::DoorTask::duration / 0.002));
+}
+BENCHMARK(DoorEpisode)->Unit(benchmark::kMillisecond);
+
+void PenEpisode(benchmark::State& state) {
+  const ex::PenTask task(models + "/pen.xml");
+  Eigen::MatrixXd theta = Eigen::MatrixXd::Zero(1, ex::PenTask::steps);
+  theta.leftCols(50).setConstant(-3.0);
+  Eigen::VectorXd costs(ex::PenTask::steps + 1);
+  motif::Xoshiro256 rng(1);
+  for (auto _ : state) task.run(theta, rng, costs);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(ex::PenTask::duration / 0.002));
+}
+BENCHMARK(PenEpisode)->Unit(benchmark::kMillisecond);
+
+// One PI2 iteration of the door: 10 new rollouts and 5 re-evaluated ones.
+void DoorPi2Iteration(benchmark::State& state) {
+  const ex::DoorTask task(models + "/door.xml");
+  motif::Pi2Parameters p;
+  p.rollouts = 10;
+  p.reused_rollouts = 5;
+  p.sigma0 = 6.0;
+  const int n = ex::DoorTask::steps;
+  motif::Pi2<ex::DoorTask> pi2(Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Identity(n, n), task, p);
+  pi2.reset(door_policy(), 1);
+  motif::ThreadPool pool(static_cast<std::size_t>(state.range(0)));
+  pi2.step(pool);  // fill the pool of reused rollouts
+  for (auto _ : state) benchmark::DoNotOptimize(pi2.step(pool));
+}
+BENCHMARK(DoorPi2Iteration)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

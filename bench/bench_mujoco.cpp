@@ -24,6 +24,25 @@ void MuJoCoStep(benchmark::State& state, const char* file) {
 BENCHMARK_CAPTURE(MuJoCoStep, door, "door.xml")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(MuJoCoStep, pen, "pen.xml")->Unit(benchmark::kMicrosecond);
 
+// The controller alone (sensor read-out, impedance and force loop, xfrc_applied): what the
+// examples add to each step.
+void HandControl(benchmark::State& state) {
+  ex::sim::ModelPtr m = ex::sim::load_model(models + "/pen.xml");
+  ex::sim::DataPtr d = ex::sim::make_data(m.get());
+  mj_forward(m.get(), d.get());
+  const ex::sim::CompliantHand hand(m.get());
+  const ex::sim::HandGains gains;
+  ex::sim::ForceLoopState loop;
+  const ex::sim::Vec3 target = hand.position(d.get()) + ex::sim::Vec3(0.0, 0.0, -0.01);
+  ex::sim::Vec6 wrench = ex::sim::Vec6::Zero();
+  wrench(2) = -2.0;
+  for (auto _ : state) {
+    hand.control(m.get(), d.get(), target, ex::sim::Quat::Identity(), wrench, hand.measured_wrench(d.get()), gains, loop);
+    benchmark::DoNotOptimize(d->xfrc_applied);
+  }
+}
+BENCHMARK(HandControl);
+
 Eigen::MatrixXd door_policy() {
   Eigen::MatrixXd theta = Eigen::MatrixXd::Zero(6, ex::DoorTask::steps);
   for (int i = 5; i < 45; ++i) theta(2, i) = -15.0, theta(3, i) = -20.0;

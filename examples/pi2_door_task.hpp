@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <motif/core/check.hpp>
 #include <motif/core/random.hpp>
 #include <vector>
 
@@ -74,6 +75,7 @@ class DoorTask {
   /// One episode. costs: steps + 1 (the last, terminal, is zero). trace: every 10th sim step.
   DoorOutcome simulate(const Eigen::MatrixXd& theta, motif::Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> costs,
                        std::vector<DoorSample>* trace) const {
+    check_arguments(theta, costs);
     const mjModel* m = model_.get();
     sim::DataPtr data = sim::make_data(m);
     mjData* d = data.get();
@@ -130,7 +132,16 @@ class DoorTask {
 
   const mjModel* model() const noexcept { return model_.get(); }
 
+  static constexpr std::string_view where = "motif::examples::DoorTask";
+
  private:
+  static void check_arguments(const Eigen::MatrixXd& theta, const Eigen::Ref<Eigen::VectorXd>& costs) {
+    motif::detail::require_size(where, "theta", theta.rows(), dims, "rows");
+    motif::detail::require_size(where, "theta", theta.cols(), steps, "columns");
+    motif::detail::require_finite(where, "theta", theta);
+    motif::detail::require_size(where, "costs", costs.size(), steps + 1);
+  }
+
   static double smooth(double s) {
     s = std::clamp(s, 0.0, 1.0);
     return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);  // quintic: zero velocity and acceleration at the ends

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <motif/core/check.hpp>
 #include <motif/core/random.hpp>
 #include <numbers>
 #include <vector>
@@ -96,6 +97,9 @@ class PenTask {
   /// One episode with the pen as given. costs: steps + 1 (terminal zero); trace every 10th step.
   PenOutcome simulate(const Eigen::MatrixXd& theta, const PenSetup& setup, motif::Xoshiro256& rng,
                       Eigen::Ref<Eigen::VectorXd> costs, std::vector<PenSample>* trace) const {
+    check_arguments(theta, costs);
+    if (!std::isfinite(setup.offset) || !std::isfinite(setup.yaw) || !(setup.friction > 0.0))
+      motif::detail::fail_argument(where, "setup", "needs a finite offset and yaw and a positive friction");
     // Friction is a model parameter: each episode that changes it gets its own copy.
     sim::ModelPtr copy;
     const mjModel* m = model_.get();
@@ -163,7 +167,16 @@ class PenTask {
 
   const mjModel* model() const noexcept { return model_.get(); }
 
+  static constexpr std::string_view where = "motif::examples::PenTask";
+
  private:
+  static void check_arguments(const Eigen::MatrixXd& theta, const Eigen::Ref<Eigen::VectorXd>& costs) {
+    motif::detail::require_size(where, "theta", theta.rows(), 1, "rows");
+    motif::detail::require_size(where, "theta", theta.cols(), steps, "columns");
+    motif::detail::require_finite(where, "theta", theta);
+    motif::detail::require_size(where, "costs", costs.size(), steps + 1);
+  }
+
   static double smooth(double s) {
     s = std::clamp(s, 0.0, 1.0);
     return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);

@@ -127,3 +127,20 @@ TEST(PenTask, StochasticVersionDrawsThePenFromTheEpisodeStream) {
     EXPECT_LE(std::abs(s.friction - task.nominal.friction), 0.25);
   }
 }
+
+TEST(ContactTasks, RejectBadInput) {
+  const DoorTask door(models + "/door.xml");
+  const PenTask pen(models + "/pen.xml");
+  Eigen::VectorXd costs(101), short_costs(50);
+  motif::Xoshiro256 rng(1);
+  EXPECT_THROW(door.run(Eigen::MatrixXd::Zero(5, 100), rng, costs), std::invalid_argument);
+  EXPECT_THROW(door.run(Eigen::MatrixXd::Zero(6, 99), rng, costs), std::invalid_argument);
+  EXPECT_THROW(door.run(Eigen::MatrixXd::Zero(6, 100), rng, short_costs), std::invalid_argument);
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(1, 100);
+  nan(0, 7) = std::nan("");
+  EXPECT_THROW(pen.run(nan, rng, costs), std::invalid_argument);
+  PenSetup bad = pen.nominal;
+  bad.friction = 0.0;
+  EXPECT_THROW(pen.simulate(Eigen::MatrixXd::Zero(1, 100), bad, rng, costs, nullptr), std::invalid_argument);
+  EXPECT_THROW(DoorTask("/nonexistent/door.xml"), std::runtime_error);
+}

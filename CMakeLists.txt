@@ -44,7 +44,7 @@ if(MOTIF_USE_MUJOCO AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
   target_link_libraries(motif_mujoco INTERFACE motif ${MUJOCO_LIBRARY})
   target_compile_definitions(motif_mujoco INTERFACE MOTIF_MUJOCO_MODELS="${PROJECT_SOURCE_DIR}/examples/mujoco")
 else()
-  message(STATUS "motif: MuJoCo not found; motif_pi2_tasks and its tests are skipped")
+  message(STATUS "motif: MuJoCo not found (or MOTIF_USE_MUJOCO is off); motif_pi2_tasks and its tests are skipped")
 endif()
 
 install(TARGETS motif EXPORT motifTargets)

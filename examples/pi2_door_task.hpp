@@ -114,7 +114,8 @@ class DoorTask {
       mj_step(m, d);
     }
     out.door_final = d->qpos[door_q_];
-    out.success = out.door_final >= success_angle;
+    // An episode MuJoCo had to reset (unstable accelerations) fails whatever its end state.
+    out.success = out.door_final >= success_angle && d->warning[mjWARN_BADQACC].number == 0;
     out.cost = costs.sum();
     return out;
   }

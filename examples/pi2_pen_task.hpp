@@ -152,7 +152,8 @@ class PenTask {
       mj_step(m, d);
     }
     out.pen_height = d->xpos[3 * pen_body_ + 2];
-    out.success = !slipped && out.pen_height > 0.5 * lift;
+    // An episode MuJoCo had to reset (unstable accelerations) fails whatever its end state.
+    out.success = !slipped && out.pen_height > 0.5 * lift && d->warning[mjWARN_BADQACC].number == 0;
     out.cost = costs.sum();
     return out;
   }

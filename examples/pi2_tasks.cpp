@@ -75,7 +75,7 @@ struct Evaluation {
 
 struct LearningRun {
   long trials_to_success = -1;  ///< episodes run when every rollout of an iteration succeeded
-  long evaluations = 0;         ///< episodes run by PI2 in all
+  long evaluations = 0;         ///< episodes run by PI2 in all (JSON: learning_episodes)
   int iterations = 0;
   std::vector<CurvePoint> curve;
   Eigen::MatrixXd theta;
@@ -158,8 +158,8 @@ void write_run(std::ostream& os, const LearningRun& r, const Evaluation& baselin
   os << "{\"trials_to_success\": ";
   if (r.trials_to_success < 0) os << "null"; else os << r.trials_to_success;
   os << ", \"final_success_rate\": " << r.final_eval.success_rate << ", \"final_cost_mean\": " << r.final_eval.cost_mean
-     << ", \"final_cost_sd\": " << r.final_eval.cost_sd << ", \"evaluations\": " << r.evaluations
-     << ", \"iterations\": " << r.iterations << ", \"baseline_success_rate\": " << baseline.success_rate
+     << ", \"final_cost_sd\": " << r.final_eval.cost_sd << ", \"evaluations\": " << r.final_eval.episodes
+     << ", \"learning_episodes\": " << r.evaluations << ", \"iterations\": " << r.iterations << ", \"baseline_success_rate\": " << baseline.success_rate
      << ", \"baseline_cost_mean\": " << baseline.cost_mean << ", \"curve\": {\"trials\": [";
   for (std::size_t i = 0; i < r.curve.size(); ++i) os << (i ? ", " : "") << r.curve[i].trials;
   os << "], \"cost\": [";

@@ -3,6 +3,9 @@
 // replay fails, a sensible force profile succeeds, episodes are reproducible).
 #include <gtest/gtest.h>
 
+#include <motif/core/executor.hpp>
+#include <motif/policy/pi2.hpp>
+
 #include "pi2_door_task.hpp"
 #include "pi2_pen_task.hpp"
 
@@ -143,4 +146,29 @@ TEST(ContactTasks, RejectBadInput) {
   bad.friction = 0.0;
   EXPECT_THROW(pen.simulate(Eigen::MatrixXd::Zero(1, 100), bad, rng, costs, nullptr), std::invalid_argument);
   EXPECT_THROW(DoorTask("/nonexistent/door.xml"), std::runtime_error);
+}
+
+// PI2 on the door is bit-identical on one thread and on two: episodes draw only from their
+// own streams and the success counter is a sum.
+TEST(DoorTask, Pi2IsIndependentOfTheThreadCount) {
+  const int n = DoorTask::steps;
+  motif::Pi2Parameters p;
+  p.rollouts = 4;
+  p.reused_rollouts = 2;
+  p.sigma0 = 5.0;
+  p.noise = motif::Pi2Noise::Shaped;
+  Eigen::MatrixXd theta[2];
+  long successes[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    const DoorTask task(models + "/door.xml");
+    motif::Pi2<DoorTask> pi2(Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Identity(n, n), task, p);
+    pi2.reset(Eigen::MatrixXd::Zero(6, n), 9);
+    motif::ThreadPool pool(static_cast<std::size_t>(threads));
+    for (int i = 0; i < 2; ++i) ASSERT_TRUE(pi2.step(pool));
+    theta[threads - 1] = pi2.theta();
+    successes[threads - 1] = task.successes.load();
+  }
+  EXPECT_EQ(theta[0], theta[1]);
+  EXPECT_EQ(successes[0], successes[1]);
+  EXPECT_GT(theta[0].cwiseAbs().maxCoeff(), 0.0);
 }

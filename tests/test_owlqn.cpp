@@ -1,0 +1,266 @@
+// OWL-QN (optim/owlqn.hpp) against closed forms, libLBFGS's own OWL-QN and liblinear's
+// L1-regularised logistic regression (the problem of the seed's eq 5.5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <motif/core/random.hpp>
+#include <motif/optim/owlqn.hpp>
+#include <vector>
+
+#ifdef MOTIF_HAVE_LIBLBFGS
+#include <lbfgs.h>
+#endif
+#ifdef MOTIF_HAVE_LIBLINEAR
+#include <linear.h>
+#endif
+
+using motif::Index;
+
+namespace {
+
+// A separable quadratic: min 1/2 a_i (x_i - b_i)^2 + lambda |x_i| is soft thresholding.
+TEST(Owlqn, SeparableQuadraticIsSoftThresholding) {
+  const Eigen::VectorXd a = (Eigen::VectorXd(6) << 1.0, 2.0, 0.5, 4.0, 1.0, 3.0).finished();
+  const Eigen::VectorXd b = (Eigen::VectorXd(6) << 2.0, -0.3, 0.1, -1.5, 0.0, 0.7).finished();
+  const double lambda = 0.6;
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = a.cwiseProduct(x - b);
+    return 0.5 * (x - b).cwiseAbs2().dot(a);
+  };
+  const motif::OwlqnResult r = motif::minimize_l1(f, Eigen::VectorXd::Zero(6), lambda);
+  EXPECT_EQ(r.status, motif::Status::Converged);
+  for (Index i = 0; i < 6; ++i) {
+    const double expect = std::copysign(std::max(std::abs(b(i)) - lambda / a(i), 0.0), b(i));
+    EXPECT_NEAR(r.x(i), expect, 1e-8) << i;
+    if (expect == 0.0) {
+      EXPECT_EQ(r.x(i), 0.0) << i;  // exact zeros, not small numbers
+    }
+  }
+}
+
+TEST(Owlqn, WithoutL1ItIsLbfgsOnRosenbrock) {
+  auto f = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    double v = 0.0;
+    g.setZero(x.size());
+    for (Index i = 0; i + 1 < x.size(); ++i) {
+      const double t = x(i + 1) - x(i) * x(i), u = 1.0 - x(i);
+      v += 100.0 * t * t + u * u;
+      g(i) += -400.0 * t * x(i) - 2.0 * u;
+      g(i + 1) += 200.0 * t;
+    }
+    return v;
+  };
+  const motif::OwlqnResult r = motif::minimize_l1(f, Eigen::VectorXd::Constant(10, -1.0), 0.0);
+  EXPECT_EQ(r.status, motif::Status::Converged);
+  EXPECT_LT((r.x - Eigen::VectorXd::Ones(10)).norm(), 1e-5);
+}
+
+// L1-regularised logistic regression on random data: sum_i log(1 + exp(-y_i w'x_i)) * C + |w|_1.
+struct Logistic {
+  Eigen::MatrixXd features;  // rows: samples
+  Eigen::VectorXd labels;    // +-1
+  double c = 1.0;
+  double operator()(const Eigen::VectorXd& w, Eigen::VectorXd& g) const {
+    const Eigen::VectorXd margin = labels.cwiseProduct(features * w);
+    double v = 0.0;
+    Eigen::VectorXd coef(margin.size());
+    for (Index i = 0; i < margin.size(); ++i) {
+      const double z = margin(i);
+      v += z > 0 ? std::log1p(std::exp(-z)) : -z + std::log1p(std::exp(z));
+      coef(i) = -labels(i) / (1.0 + std::exp(z));
+    }
+    g = c * features.transpose() * coef;
+    return c * v;
+  }
+};
+
+Logistic make_problem(Index samples, Index dims, std::uint64_t seed) {
+  motif::Xoshiro256 rng(seed);
+  Logistic p;
+  p.features.resize(samples, dims);
+  Eigen::VectorXd truth = Eigen::VectorXd::Zero(dims);
+  for (Index j = 0; j < dims; j += 3) truth(j) = motif::standard_normal(rng) * 2.0;  // sparse truth
+  for (Index i = 0; i < samples; ++i)
+    for (Index j = 0; j < dims; ++j) p.features(i, j) = motif::standard_normal(rng);
+  p.labels.resize(samples);
+  for (Index i = 0; i < samples; ++i)
+    p.labels(i) = p.features.row(i).dot(truth) + 0.5 * motif::standard_normal(rng) > 0 ? 1.0 : -1.0;
+  return p;
+}
+
+double objective(const Logistic& p, const Eigen::VectorXd& w) {
+  Eigen::VectorXd g;
+  return p(w, g) + w.lpNorm<1>();
+}
+
+// The optimality conditions of F = f + |w|_1: |g_i| <= 1 where w_i = 0, g_i = -sign(w_i) otherwise.
+TEST(Owlqn, L1LogisticRegressionMeetsOptimalityConditions) {
+  const Logistic p = make_problem(400, 30, 7);
+  motif::OwlqnParameters params;
+  params.tolerance = 1e-14;
+  const motif::OwlqnResult r = motif::minimize_l1(p, Eigen::VectorXd::Zero(30), 1.0, params);
+  Eigen::VectorXd g;
+  p(r.x, g);
+  int zeros = 0;
+  for (Index i = 0; i < 30; ++i) {
+    if (r.x(i) == 0.0) {
+      ++zeros;
+      EXPECT_LE(std::abs(g(i)), 1.0 + 1e-6) << i;
+    } else {
+      EXPECT_NEAR(g(i), -std::copysign(1.0, r.x(i)), 1e-5) << i;
+    }
+  }
+  EXPECT_GT(zeros, 5);  // the L1 term makes the solution sparse
+}
+
+#ifdef MOTIF_HAVE_LIBLBFGS
+lbfgsfloatval_t lbfgs_evaluate(void* instance, const lbfgsfloatval_t* x, lbfgsfloatval_t* g, int n, lbfgsfloatval_t) {
+  const auto& p = *static_cast<const Logistic*>(instance);
+  Eigen::VectorXd grad;
+  const double v = p(Eigen::Map<const Eigen::VectorXd>(x, n), grad);
+  Eigen::Map<Eigen::VectorXd>(g, n) = grad;
+  return v;
+}
+
+// The same problem solved by libLBFGS's OWL-QN: the same minimum.
+TEST(Owlqn, MatchesLibLbfgs) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Logistic p = make_problem(300, 40, seed);
+    const int n = 40;
+    lbfgsfloatval_t* x = lbfgs_malloc(n);
+    for (int i = 0; i < n; ++i) x[i] = 0.0;
+    lbfgs_parameter_t param;
+    lbfgs_parameter_init(&param);
+    param.orthantwise_c = 1.0;
+    param.linesearch = LBFGS_LINESEARCH_BACKTRACKING;
+    param.epsilon = 1e-10;
+    param.delta = 1e-14;
+    param.past = 3;
+    param.max_iterations = 5000;
+    lbfgsfloatval_t fx = 0.0;
+    lbfgs(n, x, &fx, lbfgs_evaluate, nullptr, const_cast<Logistic*>(&p), &param);
+    const Eigen::VectorXd theirs = Eigen::Map<Eigen::VectorXd>(x, n);
+    lbfgs_free(x);
+    motif::OwlqnParameters params;
+    params.tolerance = 1e-14;
+    const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(n), 1.0, params);
+    std::printf("seed %d: motif %.12f (%d iterations), libLBFGS %.12f\n", static_cast<int>(seed), ours.value,
+                ours.iterations, objective(p, theirs));
+    EXPECT_NEAR(ours.value, objective(p, theirs), 1e-7 * std::abs(ours.value)) << seed;
+    EXPECT_LE(ours.value, objective(p, theirs) + 1e-9 * std::abs(ours.value)) << seed;
+    EXPECT_LT((ours.x - theirs).norm(), 1e-3 * std::max(1.0, theirs.norm())) << seed;
+  }
+}
+
+// An unregularised coordinate (a bias, index 0) next to regularised ones: libLBFGS's
+// orthantwise_start = 1 is the same problem.
+TEST(Owlqn, UnregularisedCoordinatesMatchLibLbfgs) {
+  Logistic p = make_problem(300, 20, 5);
+  p.features.col(0).setOnes();
+  const int n = 20;
+  lbfgsfloatval_t* x = lbfgs_malloc(n);
+  for (int i = 0; i < n; ++i) x[i] = 0.0;
+  lbfgs_parameter_t param;
+  lbfgs_parameter_init(&param);
+  param.orthantwise_c = 2.0;
+  param.orthantwise_start = 1;
+  param.linesearch = LBFGS_LINESEARCH_BACKTRACKING;
+  param.epsilon = 1e-10;
+  param.delta = 1e-14;
+  param.past = 3;
+  lbfgsfloatval_t fx = 0.0;
+  lbfgs(n, x, &fx, lbfgs_evaluate, nullptr, &p, &param);
+  const Eigen::VectorXd theirs = Eigen::Map<Eigen::VectorXd>(x, n);
+  lbfgs_free(x);
+  Eigen::VectorXd weights = Eigen::VectorXd::Constant(n, 2.0);
+  weights(0) = 0.0;
+  motif::OwlqnParameters params;
+  params.tolerance = 1e-14;
+  const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(n), weights, params);
+  Eigen::VectorXd g;
+  const double f_theirs = p(theirs, g) + weights.dot(theirs.cwiseAbs());
+  EXPECT_NEAR(ours.value, f_theirs, 1e-7 * std::abs(f_theirs));
+  EXPECT_LT((ours.x - theirs).norm(), 1e-3 * std::max(1.0, theirs.norm()));
+  EXPECT_NE(ours.x(0), 0.0);
+}
+#endif
+
+#ifdef MOTIF_HAVE_LIBLINEAR
+void quiet(const char*) {}
+
+// liblinear's L1R_LR solves exactly this problem (no bias): the same minimum.
+TEST(Owlqn, MatchesLiblinearL1LogisticRegression) {
+  set_print_string_function(quiet);
+  for (double c : {0.1, 1.0, 10.0}) {
+    Logistic p = make_problem(500, 25, 11);
+    p.c = c;
+    const int samples = 500, n = 25;
+    std::vector<feature_node> nodes(static_cast<std::size_t>(samples * (n + 1)));
+    std::vector<feature_node*> rows(samples);
+    std::vector<double> labels(samples);
+    for (int i = 0; i < samples; ++i) {
+      rows[static_cast<std::size_t>(i)] = &nodes[static_cast<std::size_t>(i * (n + 1))];
+      for (int j = 0; j < n; ++j) nodes[static_cast<std::size_t>(i * (n + 1) + j)] = {j + 1, p.features(i, j)};
+      nodes[static_cast<std::size_t>(i * (n + 1) + n)] = {-1, 0.0};
+      labels[static_cast<std::size_t>(i)] = p.labels(i);
+    }
+    problem prob{};
+    prob.l = samples;
+    prob.n = n;
+    prob.y = labels.data();
+    prob.x = rows.data();
+    prob.bias = -1;
+    parameter param{};
+    param.solver_type = L1R_LR;
+    param.C = c;
+    param.eps = 1e-8;
+    ASSERT_EQ(check_parameter(&prob, &param), nullptr);
+    model* m = train(&prob, &param);
+    // liblinear's weights belong to its first label; make them those of +1.
+    const double sign = m->label[0] == 1 ? 1.0 : -1.0;
+    Eigen::VectorXd theirs(n);
+    for (int j = 0; j < n; ++j) theirs(j) = sign * m->w[j];
+    free_and_destroy_model(&m);
+    motif::OwlqnParameters params;
+    params.tolerance = 1e-14;
+    const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(n), 1.0, params);
+    const double f_theirs = objective(p, theirs);
+    std::printf("C %.1f: motif %.10f (%d iterations), liblinear %.10f\n", c, ours.value, ours.iterations, f_theirs);
+    EXPECT_LE(ours.value, f_theirs + 1e-7 * std::abs(f_theirs)) << c;
+    EXPECT_NEAR(ours.value, f_theirs, 1e-5 * std::abs(f_theirs)) << c;
+    EXPECT_LT((ours.x - theirs).norm(), 1e-2 * std::max(1.0, theirs.norm())) << c;
+    // The same support, up to coordinates that are tiny in either solution.
+    for (int j = 0; j < n; ++j) {
+      if (std::abs(theirs(j)) > 1e-3) {
+        EXPECT_NE(ours.x(j), 0.0) << c << " " << j;
+      }
+      if (std::abs(ours.x(j)) > 1e-3) {
+        EXPECT_NE(theirs(j), 0.0) << c << " " << j;
+      }
+    }
+  }
+}
+#endif
+
+TEST(Owlqn, BadInputAndNonFiniteStart) {
+  auto f = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = x;
+    return 0.5 * x.squaredNorm();
+  };
+  EXPECT_THROW(motif::minimize_l1(f, Eigen::VectorXd(), 1.0), std::invalid_argument);
+  EXPECT_THROW(motif::minimize_l1(f, Eigen::VectorXd::Constant(3, std::nan("")), 1.0), std::invalid_argument);
+  EXPECT_THROW(motif::minimize_l1(f, Eigen::VectorXd::Zero(3), -1.0), std::invalid_argument);
+  EXPECT_THROW(motif::minimize_l1(f, Eigen::VectorXd::Zero(3), std::nan("")), std::invalid_argument);
+  EXPECT_THROW(motif::minimize_l1(f, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  motif::OwlqnParameters bad;
+  bad.history = 0;
+  EXPECT_THROW(motif::minimize_l1(f, Eigen::VectorXd::Zero(3), 1.0, bad), std::invalid_argument);
+  auto nan = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = x;
+    return std::nan("");
+  };
+  EXPECT_EQ(motif::minimize_l1(nan, Eigen::VectorXd::Zero(3), 1.0).status, motif::Status::NonFinite);
+}
+
+}  // namespace

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include <motif/optim/owlqn.hpp>
 #include <motif/policy/pi2.hpp>
 
 #include "test_helpers.hpp"
@@ -91,6 +92,28 @@ TEST(NoAllocation, Pi2Step) {
     EXPECT_TRUE(ok);
     EXPECT_EQ(allocations.load() - before, 0);
   }
+}
+
+// OWL-QN sizes its workspace before its first call of f: from then on (the whole
+// iteration loop and the result) Eigen may not allocate, checked by its runtime guard.
+TEST(NoAllocation, OwlqnIterations) {
+  const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(40, 1.0, 20.0), b = Eigen::VectorXd::LinSpaced(40, -2.0, 2.0);
+  int calls = 0;
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    if (calls++ == 0) Eigen::internal::set_is_malloc_allowed(false);
+    g = a.cwiseProduct(x - b);  // g arrives sized
+    return 0.5 * (x - b).cwiseAbs2().dot(a);
+  };
+  motif::OwlqnParameters p;
+  p.max_iterations = 30;
+  p.tolerance = 0.0;
+  p.gradient_tolerance = 0.0;
+  const long before = allocations.load();
+  const motif::OwlqnResult r = motif::minimize_l1(f, Eigen::VectorXd::Zero(40), 0.1, p);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_GT(calls, 20);
+  EXPECT_GT(r.iterations, 10);
+  EXPECT_EQ(allocations.load() - before, 0);
 }
 
 TEST(NoAllocation, CounterWorks) {

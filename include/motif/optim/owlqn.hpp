@@ -92,6 +92,7 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
   const Index n = x0.size();
   const int m = params.history;
   OwlqnResult out;
+  out.x = x0;  // sized here, so that nothing after the first call of f allocates
   Eigen::VectorXd x = x0, g(n), pg(n), d(n), x_new(n), g_new(n), orthant(n), alpha(m);
   Eigen::MatrixXd s(n, m), y(n, m);
   Eigen::VectorXd rho(m);

@@ -19,6 +19,7 @@ motif_test(test_height_map test_height_map.cpp)
 motif_test(test_arm_costs test_arm_costs.cpp)
 motif_test(test_arm_planner test_arm_planner.cpp)
 motif_test(test_pi2 test_pi2.cpp)
+motif_test(test_irl test_irl.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on
 # Eigen's malloc guard.
 motif_test(test_no_allocation test_no_allocation.cpp)

@@ -17,6 +17,7 @@
 #include "motif/costs/weighted_sum.hpp"
 #include "motif/geometry/distance_field.hpp"
 #include "motif/geometry/height_map.hpp"
+#include "motif/irl/path_integral_irl.hpp"
 #include "motif/optim/owlqn.hpp"
 #include "motif/planning/arm_planner.hpp"
 #include "motif/policy/pi2.hpp"

@@ -1,0 +1,185 @@
+// Path-integral inverse reinforcement learning (seed sec 4.2, eqs 4.4-4.6): the weights w of
+// a cost linear in features, learned from demonstrations that are locally optimal.
+//
+// Each example is a demonstration's feature vector phi_i and those of K samples phi_ik drawn
+// around it (noise ~ R^-1, so that locality is measured by control cost). The likelihood of
+// the demonstration is exp(-w.phi_i) / sum_k exp(-w.phi_ik) (eq 4.4); the objective is
+//
+//   minimise_w  sum_i [ w.phi_i + log sum_k exp(-w.phi_ik) ] + lambda |w|_1     (eq 4.6)
+//
+// solved with OWL-QN. As in the original implementation the demonstration may be counted
+// in its own normaliser (`include_demonstration`, default), which keeps each term >= 0 and
+// bounded below. Eq 4.5's per-timestep product is the same objective with one example per
+// (demonstration, timestep) holding the feature counts from that timestep on. lambda is
+// chosen by cross-validation (`cross_validate_irl`) as the original code did.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <motif/core/check.hpp>
+#include <motif/core/status.hpp>
+#include <motif/core/types.hpp>
+#include <motif/optim/owlqn.hpp>
+#include <string>
+#include <vector>
+
+namespace motif {
+
+/// One demonstration and its local samples: `samples` has a row of F features per sample.
+struct IrlExample {
+  Eigen::VectorXd demonstration;
+  Eigen::MatrixXd samples;
+};
+
+struct IrlParameters {
+  bool include_demonstration = true;  ///< count the demonstration in its own normaliser
+  OwlqnParameters solver{};
+};
+
+struct IrlFit {
+  Eigen::VectorXd weights;
+  double loss = 0.0;       ///< the data term of eq 4.6 at the weights (no L1 term)
+  double objective = 0.0;  ///< loss + lambda |w|_1
+  int iterations = 0;
+  Status status = Status::Converged;
+};
+
+namespace detail {
+
+inline void check_irl_examples(std::string_view where, const std::vector<IrlExample>& examples) {
+  if (examples.empty()) fail_argument(where, "examples", "is empty");
+  const Index f = examples.front().demonstration.size();
+  if (f < 1) fail_argument(where, "examples[0].demonstration", "has no features");
+  for (std::size_t i = 0; i < examples.size(); ++i) {
+    const std::string name = "examples[" + std::to_string(i) + "]";
+    require_size(where, name + ".demonstration", examples[i].demonstration.size(), f);
+    require_size(where, name + ".samples", examples[i].samples.cols(), f, "columns");
+    if (examples[i].samples.rows() < 1) fail_argument(where, name + ".samples", "has no samples");
+    require_finite(where, name + ".demonstration", examples[i].demonstration);
+    require_finite(where, name + ".samples", examples[i].samples);
+  }
+}
+
+}  // namespace detail
+
+/// The data term of eq 4.6 over the examples whose index passes `use(i)`, and (if gradient is
+/// not null, sized F) its gradient. Log-sum-exp is shifted by the largest exponent.
+template <class Use>
+double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w, Eigen::VectorXd* gradient,
+                bool include_demonstration, Use&& use) {
+  if (gradient) gradient->setZero();
+  double loss = 0.0;
+  Eigen::VectorXd exponent;
+  for (std::size_t i = 0; i < examples.size(); ++i) {
+    if (!use(i)) continue;
+    const IrlExample& e = examples[i];
+    const double demo = -w.dot(e.demonstration);
+    exponent.noalias() = -(e.samples * w);
+    double top = exponent.maxCoeff();
+    if (include_demonstration) top = std::max(top, demo);
+    double sum = (exponent.array() - top).exp().sum();
+    const double demo_weight = include_demonstration ? std::exp(demo - top) : 0.0;
+    sum += demo_weight;
+    loss += -demo + top + std::log(sum);
+    if (gradient) {
+      // d/dw: phi_i - sum_k p_k phi_ik (- p_demo phi_i), p the normalised weights.
+      *gradient += e.demonstration * (1.0 - demo_weight / sum);
+      exponent = (exponent.array() - top).exp() / sum;
+      gradient->noalias() -= e.samples.transpose() * exponent;
+    }
+  }
+  return loss;
+}
+
+inline double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w, Eigen::VectorXd* gradient = nullptr,
+                       bool include_demonstration = true) {
+  return irl_loss(examples, w, gradient, include_demonstration, [](std::size_t) { return true; });
+}
+
+namespace detail {
+
+template <class Use>
+IrlFit fit_irl_subset(const std::vector<IrlExample>& examples, double lambda, const IrlParameters& params,
+                      const Eigen::VectorXd& w0, Use&& use) {
+  auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) {
+    return irl_loss(examples, w, &g, params.include_demonstration, use);
+  };
+  const OwlqnResult r = minimize_l1(f, w0, lambda, params.solver);
+  IrlFit fit;
+  fit.weights = r.x;
+  fit.objective = r.value;
+  fit.loss = r.value - lambda * r.x.lpNorm<1>();
+  fit.iterations = r.iterations;
+  fit.status = r.status;
+  return fit;
+}
+
+}  // namespace detail
+
+/// Minimises eq 4.6 for a given lambda >= 0, from w0 (default zero).
+inline IrlFit fit_irl(const std::vector<IrlExample>& examples, double lambda, const IrlParameters& params = {},
+                      const Eigen::VectorXd& w0 = Eigen::VectorXd()) {
+  constexpr std::string_view where = "motif::fit_irl";
+  detail::check_irl_examples(where, examples);
+  if (!(lambda >= 0.0) || !std::isfinite(lambda))
+    detail::fail_argument(where, "lambda", "must be finite and non-negative, but is " + detail::describe(lambda));
+  const Index f = examples.front().demonstration.size();
+  const Eigen::VectorXd start = w0.size() == 0 ? Eigen::VectorXd::Zero(f) : w0;
+  detail::require_size(where, "w0", start.size(), f);
+  return detail::fit_irl_subset(examples, lambda, params, start, [](std::size_t) { return true; });
+}
+
+struct IrlCrossValidation {
+  std::vector<double> lambdas;         ///< tried, largest first
+  std::vector<double> held_out_loss;   ///< summed over folds, per lambda tried
+  double lambda = 0.0;                 ///< the best
+  IrlFit fit;                          ///< on all examples with lambda * folds / (folds - 1)
+};
+
+/// Chooses lambda by `folds`-fold cross-validation as the seed's implementation did: lambda
+/// from 2^8 down to 2^-8 (halving), each fit warm-started from the previous one, fold of
+/// example i = i mod folds, stopping once the held-out loss rises (the largest lambda of
+/// the lowest loss wins ties); then refits on all
+/// examples with lambda_best * folds / (folds - 1) (the training folds held that fraction
+/// of the data term).
+inline IrlCrossValidation cross_validate_irl(const std::vector<IrlExample>& examples, int folds = 5,
+                                             const IrlParameters& params = {}, double largest = 256.0,
+                                             double smallest = 1.0 / 256.0) {
+  constexpr std::string_view where = "motif::cross_validate_irl";
+  detail::check_irl_examples(where, examples);
+  detail::require_at_least(where, "folds", folds, 2);
+  if (static_cast<std::size_t>(folds) > examples.size())
+    detail::fail_argument(where, "folds", "exceeds the number of examples (" + std::to_string(examples.size()) + ")");
+  detail::require_positive(where, "largest", largest);
+  detail::require_positive(where, "smallest", smallest);
+  if (smallest > largest) detail::fail_argument(where, "smallest", "exceeds largest");
+  const Index f = examples.front().demonstration.size();
+  IrlCrossValidation cv;
+  std::vector<Eigen::VectorXd> warm(static_cast<std::size_t>(folds), Eigen::VectorXd::Zero(f));
+  double best = std::numeric_limits<double>::infinity();
+  for (double lambda = largest; lambda >= smallest * (1.0 - 1e-12); lambda *= 0.5) {
+    double held_out = 0.0;
+    for (int k = 0; k < folds; ++k) {
+      const auto train = [&](std::size_t i) { return static_cast<int>(i % static_cast<std::size_t>(folds)) != k; };
+      const IrlFit fit = detail::fit_irl_subset(examples, lambda, params, warm[static_cast<std::size_t>(k)], train);
+      warm[static_cast<std::size_t>(k)] = fit.weights;
+      held_out += irl_loss(examples, fit.weights, nullptr, params.include_demonstration,
+                           [&](std::size_t i) { return !train(i); });
+    }
+    cv.lambdas.push_back(lambda);
+    cv.held_out_loss.push_back(held_out);
+    if (held_out < best) {
+      best = held_out;
+      cv.lambda = lambda;
+    } else if (held_out > best) {
+      break;  // the held-out loss rose (a plateau, e.g. w = 0 at large lambda, is walked on)
+    }
+  }
+  const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
+  cv.fit = detail::fit_irl_subset(examples, refit, params, Eigen::VectorXd::Zero(f), [](std::size_t) { return true; });
+  return cv;
+}
+
+}  // namespace motif

@@ -1,0 +1,161 @@
+// Path-integral IRL (irl/path_integral_irl.hpp, seed eqs 4.4-4.6): the loss by hand and its
+// gradient by finite differences, the L1 minimum against brute force, recovery of sparse
+// weights from optimal demonstrations, cross-validation's lambda path, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <motif/core/random.hpp>
+#include <motif/irl/path_integral_irl.hpp>
+
+using motif::Index;
+
+namespace {
+
+// Examples whose demonstration is the best of K + 1 random candidates under w_true.
+std::vector<motif::IrlExample> optimal_demonstrations(const Eigen::VectorXd& w_true, int count, int k, std::uint64_t seed) {
+  motif::Xoshiro256 rng(seed);
+  const Index f = w_true.size();
+  std::vector<motif::IrlExample> out;
+  for (int e = 0; e < count; ++e) {
+    Eigen::MatrixXd candidates(k + 1, f);
+    for (Index r = 0; r <= k; ++r)
+      for (Index c = 0; c < f; ++c) candidates(r, c) = motif::standard_normal(rng);
+    Index best = 0;
+    (candidates * w_true).minCoeff(&best);
+    motif::IrlExample ex;
+    ex.demonstration = candidates.row(best).transpose();
+    ex.samples.resize(k, f);
+    for (Index r = 0, j = 0; r <= k; ++r)
+      if (r != best) ex.samples.row(j++) = candidates.row(r);
+    out.push_back(ex);
+  }
+  return out;
+}
+
+}  // namespace
+
+// One example, one feature, two samples: eq 4.6's term written out.
+TEST(Irl, LossMatchesHandComputation) {
+  motif::IrlExample e{Eigen::VectorXd::Constant(1, 0.5), (Eigen::MatrixXd(2, 1) << 1.0, -0.2).finished()};
+  const Eigen::VectorXd w = Eigen::VectorXd::Constant(1, 1.3);
+  const double with = std::log(std::exp(-1.3 * 0.5) + std::exp(-1.3) + std::exp(0.26)) + 1.3 * 0.5;
+  const double without = std::log(std::exp(-1.3) + std::exp(0.26)) + 1.3 * 0.5;
+  EXPECT_NEAR(motif::irl_loss({e}, w, nullptr, true), with, 1e-14);
+  EXPECT_NEAR(motif::irl_loss({e}, w, nullptr, false), without, 1e-14);
+}
+
+TEST(Irl, GradientMatchesCentralDifferences) {
+  Eigen::VectorXd w_true(6);
+  w_true << 1.0, -0.5, 0.0, 2.0, 0.0, 0.3;
+  const auto examples = optimal_demonstrations(w_true, 15, 12, 4);
+  motif::Xoshiro256 rng(9);
+  for (bool include : {true, false}) {
+    Eigen::VectorXd w(6), g(6);
+    for (Index i = 0; i < 6; ++i) w(i) = 3.0 * motif::standard_normal(rng);  // far from 0: large exponents
+    motif::irl_loss(examples, w, &g, include);
+    for (Index i = 0; i < 6; ++i) {
+      const double h = 1e-6;
+      Eigen::VectorXd a = w, b = w;
+      a(i) += h;
+      b(i) -= h;
+      const double fd = (motif::irl_loss(examples, a, nullptr, include) - motif::irl_loss(examples, b, nullptr, include)) / (2 * h);
+      EXPECT_NEAR(g(i), fd, 1e-6 * std::max(1.0, std::abs(fd))) << include << " " << i;
+    }
+  }
+}
+
+// Two features: OWL-QN's minimum of eq 4.6 against a grid search of the same objective.
+TEST(Irl, L1MinimumMatchesBruteForce) {
+  const Eigen::Vector2d w_true(1.5, -0.7);
+  const auto examples = optimal_demonstrations(w_true, 25, 8, 12);
+  const double lambda = 2.0;
+  const motif::IrlFit fit = motif::fit_irl(examples, lambda);
+  auto objective = [&](double a, double b) {
+    const Eigen::Vector2d w(a, b);
+    return motif::irl_loss(examples, w) + lambda * w.lpNorm<1>();
+  };
+  double best = std::numeric_limits<double>::infinity(), ba = 0, bb = 0;
+  for (double a = -5.0; a <= 5.0; a += 0.02)
+    for (double b = -5.0; b <= 5.0; b += 0.02)
+      if (const double v = objective(a, b); v < best) best = v, ba = a, bb = b;
+  std::printf("brute force %.9f at (%.2f, %.2f); OWL-QN %.9f at (%.4f, %.4f)\n", best, ba, bb, fit.objective,
+              fit.weights(0), fit.weights(1));
+  EXPECT_LE(fit.objective, best + 1e-9);
+  EXPECT_NEAR(fit.weights(0), ba, 0.04);
+  EXPECT_NEAR(fit.weights(1), bb, 0.04);
+  EXPECT_NEAR(fit.objective, objective(fit.weights(0), fit.weights(1)), 1e-12);
+}
+
+// Sparse true weights among irrelevant features: cross-validated L1 IRL recovers the
+// direction and picks the demonstrations of new problems; irrelevant weights come out small
+// at the cross-validated lambda and exactly zero at a larger one, never without the L1 term.
+TEST(Irl, RecoversSparseWeightsFromOptimalDemonstrations) {
+  Eigen::VectorXd w_true = Eigen::VectorXd::Zero(10);
+  w_true(1) = 2.0;
+  w_true(4) = -1.0;
+  w_true(7) = 0.5;
+  const auto train = optimal_demonstrations(w_true, 80, 20, 1);
+  const motif::IrlCrossValidation cv = motif::cross_validate_irl(train, 5);
+  const Eigen::VectorXd& w = cv.fit.weights;
+  const double cosine = w.dot(w_true) / (w.norm() * w_true.norm());
+  double irrelevant = 0.0, relevant = std::numeric_limits<double>::infinity();
+  for (Index i = 0; i < 10; ++i) {
+    if (w_true(i) == 0.0) irrelevant = std::max(irrelevant, std::abs(w(i)));
+    else relevant = std::min(relevant, std::abs(w(i)));
+  }
+  const auto test = optimal_demonstrations(w_true, 200, 20, 2);
+  int picked = 0;
+  for (const auto& e : test) picked += w.dot(e.demonstration) < (e.samples * w).minCoeff();
+  auto zeros_among_irrelevant = [&](const Eigen::VectorXd& v) {
+    int z = 0;
+    for (Index i = 0; i < 10; ++i) z += w_true(i) == 0.0 && v(i) == 0.0;
+    return z;
+  };
+  const motif::IrlFit strong = motif::fit_irl(train, 16.0), plain = motif::fit_irl(train, 0.0);
+  std::printf("lambda %.4g (tried %zu): cosine %.4f, largest irrelevant |w| %.3f, smallest relevant %.3f, "
+              "%d/200 demonstrations picked; lambda 16: %d of 7 irrelevant zero; lambda 0: %d\n",
+              cv.lambda, cv.lambdas.size(), cosine, irrelevant, relevant, picked, zeros_among_irrelevant(strong.weights),
+              zeros_among_irrelevant(plain.weights));
+  EXPECT_GT(cosine, 0.99);
+  EXPECT_GE(picked, 180);
+  EXPECT_LT(irrelevant, 0.1 * relevant);
+  EXPECT_EQ(zeros_among_irrelevant(strong.weights), 7);
+  EXPECT_NE(strong.weights(1), 0.0);
+  EXPECT_NE(strong.weights(4), 0.0);
+  EXPECT_EQ(zeros_among_irrelevant(plain.weights), 0);
+}
+
+TEST(Irl, CrossValidationWalksDownAndStopsWhenHeldOutLossRises) {
+  Eigen::VectorXd w_true = Eigen::VectorXd::Zero(4);
+  w_true(0) = 1.0;
+  const auto examples = optimal_demonstrations(w_true, 30, 10, 3);
+  const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 3);
+  ASSERT_GE(cv.lambdas.size(), 2u);
+  EXPECT_EQ(cv.lambdas.front(), 256.0);
+  for (std::size_t i = 1; i < cv.lambdas.size(); ++i) EXPECT_EQ(cv.lambdas[i], 0.5 * cv.lambdas[i - 1]);
+  const auto best = std::min_element(cv.held_out_loss.begin(), cv.held_out_loss.end());
+  EXPECT_EQ(cv.lambdas[static_cast<std::size_t>(best - cv.held_out_loss.begin())], cv.lambda);
+  if (cv.lambdas.back() > 1.0 / 256.0 + 1e-12) {
+    EXPECT_GT(cv.held_out_loss.back(), *best);  // stopped on a rise
+  }
+  // Until then the held-out loss never rose.
+  for (std::size_t i = 0; i + 2 < cv.held_out_loss.size(); ++i) EXPECT_LE(cv.held_out_loss[i + 1], cv.held_out_loss[i]) << i;
+  EXPECT_LT(cv.lambda, 256.0);
+}
+
+TEST(Irl, BadInput) {
+  const motif::IrlExample good{Eigen::VectorXd::Zero(3), Eigen::MatrixXd::Ones(4, 3)};
+  EXPECT_THROW(motif::fit_irl({}, 1.0), std::invalid_argument);
+  EXPECT_THROW(motif::fit_irl({good, {Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Ones(4, 2)}}, 1.0), std::invalid_argument);
+  EXPECT_THROW(motif::fit_irl({{Eigen::VectorXd::Zero(3), Eigen::MatrixXd::Ones(4, 2)}}, 1.0), std::invalid_argument);
+  EXPECT_THROW(motif::fit_irl({{Eigen::VectorXd::Zero(3), Eigen::MatrixXd(0, 3)}}, 1.0), std::invalid_argument);
+  motif::IrlExample nan = good;
+  nan.samples(1, 1) = std::nan("");
+  EXPECT_THROW(motif::fit_irl({nan}, 1.0), std::invalid_argument);
+  EXPECT_THROW(motif::fit_irl({good}, -1.0), std::invalid_argument);
+  EXPECT_THROW(motif::fit_irl({good}, 1.0, {}, Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  EXPECT_THROW(motif::cross_validate_irl({good, good}, 3), std::invalid_argument);
+  EXPECT_THROW(motif::cross_validate_irl({good, good}, 1), std::invalid_argument);
+}

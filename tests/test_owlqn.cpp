@@ -8,12 +8,7 @@
 #include <motif/optim/owlqn.hpp>
 #include <vector>
 
-#ifdef MOTIF_HAVE_LIBLBFGS
-#include <lbfgs.h>
-#endif
-#ifdef MOTIF_HAVE_LIBLINEAR
-#include <linear.h>
-#endif
+#include "reference_l1.hpp"
 
 using motif::Index;
 
@@ -115,36 +110,14 @@ TEST(Owlqn, L1LogisticRegressionMeetsOptimalityConditions) {
 }
 
 #ifdef MOTIF_HAVE_LIBLBFGS
-lbfgsfloatval_t lbfgs_evaluate(void* instance, const lbfgsfloatval_t* x, lbfgsfloatval_t* g, int n, lbfgsfloatval_t) {
-  const auto& p = *static_cast<const Logistic*>(instance);
-  Eigen::VectorXd grad;
-  const double v = p(Eigen::Map<const Eigen::VectorXd>(x, n), grad);
-  Eigen::Map<Eigen::VectorXd>(g, n) = grad;
-  return v;
-}
-
 // The same problem solved by libLBFGS's OWL-QN: the same minimum.
 TEST(Owlqn, MatchesLibLbfgs) {
   for (std::uint64_t seed : {1, 2, 3}) {
     const Logistic p = make_problem(300, 40, seed);
-    const int n = 40;
-    lbfgsfloatval_t* x = lbfgs_malloc(n);
-    for (int i = 0; i < n; ++i) x[i] = 0.0;
-    lbfgs_parameter_t param;
-    lbfgs_parameter_init(&param);
-    param.orthantwise_c = 1.0;
-    param.linesearch = LBFGS_LINESEARCH_BACKTRACKING;
-    param.epsilon = 1e-10;
-    param.delta = 1e-14;
-    param.past = 3;
-    param.max_iterations = 5000;
-    lbfgsfloatval_t fx = 0.0;
-    lbfgs(n, x, &fx, lbfgs_evaluate, nullptr, const_cast<Logistic*>(&p), &param);
-    const Eigen::VectorXd theirs = Eigen::Map<Eigen::VectorXd>(x, n);
-    lbfgs_free(x);
+    const Eigen::VectorXd theirs = motif::reference::liblbfgs_owlqn(p, 40, 1.0);
     motif::OwlqnParameters params;
     params.tolerance = 1e-14;
-    const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(n), 1.0, params);
+    const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(40), 1.0, params);
     std::printf("seed %d: motif %.12f (%d iterations), libLBFGS %.12f\n", static_cast<int>(seed), ours.value,
                 ours.iterations, objective(p, theirs));
     EXPECT_NEAR(ours.value, objective(p, theirs), 1e-7 * std::abs(ours.value)) << seed;
@@ -158,26 +131,12 @@ TEST(Owlqn, MatchesLibLbfgs) {
 TEST(Owlqn, UnregularisedCoordinatesMatchLibLbfgs) {
   Logistic p = make_problem(300, 20, 5);
   p.features.col(0).setOnes();
-  const int n = 20;
-  lbfgsfloatval_t* x = lbfgs_malloc(n);
-  for (int i = 0; i < n; ++i) x[i] = 0.0;
-  lbfgs_parameter_t param;
-  lbfgs_parameter_init(&param);
-  param.orthantwise_c = 2.0;
-  param.orthantwise_start = 1;
-  param.linesearch = LBFGS_LINESEARCH_BACKTRACKING;
-  param.epsilon = 1e-10;
-  param.delta = 1e-14;
-  param.past = 3;
-  lbfgsfloatval_t fx = 0.0;
-  lbfgs(n, x, &fx, lbfgs_evaluate, nullptr, &p, &param);
-  const Eigen::VectorXd theirs = Eigen::Map<Eigen::VectorXd>(x, n);
-  lbfgs_free(x);
-  Eigen::VectorXd weights = Eigen::VectorXd::Constant(n, 2.0);
+  const Eigen::VectorXd theirs = motif::reference::liblbfgs_owlqn(p, 20, 2.0, 1);
+  Eigen::VectorXd weights = Eigen::VectorXd::Constant(20, 2.0);
   weights(0) = 0.0;
   motif::OwlqnParameters params;
   params.tolerance = 1e-14;
-  const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(n), weights, params);
+  const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(20), weights, params);
   Eigen::VectorXd g;
   const double f_theirs = p(theirs, g) + weights.dot(theirs.cwiseAbs());
   EXPECT_NEAR(ours.value, f_theirs, 1e-7 * std::abs(f_theirs));
@@ -187,51 +146,22 @@ TEST(Owlqn, UnregularisedCoordinatesMatchLibLbfgs) {
 #endif
 
 #ifdef MOTIF_HAVE_LIBLINEAR
-void quiet(const char*) {}
-
 // liblinear's L1R_LR solves exactly this problem (no bias): the same minimum.
 TEST(Owlqn, MatchesLiblinearL1LogisticRegression) {
-  set_print_string_function(quiet);
   for (double c : {0.1, 1.0, 10.0}) {
     Logistic p = make_problem(500, 25, 11);
     p.c = c;
-    const int samples = 500, n = 25;
-    std::vector<feature_node> nodes(static_cast<std::size_t>(samples * (n + 1)));
-    std::vector<feature_node*> rows(samples);
-    std::vector<double> labels(samples);
-    for (int i = 0; i < samples; ++i) {
-      rows[static_cast<std::size_t>(i)] = &nodes[static_cast<std::size_t>(i * (n + 1))];
-      for (int j = 0; j < n; ++j) nodes[static_cast<std::size_t>(i * (n + 1) + j)] = {j + 1, p.features(i, j)};
-      nodes[static_cast<std::size_t>(i * (n + 1) + n)] = {-1, 0.0};
-      labels[static_cast<std::size_t>(i)] = p.labels(i);
-    }
-    problem prob{};
-    prob.l = samples;
-    prob.n = n;
-    prob.y = labels.data();
-    prob.x = rows.data();
-    prob.bias = -1;
-    parameter param{};
-    param.solver_type = L1R_LR;
-    param.C = c;
-    param.eps = 1e-8;
-    ASSERT_EQ(check_parameter(&prob, &param), nullptr);
-    model* m = train(&prob, &param);
-    // liblinear's weights belong to its first label; make them those of +1.
-    const double sign = m->label[0] == 1 ? 1.0 : -1.0;
-    Eigen::VectorXd theirs(n);
-    for (int j = 0; j < n; ++j) theirs(j) = sign * m->w[j];
-    free_and_destroy_model(&m);
+    const Eigen::VectorXd theirs = motif::reference::LiblinearL1Logistic(p.features, p.labels).solve(c, 1e-8);
     motif::OwlqnParameters params;
     params.tolerance = 1e-14;
-    const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(n), 1.0, params);
+    const motif::OwlqnResult ours = motif::minimize_l1(p, Eigen::VectorXd::Zero(25), 1.0, params);
     const double f_theirs = objective(p, theirs);
     std::printf("C %.1f: motif %.10f (%d iterations), liblinear %.10f\n", c, ours.value, ours.iterations, f_theirs);
     EXPECT_LE(ours.value, f_theirs + 1e-7 * std::abs(f_theirs)) << c;
     EXPECT_NEAR(ours.value, f_theirs, 1e-5 * std::abs(f_theirs)) << c;
     EXPECT_LT((ours.x - theirs).norm(), 1e-2 * std::max(1.0, theirs.norm())) << c;
     // The same support, up to coordinates that are tiny in either solution.
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < 25; ++j) {
       if (std::abs(theirs(j)) > 1e-3) {
         EXPECT_NE(ours.x(j), 0.0) << c << " " << j;
       }

@@ -14,7 +14,9 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <memory>
+#include <motif/core/random.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -60,6 +62,26 @@ inline Vec3 vec_at(const mjtNum* v) { return Vec3(v[0], v[1], v[2]); }
 inline Vec3 rotation_vector(const Quat& a) {
   Eigen::AngleAxisd aa(a.normalized());
   return aa.angle() * aa.axis();
+}
+
+/// Quintic smooth step from 0 (s <= 0) to 1 (s >= 1) with zero velocity and acceleration at
+/// both ends: the shape of the demonstrations.
+inline double smooth_step(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+}
+
+/// Uniform in [-half_width, half_width].
+inline double uniform(motif::Xoshiro256& rng, double half_width) { return half_width * (2.0 * rng.uniform() - 1.0); }
+
+/// Row `row` of a policy theta (rows: dimensions, columns: `theta.cols()` equal steps over
+/// `duration`) at time t: piecewise linear through the steps' centres, constant beyond.
+inline double profile_at(const Eigen::MatrixXd& theta, Eigen::Index row, double t, double duration) {
+  const auto steps = static_cast<double>(theta.cols());
+  const double x = std::clamp(t / duration * steps - 0.5, 0.0, steps - 1.0);
+  const auto i = std::min(static_cast<Eigen::Index>(x), theta.cols() - 2);
+  const double a = x - static_cast<double>(i);
+  return (1.0 - a) * theta(row, i) + a * theta(row, i + 1);
 }
 
 struct HandGains {

@@ -61,8 +61,8 @@ class DoorTask {
   /// The demonstration: handle turned down past the latch, then the door pulled open while
   /// the handle is let go back; the hand's pose is the grip's along the way (a kinesthetic
   /// demonstration of a rigid grasp).
-  static double handle_demo(double t) { return 0.8 * (smooth((t - 0.5) / 2.0) - 0.6 * smooth((t - 5.0) / 1.5)); }
-  static double door_demo(double t) { return 0.7 * smooth((t - 3.0) / 6.0); }
+  static double handle_demo(double t) { return 0.8 * (sim::smooth_step((t - 0.5) / 2.0) - 0.6 * sim::smooth_step((t - 5.0) / 1.5)); }
+  static double door_demo(double t) { return 0.7 * sim::smooth_step((t - 3.0) / 6.0); }
 
   void run(const Eigen::MatrixXd& theta, motif::Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> costs) const {
     if (simulate(theta, rng, costs, nullptr).success) ++successes;
@@ -79,7 +79,7 @@ class DoorTask {
     const mjModel* m = model_.get();
     sim::DataPtr data = sim::make_data(m);
     mjData* d = data.get();
-    const sim::Vec3 offset(uniform(rng, start_offset), uniform(rng, start_offset), uniform(rng, start_offset));
+    const sim::Vec3 offset(sim::uniform(rng, start_offset), sim::uniform(rng, start_offset), sim::uniform(rng, start_offset));
     hand_.place(m, d, demo_p_[0] + offset, demo_q_[0]);
     mj_forward(m, d);
     sim::ForceLoopState loop;
@@ -120,13 +120,10 @@ class DoorTask {
     return out;
   }
 
-  /// The policy's desired wrench at time t: piecewise linear through the bin centres.
+  /// The policy's desired wrench at time t (torque rows scaled by torque_unit).
   sim::Vec6 wrench_at(const Eigen::MatrixXd& theta, double t) const {
-    const double x = std::clamp(t / duration * steps - 0.5, 0.0, static_cast<double>(steps - 1));
-    const int i = std::min(static_cast<int>(x), steps - 2);
-    const double a = x - i;
     sim::Vec6 w;
-    for (int j = 0; j < dims; ++j) w(j) = (1.0 - a) * theta(j, i) + a * theta(j, i + 1);
+    for (int j = 0; j < dims; ++j) w(j) = sim::profile_at(theta, j, t, duration);
     w.tail<3>() *= torque_unit;
     return w;
   }
@@ -141,14 +138,6 @@ class DoorTask {
     motif::detail::require_size(where, "theta", theta.cols(), steps, "columns");
     motif::detail::require_finite(where, "theta", theta);
     motif::detail::require_size(where, "costs", costs.size(), steps + 1);
-  }
-
-  static double smooth(double s) {
-    s = std::clamp(s, 0.0, 1.0);
-    return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);  // quintic: zero velocity and acceleration at the ends
-  }
-  static double uniform(motif::Xoshiro256& rng, double half_width) {
-    return half_width * (2.0 * rng.uniform() - 1.0);
   }
 
   void record_demonstration() {

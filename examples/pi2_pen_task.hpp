@@ -75,15 +75,15 @@ class PenTask {
   }
 
   /// The demonstration: the hand held over the pen while the fingers close, then lifted.
-  static double finger_demo(double t) { return finger_open + (finger_closed - finger_open) * smooth((t - 0.5) / 4.0); }
-  double hand_height_demo(double t) const { return home_.z() + lift * smooth((t - grasp_time - 0.5) / 3.0); }
+  static double finger_demo(double t) { return finger_open + (finger_closed - finger_open) * sim::smooth_step((t - 0.5) / 4.0); }
+  double hand_height_demo(double t) const { return home_.z() + lift * sim::smooth_step((t - grasp_time - 0.5) / 3.0); }
 
   /// The pen of one episode: `nominal`, with the random offset and friction of the
   /// stochastic version drawn from the episode's generator.
   PenSetup draw_setup(motif::Xoshiro256& rng) const {
     PenSetup setup = nominal;
-    setup.offset += random_offset * (2.0 * rng.uniform() - 1.0);
-    setup.friction += random_friction * (2.0 * rng.uniform() - 1.0);
+    setup.offset += sim::uniform(rng, random_offset);
+    setup.friction += sim::uniform(rng, random_friction);
     return setup;
   }
 
@@ -110,8 +110,7 @@ class PenTask {
     }
     sim::DataPtr data = sim::make_data(m);
     mjData* d = data.get();
-    const sim::Vec3 start = home_ + sim::Vec3(start_offset * (2.0 * rng.uniform() - 1.0),
-                                              start_offset * (2.0 * rng.uniform() - 1.0), 0.0);
+    const sim::Vec3 start = home_ + sim::Vec3(sim::uniform(rng, start_offset), sim::uniform(rng, start_offset), 0.0);
     hand_.place(m, d, start, sim::Quat::Identity());
     d->qpos[pen_q_ + 1] = setup.offset;
     d->qpos[pen_q_ + 3] = std::cos(0.5 * setup.yaw);
@@ -126,7 +125,7 @@ class PenTask {
     for (int k = 0; k < sim_steps_; ++k) {
       const double t = k * m->opt.timestep;
       sim::Vec6 w_d = sim::Vec6::Zero();
-      w_d(2) = force_at(theta, t);
+      w_d(2) = sim::profile_at(theta, 0, t, duration);
       sim::Vec6 sensed = hand_.measured_wrench(d);
       for (int i = 0; i < 3; ++i) sensed(i) += sensor_noise_force * motif::standard_normal(rng);
       for (int i = 3; i < 6; ++i) sensed(i) += sensor_noise_torque * motif::standard_normal(rng);
@@ -158,14 +157,6 @@ class PenTask {
     return out;
   }
 
-  /// The policy's desired z force at time t: piecewise linear through the bin centres.
-  static double force_at(const Eigen::MatrixXd& theta, double t) {
-    const double x = std::clamp(t / duration * steps - 0.5, 0.0, static_cast<double>(steps - 1));
-    const int i = std::min(static_cast<int>(x), steps - 2);
-    const double a = x - i;
-    return (1.0 - a) * theta(0, i) + a * theta(0, i + 1);
-  }
-
   const mjModel* model() const noexcept { return model_.get(); }
 
   static constexpr std::string_view where = "motif::examples::PenTask";
@@ -176,11 +167,6 @@ class PenTask {
     motif::detail::require_size(where, "theta", theta.cols(), steps, "columns");
     motif::detail::require_finite(where, "theta", theta);
     motif::detail::require_size(where, "costs", costs.size(), steps + 1);
-  }
-
-  static double smooth(double s) {
-    s = std::clamp(s, 0.0, 1.0);
-    return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
   }
 
   sim::ModelPtr model_;

@@ -15,9 +15,10 @@
     <geom name="table" type="box" pos="0 0 -0.02" size="0.3 0.3 0.02" rgba="0.85 0.8 0.7 1"/>
     <body name="pen" pos="0 0 0.004">
       <freejoint name="pen"/>
-      <!-- A thin pen's axial inertia (1e-7 kg m^2) makes 2 ms contact steps unstable; it is
-           raised to a stable value (rolling is slowed, nothing else changes). -->
-      <inertial pos="0 0 0" mass="0.015" diaginertia="2e-5 5e-6 2e-5"/>
+      <!-- Axis along x. The transverse inertias are a 13 cm rod's (2.1e-5 kg m^2); the axial
+           one (1.2e-7 for an 8 mm rod) made 2 ms contact steps unstable and is raised to
+           5e-6 (rolling is slowed, nothing else changes). -->
+      <inertial pos="0 0 0" mass="0.015" diaginertia="5e-6 2.1e-5 2.1e-5"/>
       <geom name="pen" type="capsule" fromto="-0.065 0 0 0.065 0 0" size="0.004" friction="0.6 0.005 0.0001" rgba="0.1 0.2 0.8 1"/>
     </body>
     <body name="wrist" pos="0 0 0.052">

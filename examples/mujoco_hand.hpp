@@ -167,7 +167,6 @@ class CompliantHand {
     for (int i = 0; i < 6; ++i) d->qvel[m->jnt_dofadr[joint_] + i] = 0.0;
   }
 
-  double mass() const noexcept { return mass_; }
 
  private:
   int wrist_, hand_, site_, joint_, force_, torque_;

@@ -128,7 +128,6 @@ class DoorTask {
     return w;
   }
 
-  const mjModel* model() const noexcept { return model_.get(); }
 
   static constexpr std::string_view where = "motif::examples::DoorTask";
 

@@ -157,7 +157,6 @@ class PenTask {
     return out;
   }
 
-  const mjModel* model() const noexcept { return model_.get(); }
 
   static constexpr std::string_view where = "motif::examples::PenTask";
 

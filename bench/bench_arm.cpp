@@ -10,14 +10,14 @@
 namespace {
 
 using motif::Index;
-using Planner = motif::ArmPlanner<7, motif::SignedDistanceField>;
+using Planner = motif::ArmPlanner<motif::SerialChain<7>, motif::SignedDistanceField>;
 
 struct Shelf {
   motif::robots::BarrettWam wam = motif::robots::barrett_wam();
   shelf::World world = shelf::make_world();
   motif::CollisionScene scene = shelf::make_scene(world);
   motif::SignedDistanceField field = shelf::make_field(world, scene);
-  Planner planner{wam.chain, wam.spheres, field, motif::UprightViolation<7>(wam.chain, 7, wam.grasp), params()};
+  Planner planner{wam.chain, wam.spheres, field, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp), params()};
   std::vector<std::optional<shelf::Goal>> goals = shelf::find_goals(wam, planner, scene, world);
   shelf::Vec7 from = goals[3]->q, to = goals[11]->q;  // L1C0 -> L3C2, across the shelf
   motif::Trajectory<7> line = planner.problem(from, to).minimum_control();
@@ -37,8 +37,9 @@ void WAM_ObstacleCost(benchmark::State& state) {
   const Shelf& s = shelf_world();
   const auto& cost = s.planner.cost().term<0>();
   Eigen::VectorXd c(s.line.cols());
+  auto ws = cost.make_workspace();
   for (auto _ : state) {
-    cost.evaluate(s.line, 0.05, c);
+    cost.evaluate(s.line, 0.05, c, ws);
     benchmark::DoNotOptimize(c.data());
   }
   state.counters["ns_per_waypoint"] = benchmark::Counter(static_cast<double>(state.iterations() * s.line.cols()),
@@ -53,7 +54,7 @@ void WAM_ObstacleCost_ForwardKinematicsOnly(benchmark::State& state) {
   for (auto _ : state)
     for (Index t = 0; t < s.line.cols(); ++t) {
       motif::forward_kinematics(s.wam.chain, s.line.col(t), data);
-      motif::sphere_centers(data, s.wam.spheres, centers);
+      motif::sphere_centers(s.wam.chain, data, s.wam.spheres, centers);
       benchmark::DoNotOptimize(centers.data());
     }
 }
@@ -64,7 +65,7 @@ void WAM_ObstacleCost_FieldLookupsOnly(benchmark::State& state) {
   std::vector<Eigen::Matrix3Xd> centers(static_cast<std::size_t>(s.line.cols()));
   for (Index t = 0; t < s.line.cols(); ++t) {
     motif::forward_kinematics(s.wam.chain, s.line.col(t), data);
-    motif::sphere_centers(data, s.wam.spheres, centers[static_cast<std::size_t>(t)]);
+    motif::sphere_centers(s.wam.chain, data, s.wam.spheres, centers[static_cast<std::size_t>(t)]);
   }
   for (auto _ : state)
     for (const auto& c : centers)
@@ -75,34 +76,37 @@ void WAM_ObstacleGradient(benchmark::State& state) {
   const Shelf& s = shelf_world();
   const auto& cost = s.planner.cost().term<0>();
   motif::Trajectory<7> g(7, s.line.cols());
-  for (auto _ : state) benchmark::DoNotOptimize(cost.gradient(s.line, 0.05, g));
+  auto ws = cost.make_workspace();
+  for (auto _ : state) benchmark::DoNotOptimize(cost.gradient(s.line, 0.05, g, ws));
 }
 
 // Baseline: central differences that re-evaluate only the columns an entry reaches.
 void WAM_ObstacleGradient_FiniteDifference(benchmark::State& state) {
   const Shelf& s = shelf_world();
   const auto& cost = s.planner.cost().term<0>();
-  motif::Trajectory<7> g(7, s.line.cols());
+  motif::Trajectory<7> g(7, s.line.cols()), probe;
   Eigen::VectorXd c(5);
+  auto ws = cost.make_workspace();
   for (auto _ : state) {
     benchmark::DoNotOptimize(motif::detail::local_gradient<7>(
         s.line, 1, 1e-6,
         [&](const motif::Trajectory<7>& y, Index t) {
           const Index lo = std::max<Index>(t - 2, 0), hi = std::min<Index>(t + 2, y.cols() - 1);
           const motif::Trajectory<7> window = y.middleCols(lo, hi - lo + 1);
-          cost.evaluate(window, 0.05, c.head(window.cols()));
+          cost.evaluate(window, 0.05, c.head(window.cols()), ws);
           return c(t - lo);
         },
-        g));
+        probe, g));
   }
 }
 
 void WAM_TorqueCost(benchmark::State& state) {
   const Shelf& s = shelf_world();
-  const motif::TorqueCost<7> torque(s.wam.chain);
+  const motif::TorqueCost<motif::SerialChain<7>> torque(s.wam.chain);
   Eigen::VectorXd c(s.line.cols());
+  auto ws = torque.make_workspace();
   for (auto _ : state) {
-    torque.evaluate(s.line, 0.05, c);
+    torque.evaluate(s.line, 0.05, c, ws);
     benchmark::DoNotOptimize(c.data());
   }
 }

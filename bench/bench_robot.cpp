@@ -45,7 +45,7 @@ void WAM_ForwardKinematicsWithSpheres(benchmark::State& state) {
   std::size_t n = 0;
   for (auto _ : state) {
     motif::forward_kinematics(w.chain, inputs.q[n++ & 63], data);
-    motif::sphere_centers(data, w.spheres, centers);
+    motif::sphere_centers(w.chain, data, w.spheres, centers);
     benchmark::DoNotOptimize(centers.data());
   }
 }
@@ -59,7 +59,7 @@ void WAM_ForwardKinematicsWithSpheres_Dynamic(benchmark::State& state) {
   std::size_t n = 0;
   for (auto _ : state) {
     motif::forward_kinematics(chain, qs[n++ & 63], data);
-    motif::sphere_centers(data, w.spheres, centers);
+    motif::sphere_centers(chain, data, w.spheres, centers);
     benchmark::DoNotOptimize(centers.data());
   }
 }

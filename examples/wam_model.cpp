@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   Eigen::Matrix3Xd centers;
   for (int p = 0; p < 4; ++p) {
     motif::forward_kinematics(wam.chain, poses[p].q, data);
-    motif::sphere_centers(data, wam.spheres, centers);
+    motif::sphere_centers(wam.chain, data, wam.spheres, centers);
     json << (p ? ",\n" : "") << "  {\"name\": \"" << poses[p].name << "\", \"origins\": [[0,0,0]";
     for (std::size_t i = 0; i < 7; ++i)
       json << ",[" << data.origin[i].x() << "," << data.origin[i].y() << "," << data.origin[i].z() << "]";

@@ -27,7 +27,7 @@ namespace {
 
 using shelf::Vec7;
 using motif::Index;
-using Planner = motif::ArmPlanner<7, motif::SignedDistanceField>;
+using Planner = motif::ArmPlanner<motif::SerialChain<7>, motif::SignedDistanceField>;
 
 struct Options {
   std::filesystem::path out = "out";
@@ -66,7 +66,7 @@ void scan(const motif::robots::BarrettWam& wam) {
         const shelf::World world = shelf::make_world({front, bottom, lateral});
         const motif::CollisionScene scene = shelf::make_scene(world);
         const motif::SignedDistanceField field = shelf::make_field(world, scene);
-        const Planner planner(wam.chain, wam.spheres, field, motif::UprightViolation<7>(wam.chain, 7, wam.grasp),
+        const Planner planner(wam.chain, wam.spheres, field, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp),
                               shelf::planning_parameters());
         std::string which;
         int n = 0;
@@ -114,13 +114,14 @@ Stats stats(std::vector<double> v) {
 // The largest |roll| or |pitch| of the grasp frame along the trajectory, interpolated at
 // joint steps of at most 0.01 rad (the same points the collision check visits).
 double worst_tilt(const motif::robots::BarrettWam& wam, const motif::Trajectory<7>& x) {
-  const motif::UprightViolation<7> upright(wam.chain, 7, wam.grasp);
-  double worst = upright(Vec7(x.col(0))).cwiseAbs().maxCoeff();
+  const motif::UprightViolation<motif::SerialChain<7>> upright(wam.chain, 7, wam.grasp);
+  auto data = upright.make_workspace();
+  double worst = upright(Vec7(x.col(0)), data).cwiseAbs().maxCoeff();
   for (Index t = 1; t < x.cols(); ++t) {
     const Index steps = std::max<Index>(1, static_cast<Index>(std::ceil((x.col(t) - x.col(t - 1)).cwiseAbs().maxCoeff() / 0.01)));
     for (Index s = 1; s <= steps; ++s) {
       const double a = static_cast<double>(s) / static_cast<double>(steps);
-      worst = std::max(worst, upright(Vec7((1 - a) * x.col(t - 1) + a * x.col(t))).cwiseAbs().maxCoeff());
+      worst = std::max(worst, upright(Vec7((1 - a) * x.col(t - 1) + a * x.col(t)), data).cwiseAbs().maxCoeff());
     }
   }
   return worst;
@@ -151,7 +152,7 @@ void write_path(std::ostream& os, const motif::robots::BarrettWam& wam, const mo
   os << "{\"grasp\": [";
   for (Index t = 0; t < x.cols(); ++t) {
     motif::forward_kinematics(wam.chain, Vec7(x.col(t)), data);
-    const Eigen::Vector3d p = motif::link_pose(data, 7, wam.grasp).translation();
+    const Eigen::Vector3d p = motif::link_pose(wam.chain, data, 7, wam.grasp).translation();
     os << (t ? ", " : "") << '[' << p.x() << ", " << p.y() << ", " << p.z() << ']';
   }
   os << "], \"poses\": [";
@@ -161,14 +162,14 @@ void write_path(std::ostream& os, const motif::robots::BarrettWam& wam, const mo
     os << (k ? ", " : "") << "[[0, 0, 0]";
     for (std::size_t i = 0; i < 7; ++i)
       os << ", [" << data.origin[i].x() << ", " << data.origin[i].y() << ", " << data.origin[i].z() << ']';
-    const Eigen::Vector3d g = motif::link_pose(data, 7, wam.grasp).translation();
+    const Eigen::Vector3d g = motif::link_pose(wam.chain, data, 7, wam.grasp).translation();
     os << ", [" << g.x() << ", " << g.y() << ", " << g.z() << "]]";
   }
   os << "]}";
 }
 
 // Summed |tau| over the joints at every column.
-std::vector<double> summed_torque(const motif::TorqueCost<7>& torque, const motif::Trajectory<7>& x, double dt) {
+std::vector<double> summed_torque(const motif::TorqueCost<motif::SerialChain<7>>& torque, const motif::Trajectory<7>& x, double dt) {
   std::vector<double> v;
   for (Index t = 0; t < x.cols(); ++t) v.push_back(torque.torques(x, dt, t).cwiseAbs().sum());
   return v;
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
   const motif::CollisionScene scene = shelf::make_scene(world);
   const motif::SignedDistanceField field = shelf::make_field(world, scene);
   const motif::ArmPlanningParameters base = shelf::planning_parameters();
-  const motif::UprightViolation<7> upright(wam.chain, 7, wam.grasp);
+  const motif::UprightViolation<motif::SerialChain<7>> upright(wam.chain, 7, wam.grasp);
   Planner planner(wam.chain, wam.spheres, field, upright, base);
   std::vector<int> reachable;
   std::vector<Vec7> goals(world.cabinets.size());
@@ -242,6 +243,7 @@ int main(int argc, char** argv) {
     motif::ArmCostWeights w;
     w.constraint = sc.constrained ? constraint_weight : 0.0;
     planner.set_weights(w);
+    planner.set_validity({.clearance = true, .joint_limits = true, .constraint = sc.constrained});
     std::vector<double> times, iterations;
     int successes = 0, trials = 0, planner_valid = 0;
     for (int a : reachable)
@@ -338,7 +340,7 @@ int main(int argc, char** argv) {
     Vec7 start, goal;
     start << -0.8, 1.45, 0.0, 0.25, 0.0, 0.0, 0.0;
     goal << 0.8, 1.45, 0.0, 0.25, 0.0, 0.0, 0.0;
-    const motif::TorqueCost<7> torque(wam.chain);
+    const motif::TorqueCost<motif::SerialChain<7>> torque(wam.chain);
     json << "  \"torque\": {\"dt\": " << tp.duration / static_cast<double>(tp.waypoints + 1);
     for (const bool with_torque : {false, true}) {
       motif::ArmCostWeights w;

@@ -87,7 +87,7 @@ motif::Trajectory<7> wam_trajectory(motif::Xoshiro256& g, Index columns) {
 TEST(ObstacleCost, HandCheckedValue) {
   const auto chain = pendulum(1.0, 0.5, 0.1);
   const Wall wall{1.05};
-  const motif::ObstacleCost<1, Wall> cost(chain, {{1, Eigen::Vector3d(1, 0, 0), 0.1}}, wall, 0.05);
+  const motif::ObstacleCost<motif::SerialChain<1>, Wall> cost(chain, {{1, Eigen::Vector3d(1, 0, 0), 0.1}}, wall, 0.05);
   motif::Trajectory<1> x(1, 4);
   x << 0.0, 0.1, 0.2, 0.6;
   const double dt = 0.5;
@@ -108,7 +108,7 @@ TEST(ObstacleCost, HandCheckedValue) {
 TEST(ObstacleCost, GradientMatchesFiniteDifferences) {
   const auto wam = motif::robots::barrett_wam();
   const Ball ball{Eigen::Vector3d(0.3, 0.2, 0.5), 0.3};
-  const motif::ObstacleCost<7, Ball> cost(wam.chain, wam.spheres, ball, 0.1);
+  const motif::ObstacleCost<motif::SerialChain<7>, Ball> cost(wam.chain, wam.spheres, ball, 0.1);
   motif::Xoshiro256 g(3);
   for (int trial = 0; trial < 5; ++trial) {
     const motif::Trajectory<7> x = wam_trajectory(g, 12);
@@ -128,7 +128,7 @@ TEST(ObstacleCost, GradientMatchesFiniteDifferences) {
 // tau = (izz + m l^2) a + m g l cos q.
 TEST(TorqueCost, HandCheckedValue) {
   const double m = 2.0, l = 0.5, izz = 0.1, a = 3.0, dt = 0.1, gravity = 9.81;
-  const motif::TorqueCost<1> cost(pendulum(m, l, izz), Eigen::Vector3d(0, -gravity, 0));
+  const motif::TorqueCost<motif::SerialChain<1>> cost(pendulum(m, l, izz), Eigen::Vector3d(0, -gravity, 0));
   motif::Trajectory<1> x(1, 6);
   for (Index t = 0; t < 6; ++t) x(0, t) = 0.5 * a * std::pow(dt * static_cast<double>(t), 2);
   Eigen::VectorXd c(6);
@@ -143,7 +143,7 @@ TEST(TorqueCost, HandCheckedValue) {
 
 TEST(TorqueCost, GradientMatchesFiniteDifferences) {
   const auto wam = motif::robots::barrett_wam();
-  const motif::TorqueCost<7> cost(wam.chain, Eigen::Vector3d(0, 0, -9.81), wam.torque_limit.cwiseInverse());
+  const motif::TorqueCost<motif::SerialChain<7>> cost(wam.chain, Eigen::Vector3d(0, 0, -9.81), wam.torque_limit.cwiseInverse());
   motif::Xoshiro256 g(4);
   const motif::Trajectory<7> x = wam_trajectory(g, 10);
   motif::Trajectory<7> grad(7, 10);
@@ -199,10 +199,10 @@ TEST(TaskConstraintCost, UprightHandCheckedAndGradient) {
 TEST(WeightedSum, TermsFeaturesAndGradient) {
   const auto wam = motif::robots::barrett_wam();
   const Ball ball{Eigen::Vector3d(0.3, 0.2, 0.5), 0.3};
-  using Obstacle = motif::ObstacleCost<7, Ball>;
-  motif::WeightedSum<7, Obstacle, motif::JointLimitCost<7>, motif::TorqueCost<7>> sum(
+  using Obstacle = motif::ObstacleCost<motif::SerialChain<7>, Ball>;
+  motif::WeightedSum<7, Obstacle, motif::JointLimitCost<7>, motif::TorqueCost<motif::SerialChain<7>>> sum(
       Eigen::Vector3d(2.0, 3.0, 0.5), Obstacle(wam.chain, wam.spheres, ball, 0.1),
-      motif::JointLimitCost<7>(0.1 * wam.chain.lower, 0.1 * wam.chain.upper), motif::TorqueCost<7>(wam.chain));
+      motif::JointLimitCost<7>(0.1 * wam.chain.lower, 0.1 * wam.chain.upper), motif::TorqueCost<motif::SerialChain<7>>(wam.chain));
   static_assert(motif::FeatureCost<decltype(sum), 7>);
   static_assert(motif::DifferentiableCost<decltype(sum), 7>);
   motif::Xoshiro256 g(6);
@@ -234,7 +234,7 @@ TEST(WeightedSum, TermsFeaturesAndGradient) {
 TEST(ArmCosts, BadInput) {
   const auto wam = motif::robots::barrett_wam();
   const Ball ball{Eigen::Vector3d(0.3, 0.2, 0.5), 0.3};
-  using Obstacle = motif::ObstacleCost<7, Ball>;
+  using Obstacle = motif::ObstacleCost<motif::SerialChain<7>, Ball>;
   EXPECT_THROW(Obstacle(wam.chain, wam.spheres, ball, -0.1), std::invalid_argument);
   EXPECT_THROW(Obstacle(wam.chain, {}, ball, 0.1), std::invalid_argument);
   EXPECT_THROW(Obstacle(wam.chain, {{9, Eigen::Vector3d::Zero(), 0.1}}, ball, 0.1), std::invalid_argument);
@@ -244,7 +244,7 @@ TEST(ArmCosts, BadInput) {
   EXPECT_THROW(ok.evaluate(x, 0.0, c), std::invalid_argument);
   x(2, 3) = std::nan("");
   EXPECT_THROW(ok.evaluate(x, 0.1, c), std::invalid_argument);
-  EXPECT_THROW(motif::TorqueCost<7>(wam.chain, Eigen::Vector3d(0, 0, std::nan(""))), std::invalid_argument);
+  EXPECT_THROW(motif::TorqueCost<motif::SerialChain<7>>(wam.chain, Eigen::Vector3d(0, 0, std::nan(""))), std::invalid_argument);
   const motif::Trajectory<Eigen::Dynamic> wrong = motif::Trajectory<Eigen::Dynamic>::Zero(6, 5);
   const motif::JointLimitCost<Eigen::Dynamic> limits(Eigen::VectorXd::Zero(7), Eigen::VectorXd::Ones(7));
   EXPECT_THROW(limits.evaluate(wrong, 0.1, c), std::invalid_argument);

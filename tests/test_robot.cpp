@@ -66,7 +66,7 @@ TEST(WamAgainstKdl, ToolPoseAndRollPitchYaw) {
   for (int n = 0; n < 1000; ++n) {
     const auto q = random_q(g, wam);
     motif::forward_kinematics(wam.chain, q, data);
-    const Eigen::Isometry3d pose = motif::link_pose(data, 7, wam.tool);
+    const Eigen::Isometry3d pose = motif::link_pose(wam.chain, data, 7, wam.tool);
     KDL::Frame f;
     ASSERT_GE(fk.JntToCart(to_kdl(q), f), 0);
     for (int r = 0; r < 3; ++r) {
@@ -92,7 +92,7 @@ TEST(WamAgainstKdl, ToolPoseAndRollPitchYaw) {
   EXPECT_EQ(rpy.x(), 0.0);
   EXPECT_NEAR(rpy.y(), 0.5 * M_PI, 1e-12);
   EXPECT_NEAR(rpy.z(), 0.4, 1e-12);
-  EXPECT_THROW(motif::link_pose(data, 8), std::invalid_argument);
+  EXPECT_THROW(motif::link_pose(wam.chain, data, 8), std::invalid_argument);
 }
 
 // The end-effector Jacobian against KDL and against finite differences of FK.
@@ -207,7 +207,7 @@ TEST(Wam, SpheresFollowTheArm) {
   const Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();
   motif::forward_kinematics(wam.chain, q, data);
   Eigen::Matrix3Xd c;
-  motif::sphere_centers(data, wam.spheres, c);
+  motif::sphere_centers(wam.chain, data, wam.spheres, c);
   ASSERT_EQ(c.cols(), static_cast<Index>(wam.spheres.size()));
   // At q = 0 the arm points straight up: the upper-arm spheres lie on the z axis (plus the
   // 0.045 m elbow offset only after frame 3), at heights 0.2 .. 0.5.
@@ -236,7 +236,9 @@ TEST(Wam, BadInputIsRejected) {
   Eigen::Matrix<double, 6, 7> jac;
   motif::forward_kinematics(wam.chain, zero, data);
   EXPECT_THROW(motif::jacobian(wam.chain, data, 8, Eigen::Vector3d::Zero(), jac), std::invalid_argument);
-  EXPECT_THROW(motif::jacobian(wam.chain, data, 0, Eigen::Vector3d::Zero(), jac), std::invalid_argument);
+  EXPECT_THROW(motif::jacobian(wam.chain, data, -1, Eigen::Vector3d::Zero(), jac), std::invalid_argument);
+  motif::jacobian(wam.chain, data, 0, Eigen::Vector3d::Zero(), jac);  // the base: nothing moves it
+  EXPECT_TRUE(jac.isZero(0.0));
   const auto dyn = motif::dynamic_chain(wam.chain);
   motif::ChainData<Eigen::Dynamic> dd;
   EXPECT_THROW(motif::forward_kinematics(dyn, Eigen::VectorXd::Zero(6), dd), std::invalid_argument);
@@ -300,7 +302,7 @@ TEST(Chain, AutodiffScalarGivesJacobianAndMassMatrix) {
       zero(i) = Ad(0.0, Eigen::Matrix<double, 7, 1>::Zero());
     }
     motif::forward_kinematics(chain, qa, da);
-    const motif::Vector3<Ad> tool = motif::link_pose(da, 7, wam.tool.cast<Ad>()).translation();
+    const motif::Vector3<Ad> tool = motif::link_pose(chain, da, 7, wam.tool.cast<Ad>()).translation();
     motif::forward_kinematics(wam.chain, q, dd);
     Eigen::Matrix<double, 6, 7> jac;
     motif::jacobian(wam.chain, dd, 7, wam.tool.translation, jac);

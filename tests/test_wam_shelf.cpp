@@ -5,7 +5,7 @@
 
 #include "wam_shelf_world.hpp"
 
-using Planner = motif::ArmPlanner<7, motif::SignedDistanceField>;
+using Planner = motif::ArmPlanner<motif::SerialChain<7>, motif::SignedDistanceField>;
 
 TEST(WamShelf, SevenCabinetsReachableTheRestReported) {
   const auto wam = motif::robots::barrett_wam();
@@ -14,7 +14,7 @@ TEST(WamShelf, SevenCabinetsReachableTheRestReported) {
   ASSERT_EQ(world.cabinets.size(), 15u);
   const motif::CollisionScene scene = shelf::make_scene(world);
   const motif::SignedDistanceField field = shelf::make_field(world, scene);
-  const Planner planner(wam.chain, wam.spheres, field, motif::UprightViolation<7>(wam.chain, 7, wam.grasp));
+  const Planner planner(wam.chain, wam.spheres, field, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp));
   const auto goals = shelf::find_goals(wam, planner, scene, world);
   std::vector<std::size_t> reachable;
   for (std::size_t c = 0; c < goals.size(); ++c) {
@@ -23,7 +23,7 @@ TEST(WamShelf, SevenCabinetsReachableTheRestReported) {
     // The goal really puts the grasp point at the cabinet centre, upright, clear of the shelf.
     motif::ChainData<7> data;
     motif::forward_kinematics(wam.chain, goals[c]->q, data);
-    const Eigen::Isometry3d grasp = motif::link_pose(data, 7, wam.grasp);
+    const Eigen::Isometry3d grasp = motif::link_pose(wam.chain, data, 7, wam.grasp);
     EXPECT_LT((grasp.translation() - world.cabinets[c].center).norm(), 1e-5);
     EXPECT_LT(motif::roll_pitch_yaw(grasp.linear()).head<2>().cwiseAbs().maxCoeff(), 1e-4);
     EXPECT_FALSE(motif::robot_collides(wam.chain, wam.capsules, goals[c]->q, scene));

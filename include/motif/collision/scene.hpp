@@ -11,8 +11,10 @@
 #include <fcl/narrowphase/distance.h>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
+#include "motif/concepts/robot_model.hpp"
 #include "motif/core/check.hpp"
 #include "motif/geometry/distance_field.hpp"
 #include "motif/robot/body.hpp"
@@ -155,19 +157,14 @@ namespace detail {
 
 // Calls f(geometry, pose) for every capsule of the robot at configuration q (a capsule of
 // zero length is a sphere).
-template <int Dof, class F>
-void for_each_capsule(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules, const JointVector<Dof>& q,
-                      F&& f) {
-  thread_local ChainData<Dof> data;
-  forward_kinematics(chain, q, data);
+template <RobotModel Robot, class F>
+void for_each_capsule(const Robot& robot, const std::vector<LinkCapsule>& capsules,
+                      const JointVector<Robot::compile_time_dof>& q, F&& f) {
+  typename Robot::Data data = robot.make_data();  // on the stack for a fixed Dof
+  forward_kinematics(robot, q, data);
   for (const auto& c : capsules) {
-    require_in_range("motif::collision", "capsule.link", double(c.link), 0.0, double(chain.dof()));
-    Eigen::Vector3d a = c.p0, b = c.p1;
-    if (c.link > 0) {
-      const auto k = static_cast<std::size_t>(c.link - 1);
-      a = data.rotation[k] * c.p0 + data.origin[k];
-      b = data.rotation[k] * c.p1 + data.origin[k];
-    }
+    require_in_range("motif::collision", "capsule.link", double(c.link), 0.0, double(robot.link_count()));
+    const Eigen::Vector3d a = link_point(robot, data, c.link, c.p0), b = link_point(robot, data, c.link, c.p1);
     const double length = (b - a).norm();
     if (length > 0.0) {
       fcl::Capsuled cap(c.radius, length);
@@ -183,9 +180,9 @@ void for_each_capsule(const SerialChain<Dof>& chain, const std::vector<LinkCapsu
 
 /// Smallest distance between the robot's capsules and the scene at configuration q
 /// (<= 0 means collision).
-template <int Dof>
-double robot_clearance(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules,
-                       const JointVector<Dof>& q, const CollisionScene& scene) {
+template <RobotModel Robot>
+double robot_clearance(const Robot& chain, const std::vector<LinkCapsule>& capsules,
+                       const JointVector<Robot::compile_time_dof>& q, const CollisionScene& scene) {
   double best = std::numeric_limits<double>::infinity();
   detail::for_each_capsule(chain, capsules, q, [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
     best = std::min(best, scene.distance(g, pose));
@@ -196,9 +193,9 @@ double robot_clearance(const SerialChain<Dof>& chain, const std::vector<LinkCaps
 
 /// Whether any of the robot's capsules touches the scene at configuration q (FCL's boolean
 /// test: several times cheaper than robot_clearance).
-template <int Dof>
-bool robot_collides(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules,
-                    const JointVector<Dof>& q, const CollisionScene& scene) {
+template <RobotModel Robot>
+bool robot_collides(const Robot& chain, const std::vector<LinkCapsule>& capsules,
+                    const JointVector<Robot::compile_time_dof>& q, const CollisionScene& scene) {
   bool hit = false;
   detail::for_each_capsule(chain, capsules, q, [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
     hit = scene.collides(g, pose);
@@ -211,9 +208,9 @@ bool robot_collides(const SerialChain<Dof>& chain, const std::vector<LinkCapsule
 /// joint steps of at most `max_joint_step` radians (a 0.01 rad step moves a point 1 m from
 /// the axis by 1 cm: finer than a 3 cm plank). Returns the first colliding sample's time
 /// index (fractional) through `where_hit` if given.
-template <int Dof>
-bool trajectory_collision_free(const SerialChain<Dof>& chain, const std::vector<LinkCapsule>& capsules,
-                               const Trajectory<Dof>& x, const CollisionScene& scene, double max_joint_step = 0.01,
+template <RobotModel Robot, int Dof = Robot::compile_time_dof>
+bool trajectory_collision_free(const Robot& chain, const std::vector<LinkCapsule>& capsules,
+                               const std::type_identity_t<Trajectory<Dof>>& x, const CollisionScene& scene, double max_joint_step = 0.01,
                                double* where_hit = nullptr) {
   detail::require_positive("motif::trajectory_collision_free", "max_joint_step", max_joint_step);
   detail::require_finite("motif::trajectory_collision_free", "x", x);

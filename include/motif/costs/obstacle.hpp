@@ -5,55 +5,86 @@
 // velocity (central differences over dt, one-sided at the two ends). The velocity factor
 // stops the optimiser from rushing through an obstacle to shorten its stay there.
 //
-// The gradient is the exact derivative of this discretised cost (sphere Jacobians times
-// the field's gradient, plus the terms through the velocities), for CHOMP.
+// Any RobotModel works: spheres are (link, centre in that link, radius) triples placed by
+// link_point and differentiated through point_jacobian. The gradient is the exact derivative
+// of this discretised cost (sphere Jacobians times the field's gradient, plus the terms
+// through the velocities), for CHOMP.
+//
+// A distance that is NaN or infinite is never free: the sphere's penetration becomes NaN, so
+// the column's cost is NaN (STOMP gives such a rollout zero probability) and clear() is false.
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "motif/concepts/distance_field.hpp"
+#include "motif/concepts/robot_model.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/types.hpp"
 #include "motif/robot/body.hpp"
-#include "motif/robot/chain.hpp"
 
 namespace motif {
 
-template <int Dof, DistanceField Field>
+template <RobotModel Robot, DistanceField Field>
 class ObstacleCost {
+  static_assert(std::is_same_v<typename Robot::Scalar, double>, "motif::ObstacleCost needs a double-valued robot model");
+
  public:
-  /// `field` is held by reference and must outlive the cost; chain and spheres are copied.
-  ObstacleCost(const SerialChain<Dof>& chain, std::vector<BodySphere> spheres, const Field& field,
-               double clearance)
-      : chain_(chain), spheres_(std::move(spheres)), field_(&field), clearance_(clearance) {
-    constexpr std::string_view where = "motif::ObstacleCost";
+  static constexpr int Dof = Robot::compile_time_dof;
+  static constexpr std::string_view where = "motif::ObstacleCost";
+
+  /// Scratch of one worker: forward kinematics, sphere centres and penetrations per column.
+  struct Workspace {
+    typename Robot::Data data;
+    std::vector<typename Robot::Data> column_data;  // per column, for the gradient's chain rule
+    Eigen::MatrixXd centers, depth, field_gradient, dcenter;
+    Eigen::Matrix<double, 3, Dof> jac;
+  };
+
+  /// `field` is held by reference and must outlive the cost; robot and spheres are copied.
+  ObstacleCost(const Robot& robot, std::vector<BodySphere> spheres, const Field& field, double clearance)
+      : robot_(robot), spheres_(std::move(spheres)), field_(&field), clearance_(clearance) {
+    validate_model(robot_, where);
     detail::require_non_negative(where, "clearance", clearance);
     if (spheres_.empty()) detail::fail_argument(where, "spheres", "is empty");
-    for (const BodySphere& b : spheres_) {
-      detail::require_in_range(where, "spheres[].link", static_cast<double>(b.link), 0.0,
-                               static_cast<double>(chain_.dof()));
-      detail::require_non_negative(where, "spheres[].radius", b.radius);
-      detail::require_finite(where, "spheres[].center", b.center);
-    }
+    check_spheres(where, spheres_, robot_.link_count());
   }
+  ObstacleCost(const Robot&, std::vector<BodySphere>, Field&&, double) = delete;  // would dangle
 
+  static constexpr std::string_view name() noexcept { return "obstacle"; }
   double clearance() const noexcept { return clearance_; }
   const std::vector<BodySphere>& spheres() const noexcept { return spheres_; }
+  const Robot& robot() const noexcept { return robot_; }
 
-  void evaluate(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> cost) const {
-    Workspace& ws = fill(x, dt, false);
+  Workspace make_workspace() const {
+    Workspace ws{robot_.make_data(), {}, {}, {}, {}, {}, Eigen::Matrix<double, 3, Dof>::Zero(3, robot_.dof())};
+    return ws;
+  }
+
+  void evaluate(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> cost, Workspace& ws) const {
+    detail::require_size(where, "cost", cost.size(), x.cols());
+    fill(x, dt, false, ws);
     cost.setZero();
     for (Index t = 0; t < x.cols(); ++t)
-      for (Index s = 0; s < S(); ++s)
-        if (ws.depth(s, t) > 0.0) cost(t) += ws.depth(s, t) * velocity(ws, s, t, dt).norm();
+      for (Index s = 0; s < S(); ++s) {
+        const double h = ws.depth(s, t);
+        if (h > 0.0 || std::isnan(h)) cost(t) += h * velocity(ws, s, t, dt).norm();
+      }
+  }
+  void evaluate(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> cost) const {
+    Workspace ws = make_workspace();
+    evaluate(x, dt, cost, ws);
   }
 
   /// Summed cost; `grad` gets its derivative by every entry of x (endpoint columns too).
-  double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad) const {
-    Workspace& ws = fill(x, dt, true);
+  double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad, Workspace& ws) const {
+    detail::require_size(where, "grad", grad.rows(), x.rows(), "rows");
+    detail::require_size(where, "grad", grad.cols(), x.cols(), "columns");
+    fill(x, dt, true, ws);
     const Index T = x.cols();
     // d cost / d (sphere centre), 3 x S per column.
     ws.dcenter.setZero(3 * S(), T);
@@ -61,6 +92,7 @@ class ObstacleCost {
     for (Index t = 0; t < T; ++t)
       for (Index s = 0; s < S(); ++s) {
         const double h = ws.depth(s, t);
+        if (std::isnan(h)) return std::numeric_limits<double>::quiet_NaN();
         if (h <= 0.0) continue;
         const Eigen::Vector3d v = velocity(ws, s, t, dt);
         const double speed = v.norm();
@@ -74,78 +106,70 @@ class ObstacleCost {
         ws.dcenter.template block<3, 1>(3 * s, next) += k * u;
         ws.dcenter.template block<3, 1>(3 * s, prev) -= k * u;
       }
-    // Chain rule through each column's sphere Jacobians (axes and joint points kept by fill).
+    // Chain rule through each column's sphere Jacobians (that column's kinematics kept by fill).
     grad.setZero();
     for (Index t = 0; t < T; ++t) {
       if (ws.dcenter.col(t).isZero(0.0)) continue;
+      const auto& data = ws.column_data[static_cast<std::size_t>(t)];
       for (Index s = 0; s < S(); ++s) {
         const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
         const Eigen::Vector3d gc = ws.dcenter.template block<3, 1>(3 * s, t);
         if (b.link == 0 || gc.isZero(0.0)) continue;
-        const Eigen::Vector3d c = ws.centers.template block<3, 1>(3 * s, t);
-        for (Index i = 0; i < b.link; ++i) {
-          const Eigen::Vector3d axis = ws.axes.template block<3, 1>(3 * i, t);
-          grad(i, t) += gc.dot(axis.cross(c - ws.joint_points.template block<3, 1>(3 * i, t)));
-        }
+        point_jacobian(robot_, data, b.link, Eigen::Vector3d(ws.centers.template block<3, 1>(3 * s, t)), ws.jac);
+        grad.col(t).noalias() += ws.jac.transpose() * gc;
       }
     }
     return total;
   }
+  double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad) const {
+    Workspace ws = make_workspace();
+    return gradient(x, dt, grad, ws);
+  }
 
-  /// True when no sphere comes closer than clearance + radius to an obstacle at any column:
-  /// the planner's own test of a collision-free trajectory (the exact test is FCL's).
-  bool clear(const Trajectory<Dof>& x) const {
-    Workspace& ws = fill(x, 1.0, false);
+  /// True when no sphere comes closer than clearance + radius to an obstacle at any column
+  /// (and no distance is NaN or infinite): the planner's own test of a collision-free
+  /// trajectory (the exact test is FCL's).
+  bool clear(const Trajectory<Dof>& x, Workspace& ws) const {
+    fill(x, 1.0, false, ws);
     return (ws.depth.array() <= 0.0).all();
+  }
+  bool clear(const Trajectory<Dof>& x) const {
+    Workspace ws = make_workspace();
+    return clear(x, ws);
   }
 
  private:
-  struct Workspace {
-    ChainData<Dof> data;
-    Eigen::MatrixXd centers, depth, field_gradient, dcenter;
-    Eigen::MatrixXd axes, joint_points;  // 3 Dof x T, for the gradient
-  };
   Index S() const noexcept { return static_cast<Index>(spheres_.size()); }
 
-  // Sphere centres (3S x T) and penetrations max(clearance + r - d, 0) (S x T), and with
-  // `gradients` the field gradients at the centres. The workspace is per thread because
-  // evaluate is const and called from several workers at once.
-  Workspace& fill(const Trajectory<Dof>& x, double dt, bool gradients) const {
-    constexpr std::string_view where = "motif::ObstacleCost";
-    detail::require_size(where, "x", x.rows(), chain_.dof(), "rows");
+  // Sphere centres (3S x T) and penetrations max(clearance + r - d, 0) (S x T; NaN for a
+  // non-finite distance), and with `gradients` the field gradients at the centres and each
+  // column's kinematics.
+  void fill(const Trajectory<Dof>& x, double dt, bool gradients, Workspace& ws) const {
+    detail::require_size(where, "x", x.rows(), robot_.dof(), "rows");
     detail::require_at_least(where, "x.cols()", x.cols(), 2);
     detail::require_positive(where, "dt", dt);
-    thread_local Workspace ws;
     const Index T = x.cols();
-    ws.data.resize(chain_.dof());
     ws.centers.resize(3 * S(), T);
     ws.depth.resize(S(), T);
     if (gradients) {
       ws.field_gradient.resize(3 * S(), T);
-      ws.axes.resize(3 * chain_.dof(), T);
-      ws.joint_points.resize(3 * chain_.dof(), T);
+      if (ws.column_data.size() < static_cast<std::size_t>(T))
+        ws.column_data.resize(static_cast<std::size_t>(T), robot_.make_data());
     }
     Eigen::Vector3d g;
     for (Index t = 0; t < T; ++t) {
-      forward_kinematics(chain_, x.col(t), ws.data);
-      if (gradients)
-        for (Index i = 0; i < chain_.dof(); ++i) {
-          ws.axes.template block<3, 1>(3 * i, t) = ws.data.axis[static_cast<std::size_t>(i)];
-          ws.joint_points.template block<3, 1>(3 * i, t) = ws.data.joint_point[static_cast<std::size_t>(i)];
-        }
+      typename Robot::Data& data = gradients ? ws.column_data[static_cast<std::size_t>(t)] : ws.data;
+      forward_kinematics(robot_, x.col(t), data);
       for (Index s = 0; s < S(); ++s) {
         const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
-        const Eigen::Vector3d c = b.link == 0 ? b.center
-                                              : Eigen::Vector3d(ws.data.rotation[static_cast<std::size_t>(b.link - 1)] * b.center +
-                                                                ws.data.origin[static_cast<std::size_t>(b.link - 1)]);
+        const Eigen::Vector3d c = link_point(robot_, data, b.link, b.center);
         ws.centers.template block<3, 1>(3 * s, t) = c;
         const double d = field_->distance(c, gradients ? &g : nullptr);
-        const double h = clearance_ + b.radius - d;
-        ws.depth(s, t) = h > 0.0 ? h : 0.0;
+        const double h = std::isfinite(d) ? clearance_ + b.radius - d : std::numeric_limits<double>::quiet_NaN();
+        ws.depth(s, t) = h > 0.0 || std::isnan(h) ? h : 0.0;
         if (gradients) ws.field_gradient.template block<3, 1>(3 * s, t) = h > 0.0 ? g : Eigen::Vector3d::Zero();
       }
     }
-    return ws;
   }
 
   static Eigen::Vector3d velocity(const Workspace& ws, Index s, Index t, double dt) {
@@ -156,7 +180,7 @@ class ObstacleCost {
     return (ws.centers.template block<3, 1>(3 * s, t + 1) - ws.centers.template block<3, 1>(3 * s, t - 1)) / (2.0 * dt);
   }
 
-  SerialChain<Dof> chain_;
+  Robot robot_;
   std::vector<BodySphere> spheres_;
   const Field* field_;
   double clearance_;

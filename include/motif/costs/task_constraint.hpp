@@ -1,13 +1,16 @@
 // Task-constraint costs of seed eqs 3.31-3.32: per column, the summed magnitudes |v_c| of
 // the violations that a user function computes from the configuration. The seed's case is
 // an upright gripper: |roll| + |pitch| of a frame on the arm (a glass of water must not
-// spill), which UprightViolation provides.
+// spill), which UprightViolation provides for any FrameModel.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <string_view>
 #include <utility>
 
+#include "motif/concepts/robot_model.hpp"
+#include "motif/concepts/trajectory_cost.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/types.hpp"
 #include "motif/costs/detail/local_gradient.hpp"
@@ -15,9 +18,10 @@
 
 namespace motif {
 
-/// Violation: callable as v(const JointVector<Dof>& q) returning an Eigen vector of
-/// violation magnitudes (any size; zero when satisfied). It must be safe to call from
-/// several threads at once.
+/// Violation: callable as v(q) with q a JointVector<Dof>, returning an Eigen vector of
+/// violation magnitudes (any size; zero when satisfied), or, when it declares a Workspace
+/// and make_workspace(), as v(q, ws). It must be safe to call from several threads at once
+/// (with one workspace each).
 ///
 /// `deadband` (default 0: eq 3.32 as written) charges only max(|v_c| - deadband, 0): when
 /// success means "within a tolerance", a deadband below it stops the constraint from
@@ -25,42 +29,74 @@ namespace motif {
 template <int Dof, class Violation>
 class TaskConstraintCost {
  public:
+  static constexpr std::string_view where = "motif::TaskConstraintCost";
+  struct Workspace {
+    workspace_t<Violation> violation;
+    JointVector<Dof> q;
+    Trajectory<Dof> probe;
+  };
+
   explicit TaskConstraintCost(Violation violation, Index dof = Dof, double deadband = 0.0)
       : violation_(std::move(violation)), dof_(dof), deadband_(deadband) {
-    detail::require_at_least("motif::TaskConstraintCost", "dof", dof, 1);
-    detail::require_non_negative("motif::TaskConstraintCost", "deadband", deadband);
+    detail::require_at_least(where, "dof", dof, 1);
+    if (Dof != Eigen::Dynamic) detail::require_size(where, "dof", dof, Dof);
+    detail::require_non_negative(where, "deadband", deadband);
   }
 
+  static constexpr std::string_view name() noexcept { return "constraint"; }
   double deadband() const noexcept { return deadband_; }
+  Workspace make_workspace() const { return {make_workspace_for(violation_), JointVector<Dof>::Zero(dof_), {}}; }
 
-  void evaluate(const Trajectory<Dof>& x, double /*dt*/, Eigen::Ref<Eigen::VectorXd> cost) const {
+  void evaluate(const Trajectory<Dof>& x, double /*dt*/, Eigen::Ref<Eigen::VectorXd> cost, Workspace& ws) const {
     check(x);
-    for (Index t = 0; t < x.cols(); ++t) cost(t) = column(x, t);
+    detail::require_size(where, "cost", cost.size(), x.cols());
+    for (Index t = 0; t < x.cols(); ++t) cost(t) = column(x, t, ws);
+  }
+  void evaluate(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> cost) const {
+    Workspace ws = make_workspace();
+    evaluate(x, dt, cost, ws);
   }
 
   /// Central differences, one column at a time (column t depends on configuration t only).
-  double gradient(const Trajectory<Dof>& x, double /*dt*/, Eigen::Ref<Trajectory<Dof>> grad) const {
+  double gradient(const Trajectory<Dof>& x, double /*dt*/, Eigen::Ref<Trajectory<Dof>> grad, Workspace& ws) const {
     check(x);
-    return detail::local_gradient<Dof>(x, 0, 1e-6, [&](const Trajectory<Dof>& y, Index t) { return column(y, t); }, grad);
+    return detail::local_gradient<Dof>(
+        x, 0, 1e-6, [&](const Trajectory<Dof>& y, Index t) { return column(y, t, ws); }, ws.probe, grad);
+  }
+  double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad) const {
+    Workspace ws = make_workspace();
+    return gradient(x, dt, grad, ws);
   }
 
-  /// The largest single violation magnitude over all columns (for a tolerance test).
-  double max_violation(const Trajectory<Dof>& x) const {
+  /// The largest single violation magnitude over all columns (for a tolerance test; NaN if
+  /// any violation is NaN).
+  double max_violation(const Trajectory<Dof>& x, Workspace& ws) const {
     check(x);
     double worst = 0.0;
-    for (Index t = 0; t < x.cols(); ++t) worst = std::max(worst, violation_(JointVector<Dof>(x.col(t))).cwiseAbs().maxCoeff());
+    for (Index t = 0; t < x.cols(); ++t) {
+      const double v = violations(x, t, ws).cwiseAbs().maxCoeff();
+      if (std::isnan(v)) return v;
+      worst = std::max(worst, v);
+    }
     return worst;
+  }
+  double max_violation(const Trajectory<Dof>& x) const {
+    Workspace ws = make_workspace();
+    return max_violation(x, ws);
   }
 
   const Violation& violation() const noexcept { return violation_; }
 
  private:
-  double column(const Trajectory<Dof>& x, Index t) const {
-    return (violation_(JointVector<Dof>(x.col(t))).cwiseAbs().array() - deadband_).cwiseMax(0.0).sum();
+  auto violations(const Trajectory<Dof>& x, Index t, Workspace& ws) const {
+    ws.q = x.col(t);
+    if constexpr (HasWorkspace<Violation>) return violation_(static_cast<const JointVector<Dof>&>(ws.q), ws.violation);
+    else return violation_(static_cast<const JointVector<Dof>&>(ws.q));
   }
-  void check(const Trajectory<Dof>& x) const {
-    detail::require_size("motif::TaskConstraintCost", "x", x.rows(), dof_, "rows");
+  double column(const Trajectory<Dof>& x, Index t, Workspace& ws) const {
+    return (violations(x, t, ws).cwiseAbs().array() - deadband_).cwiseMax(0.0).sum();
   }
+  void check(const Trajectory<Dof>& x) const { detail::require_size(where, "x", x.rows(), dof_, "rows"); }
   Violation violation_;
   Index dof_;
   double deadband_;
@@ -68,31 +104,37 @@ class TaskConstraintCost {
 
 /// Roll and pitch of a frame fixed on a link (`offset` in that link's frame): zero when the
 /// frame's z axis points straight up, whatever its yaw.
-template <int Dof>
+template <FrameModel Robot>
 class UprightViolation {
  public:
-  UprightViolation(const SerialChain<Dof>& chain, Index link, const RigidTransform& offset)
-      : chain_(chain), link_(link), offset_(offset) {
+  using Workspace = typename Robot::Data;
+  static constexpr int Dof = Robot::compile_time_dof;
+
+  UprightViolation(const Robot& robot, Index link, const RigidTransform& offset)
+      : robot_(robot), link_(link), offset_(offset) {
+    validate_model(robot_, "motif::UprightViolation");
     detail::require_in_range("motif::UprightViolation", "link", static_cast<double>(link), 1.0,
-                             static_cast<double>(chain.dof()));
+                             static_cast<double>(robot_.link_count()));
   }
-  Eigen::Vector2d operator()(const JointVector<Dof>& q) const {
-    thread_local ChainData<Dof> data;
-    forward_kinematics(chain_, q, data);
-    const Eigen::Vector3d rpy = roll_pitch_yaw(link_pose(data, link_, offset_).linear());
+  Workspace make_workspace() const { return robot_.make_data(); }
+  Eigen::Vector2d operator()(const JointVector<Dof>& q, Workspace& data) const {
+    forward_kinematics(robot_, q, data);
+    const Eigen::Matrix3d frame = link_pose(robot_, data, link_).linear() * offset_.rotation;
+    const Eigen::Vector3d rpy = roll_pitch_yaw(frame);
     return rpy.head<2>();
   }
 
  private:
-  SerialChain<Dof> chain_;
+  Robot robot_;
   Index link_;
   RigidTransform offset_;
 };
 
-template <int Dof>
-TaskConstraintCost<Dof, UprightViolation<Dof>> upright_constraint(const SerialChain<Dof>& chain, Index link,
-                                                                  const RigidTransform& offset) {
-  return TaskConstraintCost<Dof, UprightViolation<Dof>>(UprightViolation<Dof>(chain, link, offset), chain.dof());
+template <FrameModel Robot>
+TaskConstraintCost<Robot::compile_time_dof, UprightViolation<Robot>> upright_constraint(const Robot& robot, Index link,
+                                                                                         const RigidTransform& offset) {
+  return TaskConstraintCost<Robot::compile_time_dof, UprightViolation<Robot>>(UprightViolation<Robot>(robot, link, offset),
+                                                                                robot.dof());
 }
 
 }  // namespace motif

@@ -1,25 +1,28 @@
-// Arm motion planning with STOMP or CHOMP (seed sec 3.4): the cost of eq 3.29 - obstacles
-// (eq 3.30), a task constraint (eqs 3.31-3.32), torques (eq 3.34) and joint limits (eq 3.35)
-// with runtime weights, plus the acceleration control cost - from a straight line in joint
-// space, stopping a few iterations after the first valid plan as the original did.
+// Arm motion planning with STOMP or CHOMP (seed sec 3.4) for any RobotModel: the cost of eq
+// 3.29 - obstacles (eq 3.30), a task constraint (eqs 3.31-3.32), torques (eq 3.34) and joint
+// limits (eq 3.35) with runtime weights, plus the acceleration control cost - from a straight
+// line in joint space (or a warm start), stopping a few iterations after the first valid plan
+// as the original did. It is a configuration of the generic motif::plan (plan.hpp).
 //
-// A plan is valid for the planner when no body sphere comes within the clearance of an
-// obstacle (by the distance field), every waypoint is within the joint limits, and, when the
-// constraint is weighted, every |violation| is within the tolerance. An exact check (FCL, at
-// fine interpolation) belongs to the caller: see collision/scene.hpp.
+// What a valid plan is, is said explicitly (ArmValidity), not inferred from the weights, so
+// that learned weights (set_weights with any finite vector) leave the test alone: by default
+// no body sphere comes within the clearance of an obstacle (by the distance field) and every
+// waypoint is within the joint limits; with `constraint` set, every |violation| is within the
+// tolerance too. An exact check (FCL, at fine interpolation) belongs to the caller: see
+// collision/scene.hpp.
 //
 // Endpoints: a start or goal outside the joint limits is a broken precondition
-// (std::invalid_argument naming it); one that the planner's validity test rejects (too close
-// to an obstacle, or violating the constraint) cannot lead to a valid plan, so plan_*()
-// returns Status::Infeasible at once, without iterating.
+// (std::invalid_argument naming it); one that the validity test rejects (too close to an
+// obstacle, or violating the constraint) cannot lead to a valid plan, so plan_*() returns
+// Status::Infeasible at once, without iterating.
 #pragma once
 
-#include <chrono>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "motif/concepts/distance_field.hpp"
+#include "motif/concepts/robot_model.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/executor.hpp"
 #include "motif/costs/joint_limits.hpp"
@@ -27,21 +30,25 @@
 #include "motif/costs/task_constraint.hpp"
 #include "motif/costs/torque.hpp"
 #include "motif/costs/weighted_sum.hpp"
+#include "motif/planning/plan.hpp"
 #include "motif/robot/body.hpp"
-#include "motif/robot/chain.hpp"
-#include "motif/trajopt/chomp.hpp"
 #include "motif/trajopt/problem.hpp"
-#include "motif/trajopt/stomp.hpp"
-#include "motif/trajopt/stop_after_valid.hpp"
 
 namespace motif {
 
 /// Weights of the terms of eq 3.29 (the control cost has Problem::control_weight).
 struct ArmCostWeights {
   double obstacle = 1.0;
-  double constraint = 0.0;  ///< > 0: the constrained planner (and the tolerance test applies)
+  double constraint = 0.0;
   double torque = 0.0;
   double joint_limits = 1.0;
+};
+
+/// The planner's test of a valid plan.
+struct ArmValidity {
+  bool clearance = true;     ///< every sphere clear of obstacles by the clearance (distance field)
+  bool joint_limits = true;  ///< every waypoint within the limits
+  bool constraint = false;   ///< every |violation| within constraint_tolerance
 };
 
 struct ArmPlanningParameters {
@@ -51,6 +58,7 @@ struct ArmPlanningParameters {
   Smoothness smoothness{0.0, 1.0, 0.0};  ///< squared accelerations, as the seed
   double control_weight = 1e-4;
   ArmCostWeights weights{};
+  ArmValidity validity{};
   double constraint_tolerance = 0.2;  ///< rad, for the seed's upright gripper
   double constraint_deadband = 0.0;   ///< violations below this cost nothing (0: eq 3.32)
   int extra_iterations = 20;          ///< run on after the first valid plan (original STOMP)
@@ -59,54 +67,58 @@ struct ArmPlanningParameters {
   void validate(std::string_view where) const {
     detail::require_non_negative(where, "params.clearance", clearance);
     detail::require_positive(where, "params.duration", duration);
-    detail::require_at_least(where, "params.waypoints", waypoints, 3);
+    detail::require_in_range(where, "params.waypoints", static_cast<double>(waypoints), 3.0, 1e7);
     detail::require_non_negative(where, "params.control_weight", control_weight);
-    detail::require_non_negative(where, "params.weights.obstacle", weights.obstacle);
-    detail::require_non_negative(where, "params.weights.constraint", weights.constraint);
-    detail::require_non_negative(where, "params.weights.torque", weights.torque);
-    detail::require_non_negative(where, "params.weights.joint_limits", weights.joint_limits);
+    for (const auto& [name, w] : {std::pair<std::string_view, double>{"params.weights.obstacle", weights.obstacle},
+                                  {"params.weights.constraint", weights.constraint},
+                                  {"params.weights.torque", weights.torque},
+                                  {"params.weights.joint_limits", weights.joint_limits}})
+      if (!std::isfinite(w)) detail::fail_argument(where, name, "must be finite, got " + detail::describe(w));
     detail::require_positive(where, "params.constraint_tolerance", constraint_tolerance);
     detail::require_non_negative(where, "params.constraint_deadband", constraint_deadband);
     detail::require_at_least(where, "params.extra_iterations", extra_iterations, 0);
+    detail::require_finite(where, "params.gravity", gravity);
   }
 };
 
+/// What plan_stomp / plan_chomp return.
 template <int Dof>
-struct ArmPlan {
-  Status status = Status::MaxIterations;  ///< of the optimiser run, or Infeasible
-  bool valid = false;                     ///< a valid plan was found (by the planner's test)
-  Trajectory<Dof> trajectory;             ///< the lowest-cost valid plan, else the final one
-  int iterations = 0;                     ///< iterations run
-  int iterations_to_valid = -1;           ///< first valid iteration (-1: none)
-  double seconds_to_valid = 0.0;          ///< wall time to it
-  double seconds = 0.0;                   ///< wall time of the whole run
-  std::vector<double> cost_history;
-};
+using ArmPlan = Plan<Dof>;
 
-template <int Dof, DistanceField Field, class Violation = UprightViolation<Dof>>
+template <RobotModel Robot, DistanceField Field, class Violation = UprightViolation<Robot>>
+  requires DynamicsModel<Robot>
 class ArmPlanner {
  public:
-  using Cost = WeightedSum<Dof, ObstacleCost<Dof, Field>, TaskConstraintCost<Dof, Violation>, TorqueCost<Dof>,
-                           JointLimitCost<Dof>>;
+  static constexpr int Dof = Robot::compile_time_dof;
+  using Cost = SignedWeightedSum<Dof, ObstacleCost<Robot, Field>, TaskConstraintCost<Dof, Violation>, TorqueCost<Robot>,
+                                 JointLimitCost<Dof>>;
   static constexpr std::string_view where = "motif::ArmPlanner";
 
   /// `field` is held by reference and must outlive the planner.
-  ArmPlanner(const SerialChain<Dof>& chain, std::vector<BodySphere> spheres, const Field& field, Violation violation,
+  ArmPlanner(const Robot& robot, std::vector<BodySphere> spheres, const Field& field, Violation violation,
              const ArmPlanningParameters& params = {})
-      : chain_(chain), params_((params.validate(where), params)),
-        cost_(weight_vector(params.weights),
-              ObstacleCost<Dof, Field>(chain, std::move(spheres), field, params.clearance),
-              TaskConstraintCost<Dof, Violation>(std::move(violation), chain.dof(), params.constraint_deadband),
-              TorqueCost<Dof>(chain, params.gravity), JointLimitCost<Dof>(chain.lower, chain.upper)) {}
+      : robot_((validate_model(robot, where), robot)), params_((params.validate(where), params)),
+        cost_(weight_vector(params.weights), ObstacleCost<Robot, Field>(robot, std::move(spheres), field, params.clearance),
+              TaskConstraintCost<Dof, Violation>(std::move(violation), robot.dof(), params.constraint_deadband),
+              TorqueCost<Robot>(robot, params.gravity), JointLimitCost<Dof>(robot.lower_limits(), robot.upper_limits())),
+        workspace_(cost_.make_workspace()) {}
+  ArmPlanner(const Robot&, std::vector<BodySphere>, Field&&, Violation, const ArmPlanningParameters& = {}) = delete;
 
   const Cost& cost() const noexcept { return cost_; }
   const ArmPlanningParameters& parameters() const noexcept { return params_; }
 
-  /// Changes the term weights (e.g. learned by inverse RL).
+  /// Changes the term weights; the validity test stays as it is.
   void set_weights(const ArmCostWeights& w) {
-    params_.weights = w;
     cost_.set_weights(weight_vector(w));
+    params_.weights = w;
   }
+  /// Weights as a vector in the cost's feature order (obstacle, constraint, torque,
+  /// joint_limits): e.g. learned by inverse RL, of any sign.
+  void set_weights(const Eigen::VectorXd& w) {
+    cost_.set_weights(w);
+    params_.weights = {w(0), w(1), w(2), w(3)};
+  }
+  void set_validity(const ArmValidity& v) { params_.validity = v; }
 
   Problem<Dof> problem(const JointVector<Dof>& start, const JointVector<Dof>& goal) const {
     Problem<Dof> p;
@@ -119,30 +131,34 @@ class ArmPlanner {
     return p;
   }
 
-  /// The planner's test of a trajectory (Dof x T, endpoints included).
-  bool valid(const Trajectory<Dof>& x) const {
-    if (!cost_.template term<3>().within(x)) return false;
-    if (params_.weights.constraint > 0.0 && cost_.template term<1>().max_violation(x) > params_.constraint_tolerance)
+  /// The planner's test of a trajectory (Dof x T, endpoints included). Not thread-safe (it
+  /// uses the planner's own workspace); valid(x, ws) is, with a workspace per thread.
+  bool valid(const Trajectory<Dof>& x) const { return valid(x, workspace_); }
+  bool valid(const Trajectory<Dof>& x, typename Cost::Workspace& ws) const {
+    const ArmValidity& v = params_.validity;
+    if (v.joint_limits && !cost_.template term<3>().within(x)) return false;
+    if (v.constraint && !(cost_.template term<1>().max_violation(x, std::get<1>(ws.terms)) <= params_.constraint_tolerance))
       return false;
-    return cost_.template term<0>().clear(x);
+    return !v.clearance || cost_.template term<0>().clear(x, std::get<0>(ws.terms));
   }
 
   template <class Executor = SequentialExecutor>
   ArmPlan<Dof> plan_stomp(const JointVector<Dof>& start, const JointVector<Dof>& goal, const StompParameters& stomp,
                           std::uint64_t seed, Executor&& executor = {}) const {
-    return run(start, goal, [&](const Problem<Dof>& p, auto& callback) {
-      Stomp<Dof, Cost> opt(p, cost_, stomp);
-      return opt.solve(p.minimum_control(), seed, executor, callback);
-    });
+    return run(start, goal, StompPlanner{stomp, seed, params_.extra_iterations}, nullptr, executor);
+  }
+  /// From a warm start (Dof x (N + 2), endpoints equal to start and goal).
+  template <class Executor = SequentialExecutor>
+  ArmPlan<Dof> plan_stomp(const Trajectory<Dof>& initial, const StompParameters& stomp, std::uint64_t seed,
+                          Executor&& executor = {}) const {
+    return run(initial.col(0), initial.col(initial.cols() - 1), StompPlanner{stomp, seed, params_.extra_iterations},
+               &initial, executor);
   }
 
   template <class Executor = SequentialExecutor>
   ArmPlan<Dof> plan_chomp(const JointVector<Dof>& start, const JointVector<Dof>& goal, const ChompParameters& chomp,
                           Executor&& executor = {}) const {
-    return run(start, goal, [&](const Problem<Dof>& p, auto& callback) {
-      Chomp<Dof, Cost> opt(p, cost_, chomp);
-      return opt.solve(p.minimum_control(), executor, callback);
-    });
+    return run(start, goal, ChompPlanner{chomp, params_.extra_iterations}, nullptr, executor);
   }
 
  private:
@@ -152,47 +168,43 @@ class ArmPlanner {
     return v;
   }
 
-  template <class Solve>
-  ArmPlan<Dof> run(const JointVector<Dof>& start, const JointVector<Dof>& goal, Solve&& solve) const {
+  template <class Optimiser, class Executor>
+  ArmPlan<Dof> run(const JointVector<Dof>& start, const JointVector<Dof>& goal, const Optimiser& optimiser,
+                   const Trajectory<Dof>* initial, Executor& executor) const {
+    const JointVector<Dof> lo = robot_.lower_limits(), hi = robot_.upper_limits();
     for (const auto& [name, q] : {std::pair<std::string_view, const JointVector<Dof>*>{"start", &start}, {"goal", &goal}}) {
-      detail::check_configuration(where, name, chain_, *q);
-      if ((q->array() < chain_.lower.array()).any() || (q->array() > chain_.upper.array()).any())
+      detail::require_size(where, name, q->size(), robot_.dof());
+      detail::require_finite(where, name, *q);
+      if ((q->array() < lo.array()).any() || (q->array() > hi.array()).any())
         detail::fail_argument(where, name, "lies outside the joint limits");
     }
     const Problem<Dof> p = problem(start, goal);
-    ArmPlan<Dof> plan;
-    const auto t0 = std::chrono::steady_clock::now();
+    typename Cost::Workspace ws = cost_.make_workspace();
     Trajectory<Dof> ends(start.size(), 2);
     ends << start, goal;
-    if (!valid(ends)) {  // a fixed endpoint fails the test: no plan can pass it
+    if (!valid(ends, ws)) {  // a fixed endpoint fails the test: no plan can pass it
+      ArmPlan<Dof> plan;
       plan.status = Status::Infeasible;
-      plan.trajectory = p.minimum_control();
+      plan.trajectory = initial ? *initial : p.minimum_control();
       return plan;
     }
-    // With only obstacles and limits weighted, a valid mean has zero state cost at every
-    // column: a free first test that spares most full checks.
-    const bool zero_when_valid = params_.weights.constraint == 0.0 && params_.weights.torque == 0.0 &&
-                                 params_.weights.obstacle > 0.0 && params_.weights.joint_limits > 0.0;
-    auto is_valid = [this, zero_when_valid](const IterationInfo<Dof>& info) {
+    // With only obstacles and limits weighted (positively) and tested, a valid mean has zero
+    // state cost at every column: a free first test that spares most full checks.
+    const ArmCostWeights& w = params_.weights;
+    const ArmValidity& v = params_.validity;
+    const bool zero_when_valid = w.constraint == 0.0 && w.torque == 0.0 && w.obstacle > 0.0 && w.joint_limits > 0.0 &&
+                                 v.clearance && v.joint_limits;
+    auto is_valid = [this, zero_when_valid, &ws](const IterationInfo<Dof>& info) {
       if (zero_when_valid && info.state_costs && !info.state_costs->isZero(0.0)) return false;
-      return valid(info.trajectory);
+      return valid(info.trajectory, ws);
     };
-    StopAfterValid<Dof, decltype(is_valid)> callback(is_valid, params_.extra_iterations);
-    Result<Dof> r = solve(p, callback);
-    plan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    plan.status = r.status == Status::Cancelled && callback.found() ? Status::Converged : r.status;
-    plan.iterations = r.iterations;
-    plan.cost_history = std::move(r.cost_history);
-    plan.valid = callback.found();
-    plan.iterations_to_valid = callback.first_valid_iteration();
-    plan.seconds_to_valid = callback.seconds_to_valid();
-    plan.trajectory = plan.valid ? callback.best() : std::move(r.trajectory);
-    return plan;
+    return motif::plan(p, cost_, optimiser, is_valid, initial ? *initial : p.minimum_control(), executor);
   }
 
-  SerialChain<Dof> chain_;
+  Robot robot_;
   ArmPlanningParameters params_;
   Cost cost_;
+  mutable typename Cost::Workspace workspace_;  // for valid(x) alone
 };
 
 }  // namespace motif

@@ -24,6 +24,7 @@
 #include <concepts>
 #include <cstdint>
 #include <numeric>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -67,8 +68,9 @@ struct Pi2Parameters {
   CostToGo cost_to_go = CostToGo::Cumulative;
 
   void validate(std::string_view where) const {
-    detail::require_at_least(where, "params.rollouts", rollouts, 1);
-    detail::require_at_least(where, "params.reused_rollouts", reused_rollouts, 0);
+    // Each slot holds a parameter matrix: keep the sum far below int overflow and memory limits.
+    detail::require_in_range(where, "params.rollouts", rollouts, 1, 1 << 20);
+    detail::require_in_range(where, "params.reused_rollouts", reused_rollouts, 0, 1 << 20);
     detail::require_positive(where, "params.sigma0", sigma0);
     detail::require_in_range(where, "params.adaptation_inertia", adaptation_inertia, 0.0, 1.0);
     detail::require_non_negative(where, "params.min_sigma", min_sigma);
@@ -156,6 +158,23 @@ void pi2_update_into(Pi2Workspace& w, const Eigen::MatrixXd& basis, const Eigen:
 inline void pi2_update(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r, const Eigen::MatrixXd& r_inverse,
                        const Eigen::MatrixXd& theta, const std::vector<Eigen::MatrixXd>& noise, const Eigen::MatrixXd& costs,
                        const Pi2Parameters& params, Eigen::MatrixXd& update, Eigen::MatrixXd* prob = nullptr) {
+  constexpr std::string_view where = "motif::pi2_update";
+  params.validate(where);
+  const Index n = basis.rows(), b = basis.cols();
+  if (n < 1 || b < 1) detail::fail_argument(where, "basis", "is empty");
+  detail::require_size(where, "r", r.rows(), b, "rows");
+  detail::require_size(where, "r", r.cols(), b, "columns");
+  detail::require_size(where, "r_inverse", r_inverse.rows(), b, "rows");
+  detail::require_size(where, "r_inverse", r_inverse.cols(), b, "columns");
+  detail::require_size(where, "theta", theta.cols(), b, "columns");
+  if (noise.empty()) detail::fail_argument(where, "noise", "is empty");
+  for (const Eigen::MatrixXd& e : noise) {
+    detail::require_size(where, "noise[k]", e.rows(), theta.rows(), "rows");
+    detail::require_size(where, "noise[k]", e.cols(), b, "columns");
+  }
+  detail::require_size(where, "costs", costs.rows(), n + 1, "rows (N + 1)");
+  detail::require_size(where, "costs", costs.cols(), static_cast<Index>(noise.size()), "columns (one per rollout)");
+  detail::require_finite(where, "costs", costs);
   detail::Pi2Workspace w;
   w.prepare(basis, r_inverse, theta.rows(), noise.size());
   detail::pi2_update_into(w, basis, r, theta, noise, noise.size(), costs, params, update);
@@ -173,6 +192,7 @@ class Pi2 {
 
   /// basis: N x B (row t is g_t); control: B x B symmetric positive definite R. The task is
   /// held by reference and must outlive the optimiser.
+  Pi2(const Eigen::MatrixXd&, const Eigen::MatrixXd&, Task&&, const Pi2Parameters& = {}) = delete;  // would dangle
   Pi2(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& control, const Task& task, const Pi2Parameters& params = {})
       : basis_(basis), task_(&task), params_(params) {
     params_.validate(where);
@@ -223,6 +243,7 @@ class Pi2 {
   /// noise, keep the best rollouts. Returns false if a cost was not finite (theta unchanged).
   template <class Executor = SequentialExecutor>
   bool step(Executor&& executor = {}) {
+    if (theta_.size() == 0) throw std::logic_error("motif::Pi2::step: call reset(theta0, seed) first");
     const auto fresh = static_cast<std::size_t>(params_.rollouts);
     const std::size_t active = fresh + pool_count_;
     const auto act = static_cast<Index>(active);

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "motif/core/check.hpp"
@@ -24,20 +27,28 @@ struct LinkCapsule {
   double radius = 0.0;
 };
 
-/// World centres (3 x spheres) of all spheres for the configuration in `data`.
-template <int Dof>
-void sphere_centers(const ChainData<Dof>& data, const std::vector<BodySphere>& spheres,
-                    Eigen::Matrix3Xd& centers) {
-  centers.resize(3, static_cast<Index>(spheres.size()));
+/// Throws std::invalid_argument naming `where` unless every sphere sits on a link of a robot
+/// with `links` links (0 .. links) and has a finite centre and a non-negative radius.
+inline void check_spheres(std::string_view where, const std::vector<BodySphere>& spheres, Index links) {
   for (std::size_t s = 0; s < spheres.size(); ++s) {
     const BodySphere& b = spheres[s];
-    if (b.link == 0) {
-      centers.col(static_cast<Index>(s)) = b.center;
-    } else {
-      const auto k = static_cast<std::size_t>(b.link - 1);
-      centers.col(static_cast<Index>(s)) = data.rotation[k] * b.center + data.origin[k];
-    }
+    if (b.link >= 0 && b.link <= links && b.radius >= 0.0 && std::isfinite(b.radius) && b.center.allFinite()) [[likely]]
+      continue;  // the message is built only for a bad sphere
+    const std::string at = "spheres[" + detail::describe(s) + "]";
+    detail::require_in_range(where, at + ".link", static_cast<double>(b.link), 0.0, static_cast<double>(links));
+    detail::require_non_negative(where, at + ".radius", b.radius);
+    detail::require_finite(where, at + ".center", b.center);
   }
+}
+
+/// World centres (3 x spheres) of all spheres for the configuration in `data`.
+template <int Dof>
+void sphere_centers(const SerialChain<Dof>& chain, const ChainData<Dof>& data, const std::vector<BodySphere>& spheres,
+                    Eigen::Matrix3Xd& centers) {
+  check_spheres("motif::sphere_centers", spheres, chain.dof());
+  centers.resize(3, static_cast<Index>(spheres.size()));
+  for (std::size_t s = 0; s < spheres.size(); ++s)
+    centers.col(static_cast<Index>(s)) = link_point(chain, data, spheres[s].link, spheres[s].center);
 }
 
 /// Sphere centres along a trajectory (Dof x T): centers is (3 S) x T (sphere s in rows
@@ -56,7 +67,7 @@ void sphere_trajectory(const SerialChain<Dof>& chain, const std::vector<BodySphe
   Eigen::Matrix3Xd c;
   for (Index t = 0; t < x.cols(); ++t) {
     forward_kinematics(chain, x.col(t), data);
-    sphere_centers(data, spheres, c);
+    sphere_centers(chain, data, spheres, c);
     centers.col(t) = Eigen::Map<const Eigen::VectorXd>(c.data(), 3 * S);
   }
   const Index last = x.cols() - 1;

@@ -1,19 +1,28 @@
-// A serial chain of revolute joints with a compile-time number of joints (or Eigen::Dynamic)
-// and any scalar type (double by default; float; autodiff types to differentiate through it):
-// forward kinematics of every link frame, geometric Jacobians, inverse dynamics by the
-// recursive Newton-Euler algorithm and the joint-space mass matrix (seed sec 3.4: the WAM's
-// obstacle and torque costs stand on these).
+// A serial chain of revolute and prismatic joints on a fixed base, with a compile-time number
+// of joints (or Eigen::Dynamic) and any scalar type (double by default; float; autodiff types
+// to differentiate through it): forward kinematics of every link frame, geometric Jacobians,
+// inverse dynamics by the recursive Newton-Euler algorithm and the joint-space mass matrix
+// (seed sec 3.4: the WAM's obstacle and torque costs stand on these). SerialChain models
+// motif::RobotModel (concepts/robot_model.hpp).
 //
-// Joint i moves link i relative to link i-1 by
-//   T(i-1 -> i) = before_i * Rot(axis_i, q_i) * after_i,
+// Joint i moves link i relative to link i-1 (link 0 is the base, placed by `base` in the world)
+// by
+//   T(i-1 -> i) = before_i * Rot(axis_i, q_i) * after_i      (revolute)
+//   T(i-1 -> i) = before_i * Trans(axis_i q_i) * after_i     (prismatic),
 // which holds both conventions: standard DH (before = I, axis = z, after = Tz(d) Tx(a) Rx(alpha))
 // and URDF (before = the joint origin, after = I). Link i's inertia is given in frame i.
+//
+// Argument order of every robot function: the model; then what the call reads (q, qd, qdd,
+// gravity; or the data that forward_kinematics filled, then a link and a point); then the
+// data object it fills or uses as scratch; then its outputs.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
@@ -57,17 +66,20 @@ struct BasicRigidTransform {
 };
 using RigidTransform = BasicRigidTransform<double>;
 
+enum class JointType { Revolute, Prismatic };
+
 template <class Scalar = double>
-struct BasicRevoluteJoint {
+struct BasicJoint {
   BasicRigidTransform<Scalar> before;                          ///< parent link frame -> joint frame
   Vector3<Scalar> axis = Vector3<Scalar>::UnitZ();             ///< unit axis in the joint frame
-  BasicRigidTransform<Scalar> after;                           ///< rotated joint frame -> link frame
+  BasicRigidTransform<Scalar> after;                           ///< moved joint frame -> link frame
+  JointType type = JointType::Revolute;
   template <class T>
-  BasicRevoluteJoint<T> cast() const {
-    return {before.template cast<T>(), axis.template cast<T>(), after.template cast<T>()};
+  BasicJoint<T> cast() const {
+    return {before.template cast<T>(), axis.template cast<T>(), after.template cast<T>(), type};
   }
 };
-using RevoluteJoint = BasicRevoluteJoint<double>;
+using Joint = BasicJoint<double>;
 
 /// Mass, centre of mass and rotational inertia about the centre of mass, in the link frame.
 template <class Scalar = double>
@@ -91,15 +103,91 @@ struct BasicLinkInertia {
 };
 using LinkInertia = BasicLinkInertia<double>;
 
-/// A serial chain of revolute joints: Dof joints (or Eigen::Dynamic), numbers of type Scalar.
-template <int Dof, class Scalar = double>
+template <int Dof, class Scalar>
+struct ChainData;
+
+namespace detail {
+template <class Scalar>
+double value_of(const Scalar& s) {
+  if constexpr (std::is_arithmetic_v<Scalar>) return static_cast<double>(s);
+  else return static_cast<double>(s.value());
+}
+template <int Dof, class Scalar>
+JointVector<Dof, Scalar> unlimited(Scalar sign) {
+  if constexpr (Dof == Eigen::Dynamic) return {};
+  else return JointVector<Dof, Scalar>::Constant(sign * Scalar(std::numeric_limits<double>::infinity()));
+}
+}  // namespace detail
+
+/// A serial chain: Dof joints (or Eigen::Dynamic), numbers of type Scalar. An aggregate that
+/// algorithms check once at their entry with validate(); the kernels (forward_kinematics,
+/// jacobian, inverse_dynamics) then trust it.
+template <int Dof, class ScalarType = double>
 struct SerialChain {
+  using Scalar = ScalarType;
   using scalar_type = Scalar;
-  FixedOrDynamicArray<BasicRevoluteJoint<Scalar>, Dof> joints{};
+  using Data = ChainData<Dof, Scalar>;
+  static constexpr int compile_time_dof = Dof;
+  FixedOrDynamicArray<BasicJoint<Scalar>, Dof> joints{};
   FixedOrDynamicArray<BasicLinkInertia<Scalar>, Dof> links{};
-  JointVector<Dof, Scalar> lower, upper;  ///< joint position limits (rad)
+  /// Joint position limits (rad or m); unlimited by default for a fixed Dof, empty (and so
+  /// rejected by validate) for a dynamic one.
+  JointVector<Dof, Scalar> lower = detail::unlimited<Dof, Scalar>(Scalar(-1));
+  JointVector<Dof, Scalar> upper = detail::unlimited<Dof, Scalar>(Scalar(1));
+  BasicRigidTransform<Scalar> base;  ///< the base (link 0) frame in the world
 
   Index dof() const noexcept { return static_cast<Index>(joints.size()); }
+  Index link_count() const noexcept { return dof(); }
+  const JointVector<Dof, Scalar>& lower_limits() const noexcept { return lower; }
+  const JointVector<Dof, Scalar>& upper_limits() const noexcept { return upper; }
+  Data make_data() const { return Data(dof()); }
+
+  /// Throws std::invalid_argument (naming `where` and the part) unless the chain is
+  /// consistent: one inertia per joint, limits of the right size with lower <= upper (NaN
+  /// rejected, infinite allowed), unit joint axes, rotations orthonormal, finite transforms,
+  /// non-negative masses, finite inertias.
+  void validate(std::string_view where) const {
+    using detail::value_of;
+    if (joints.empty()) detail::fail_argument(where, "chain.joints", "is empty");
+    detail::require_size(where, "chain.links", static_cast<Index>(links.size()), dof());
+    detail::require_size(where, "chain.lower", lower.size(), dof());
+    detail::require_size(where, "chain.upper", upper.size(), dof());
+    auto frame_ok = [](const BasicRigidTransform<Scalar>& t) {
+      Eigen::Matrix3d r;
+      Eigen::Vector3d p;
+      for (int i = 0; i < 3; ++i) {
+        p(i) = value_of(t.translation(i));
+        for (int j = 0; j < 3; ++j) r(i, j) = value_of(t.rotation(i, j));
+      }
+      return p.allFinite() && r.allFinite() && (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+             r.determinant() > 0.0;
+    };
+    if (!frame_ok(base)) detail::fail_argument(where, "chain.base", "must be a finite rigid transform");
+    for (Index i = 0; i < dof(); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const std::string at = "[" + detail::describe(i) + "]";
+      const BasicJoint<Scalar>& j = joints[k];
+      const Eigen::Vector3d axis(value_of(j.axis.x()), value_of(j.axis.y()), value_of(j.axis.z()));
+      if (!axis.allFinite() || std::abs(axis.norm() - 1.0) > 1e-9)
+        detail::fail_argument(where, "chain.joints" + at + ".axis",
+                              "must be a finite unit vector, got norm " + detail::describe(axis.norm()));
+      if (!frame_ok(j.before)) detail::fail_argument(where, "chain.joints" + at + ".before", "must be a finite rigid transform");
+      if (!frame_ok(j.after)) detail::fail_argument(where, "chain.joints" + at + ".after", "must be a finite rigid transform");
+      const BasicLinkInertia<Scalar>& l = links[k];
+      detail::require_non_negative(where, "chain.links" + at + ".mass", value_of(l.mass));
+      for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(value_of(l.com(a)))) detail::fail_argument(where, "chain.links" + at + ".com", "must be finite");
+        for (int b = 0; b < 3; ++b)
+          if (!std::isfinite(value_of(l.inertia(a, b))))
+            detail::fail_argument(where, "chain.links" + at + ".inertia", "must be finite");
+      }
+      const double lo = value_of(lower(i)), hi = value_of(upper(i));
+      if (std::isnan(lo) || std::isnan(hi) || lo > hi)
+        detail::fail_argument(where, "chain.lower" + at,
+                              "must not be NaN nor above chain.upper" + at + ", got [" + detail::describe(lo) + ", " +
+                                  detail::describe(hi) + "]");
+    }
+  }
 
   /// The same chain in another scalar type (e.g. an autodiff type).
   template <class T>
@@ -115,6 +203,7 @@ struct SerialChain {
     }
     c.lower = lower.template cast<T>();
     c.upper = upper.template cast<T>();
+    c.base = base.template cast<T>();
     return c;
   }
 };
@@ -127,6 +216,7 @@ SerialChain<Eigen::Dynamic, Scalar> dynamic_chain(const SerialChain<Dof, Scalar>
   d.links.assign(chain.links.begin(), chain.links.end());
   d.lower = chain.lower;
   d.upper = chain.upper;
+  d.base = chain.base;
   return d;
 }
 
@@ -134,6 +224,7 @@ SerialChain<Eigen::Dynamic, Scalar> dynamic_chain(const SerialChain<Dof, Scalar>
 /// i - 1) its world rotation and origin, and the world axis and a point on the axis of joint i.
 template <int Dof, class Scalar = double>
 struct ChainData {
+  BasicRigidTransform<Scalar> base;  ///< the chain's base frame, copied by forward kinematics
   FixedOrDynamicArray<Matrix3<Scalar>, Dof> rotation{};
   FixedOrDynamicArray<Vector3<Scalar>, Dof> origin{}, axis{}, joint_point{};
   // Link-frame quantities of the last inverse-dynamics call (workspace).
@@ -214,9 +305,11 @@ MOTIF_ALWAYS_INLINE void sin_cos(const Scalar& q, Scalar& s, Scalar& c) {
 // Rotation of link i relative to link i-1: R_before Rot(axis, q) R_after. The DH case
 // (no `before` rotation, axis z) is a mix of two rows of R_after.
 template <class Scalar>
-MOTIF_ALWAYS_INLINE void relative_rotation(const BasicRevoluteJoint<Scalar>& j, const Scalar& q, Matrix3<Scalar>& rel) {
+MOTIF_ALWAYS_INLINE void relative_rotation(const BasicJoint<Scalar>& j, const Scalar& q, Matrix3<Scalar>& rel) {
   const Matrix3<Scalar>& ra = j.after.rotation;
-  if (j.axis == Vector3<Scalar>::UnitZ()) {
+  if (j.type == JointType::Prismatic) {
+    rel = ra;
+  } else if (j.axis == Vector3<Scalar>::UnitZ()) {
     Scalar c, s;
     sin_cos(q, s, c);
     rel.row(0) = c * ra.row(0) - s * ra.row(1);
@@ -265,11 +358,12 @@ void forward_kinematics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matr
                         ChainData<Dof, Scalar>& data) {
   detail::check_configuration("motif::forward_kinematics", "q", chain, q);
   data.resize(chain.dof());
-  Matrix3<Scalar> r = Matrix3<Scalar>::Identity(), rel;
-  Vector3<Scalar> p = Vector3<Scalar>::Zero();
+  data.base = chain.base;
+  Matrix3<Scalar> r = chain.base.rotation, rel;
+  Vector3<Scalar> p = chain.base.translation;
   for (Index i = 0; i < chain.dof(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const BasicRevoluteJoint<Scalar>& j = chain.joints[k];
+    const BasicJoint<Scalar>& j = chain.joints[k];
     detail::relative_rotation(j, Scalar(q(i)), rel);
     const Vector3<Scalar> pj = p + r * j.before.translation;  // the joint point
     Matrix3<Scalar> rn;  // r * rel, column by column (Eigen leaves the 3 x 3 product out of line)
@@ -278,23 +372,43 @@ void forward_kinematics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matr
     data.axis[k] = rn * (j.after.rotation.transpose() * j.axis);
     data.joint_point[k] = pj;
     p = pj + rn * (j.after.rotation.transpose() * j.after.translation);
+    if (j.type == JointType::Prismatic) p += data.axis[k] * Scalar(q(i));
     r = rn;
     data.rotation[k] = r;
     data.origin[k] = p;
   }
 }
 
-/// World pose of a frame fixed on `link` (1-based), e.g. a tool: link frame * `offset`.
+/// World rotation and origin of link frame `link` (0: the base). Needs forward kinematics;
+/// the link is not checked (callers check their indices once, at their entry).
+template <int Dof, class Scalar>
+const Matrix3<Scalar>& link_rotation(const SerialChain<Dof, Scalar>&, const ChainData<Dof, Scalar>& data, Index link) {
+  return link == 0 ? data.base.rotation : data.rotation[static_cast<std::size_t>(link - 1)];
+}
+template <int Dof, class Scalar>
+const Vector3<Scalar>& link_origin(const SerialChain<Dof, Scalar>&, const ChainData<Dof, Scalar>& data, Index link) {
+  return link == 0 ? data.base.translation : data.origin[static_cast<std::size_t>(link - 1)];
+}
+
+/// World position of a point fixed in link frame `link` (0: the base).
+template <int Dof, class Scalar>
+Vector3<Scalar> link_point(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
+                           const std::type_identity_t<Vector3<Scalar>>& point_in_link) {
+  return link_rotation(chain, data, link) * point_in_link + link_origin(chain, data, link);
+}
+
+/// World pose of a frame fixed on `link` (0: the base), e.g. a tool: link frame * `offset`.
 /// Needs forward kinematics.
 template <int Dof, class Scalar>
-Eigen::Transform<Scalar, 3, Eigen::Isometry> link_pose(const ChainData<Dof, Scalar>& data, Index link,
+Eigen::Transform<Scalar, 3, Eigen::Isometry> link_pose(const SerialChain<Dof, Scalar>& chain,
+                                                       const ChainData<Dof, Scalar>& data, Index link,
                                                        const std::type_identity_t<BasicRigidTransform<Scalar>>& offset = {}) {
-  detail::require_in_range("motif::link_pose", "link", static_cast<double>(link), 1.0,
-                           static_cast<double>(data.rotation.size()));
-  const auto l = static_cast<std::size_t>(link - 1);
+  detail::require_in_range("motif::link_pose", "link", static_cast<double>(link), 0.0,
+                           static_cast<double>(chain.dof()));
+  const Matrix3<Scalar>& r = link_rotation(chain, data, link);
   Eigen::Transform<Scalar, 3, Eigen::Isometry> t = Eigen::Transform<Scalar, 3, Eigen::Isometry>::Identity();
-  t.linear() = data.rotation[l] * offset.rotation;
-  t.translation() = data.rotation[l] * offset.translation + data.origin[l];
+  t.linear() = r * offset.rotation;
+  t.translation() = r * offset.translation + link_origin(chain, data, link);
   return t;
 }
 
@@ -313,25 +427,43 @@ Vector3<typename Derived::Scalar> roll_pitch_yaw(const Eigen::MatrixBase<Derived
 }
 
 /// Geometric Jacobian (6 x dof: linear rows 0-2, angular rows 3-5) of a point given in the
-/// frame of `link` (1-based; joints after it have zero columns). Needs forward kinematics.
+/// frame of `link` (0: the base; joints after it have zero columns). Needs forward kinematics.
 template <int Dof, class Scalar>
 void jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
               const std::type_identity_t<Vector3<Scalar>>& point_in_link, Eigen::Matrix<Scalar, 6, Dof>& jac) {
-  detail::require_in_range("motif::jacobian", "link", static_cast<double>(link), 1.0,
+  detail::require_in_range("motif::jacobian", "link", static_cast<double>(link), 0.0,
                            static_cast<double>(chain.dof()));
-  const auto l = static_cast<std::size_t>(link - 1);
-  const Vector3<Scalar> p = data.rotation[l] * point_in_link + data.origin[l];
+  const Vector3<Scalar> p = link_point(chain, data, link, point_in_link);
   jac.setZero(6, chain.dof());
   for (Index i = 0; i < link; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    jac.template block<3, 1>(0, i) = data.axis[k].cross(p - data.joint_point[k]);
-    jac.template block<3, 1>(3, i) = data.axis[k];
+    if (chain.joints[k].type == JointType::Prismatic) {
+      jac.template block<3, 1>(0, i) = data.axis[k];
+    } else {
+      jac.template block<3, 1>(0, i) = data.axis[k].cross(p - data.joint_point[k]);
+      jac.template block<3, 1>(3, i) = data.axis[k];
+    }
   }
 }
 
-/// Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) by recursive Newton-Euler, in link
-/// frames. `gravity` is the gravitational acceleration in the base frame. Uses the
-/// link-frame fields of `data` as its workspace; the world-frame ones are left alone.
+/// Translational Jacobian (3 x dof) of the world point `p` moving rigidly with `link`
+/// (0: the base, all zero). What the obstacle cost needs of a RobotModel. Needs forward
+/// kinematics.
+template <int Dof, class Scalar>
+void point_jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
+                    const std::type_identity_t<Vector3<Scalar>>& p, Eigen::Matrix<Scalar, 3, Dof>& jac) {
+  jac.setZero(3, chain.dof());
+  for (Index i = 0; i < link; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    jac.col(i) = chain.joints[k].type == JointType::Prismatic ? data.axis[k]
+                                                                : Vector3<Scalar>(data.axis[k].cross(p - data.joint_point[k]));
+  }
+}
+
+/// Joint torques (forces for prismatic joints) tau = M(q) qdd + C(q, qd) qd + g(q) by
+/// recursive Newton-Euler, in link frames. `gravity` is the gravitational acceleration in the
+/// world frame. Uses the link-frame fields of `data` as its workspace; the world-frame ones
+/// are left alone.
 template <int Dof, class Scalar, class Q, class Qd, class Qdd, class Tau>
 void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<Q>& q,
                       const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd,
@@ -344,21 +476,26 @@ void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matrix
   detail::check_configuration(where, "qdd", chain, qdd);
   detail::require_finite_values(where, "gravity", gravity);
   detail::require_size(where, "tau", tau.size(), chain.dof());
+  if constexpr (Dof == Eigen::Dynamic)  // one inertia per joint (a fixed Dof has them by type)
+    detail::require_size(where, "chain.links", static_cast<Index>(chain.links.size()), chain.dof());
   data.resize(chain.dof());
   const Index n = chain.dof();
   // Joint-local geometry first: it does not depend on the recursion, so the joints'
   // sin/cos and rotations overlap in the pipeline instead of waiting on each other.
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const BasicRevoluteJoint<Scalar>& j = chain.joints[k];
+    const BasicJoint<Scalar>& j = chain.joints[k];
     detail::relative_rotation(j, Scalar(q(i)), data.relative_rotation[k]);  // frame i-1 -> frame i
     // Axis and joint-to-origin offset in frame i (for a z axis, R_after' e_z is its last row).
     data.local_axis[k] = j.axis == V3::UnitZ() ? V3(j.after.rotation.row(2).transpose())
                                                : V3(j.after.rotation.transpose() * j.axis);
     data.local_offset[k] = j.after.rotation.transpose() * j.after.translation;
+    if (j.type == JointType::Prismatic) data.local_offset[k] += data.local_axis[k] * Scalar(q(i));
   }
-  // Outward: velocities and accelerations of every link frame, in that frame.
-  V3 w = V3::Zero(), wd = V3::Zero(), a = -gravity;
+  // Outward: velocities and accelerations of every link frame, in that frame; the base frame
+  // is at rest in the world, so gravity enters as an upward acceleration of the base.
+  const bool rotated_base = !(chain.base.rotation.array() == Matrix3<Scalar>::Identity().array()).all();
+  V3 w = V3::Zero(), wd = V3::Zero(), a = rotated_base ? V3(-detail::transpose_times(chain.base.rotation, gravity)) : V3(-gravity);
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Matrix3<Scalar>& rel = data.relative_rotation[k];
@@ -370,9 +507,15 @@ void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matrix
     const V3 aj = tb.isZero(0.0) ? detail::transpose_times(rel, a)
                                  : detail::transpose_times(rel, V3(a + wd.cross(tb) + w.cross(w.cross(tb))));
     const V3 w_in = detail::transpose_times(rel, w);
-    w = w_in + z * qd(i);
-    wd = detail::transpose_times(rel, wd) + w_in.cross(z * qd(i)) + z * qdd(i);
-    a = aj + wd.cross(s) + w.cross(w.cross(s));
+    if (chain.joints[k].type == JointType::Prismatic) {
+      w = w_in;
+      wd = detail::transpose_times(rel, wd);
+      a = aj + wd.cross(s) + w.cross(w.cross(s)) + Scalar(2) * w.cross(z * qd(i)) + z * qdd(i);
+    } else {
+      w = w_in + z * qd(i);
+      wd = detail::transpose_times(rel, wd) + w_in.cross(z * qd(i)) + z * qdd(i);
+      a = aj + wd.cross(s) + w.cross(w.cross(s));
+    }
     const BasicLinkInertia<Scalar>& L = chain.links[k];
     const V3 ac = a + wd.cross(L.com) + w.cross(w.cross(L.com));
     data.force[k] = L.mass * ac;
@@ -393,7 +536,8 @@ void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matrix
     }
     f += data.force[k];
     m += data.moment[k];
-    tau(i) = data.local_axis[k].dot(m + data.local_offset[k].cross(f));
+    tau(i) = chain.joints[k].type == JointType::Prismatic ? data.local_axis[k].dot(f)
+                                                           : data.local_axis[k].dot(m + data.local_offset[k].cross(f));
   }
 }
 
@@ -407,7 +551,9 @@ void mass_matrix(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<
   mass.setZero(n, n);
   // Columns of the centre-of-mass Jacobians; only the first k + 1 are non-zero for link k.
   Eigen::Matrix<Scalar, 3, Dof> jv(3, n), jw(3, n), iw_jw(3, n);
-  for (Index a = 0; a < n; ++a) jw.col(a) = data.axis[static_cast<std::size_t>(a)];
+  for (Index a = 0; a < n; ++a)
+    jw.col(a) = chain.joints[static_cast<std::size_t>(a)].type == JointType::Prismatic ? Vector3<Scalar>::Zero()
+                                                                                      : data.axis[static_cast<std::size_t>(a)];
   for (Index k = 0; k < n; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const BasicLinkInertia<Scalar>& L = chain.links[kk];
@@ -416,7 +562,8 @@ void mass_matrix(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<
     const Index m = k + 1;
     for (Index a = 0; a < m; ++a) {
       const auto ka = static_cast<std::size_t>(a);
-      jv.col(a) = data.axis[ka].cross(c - data.joint_point[ka]);
+      jv.col(a) = chain.joints[ka].type == JointType::Prismatic ? data.axis[ka]
+                                                                 : Vector3<Scalar>(data.axis[ka].cross(c - data.joint_point[ka]));
     }
     iw_jw.leftCols(m).noalias() = iw * jw.leftCols(m);
     mass.topLeftCorner(m, m).noalias() += L.mass * (jv.leftCols(m).transpose() * jv.leftCols(m));

@@ -2,11 +2,13 @@
 // the seed's gradient-based peer, sec 3.3.1):
 //   theta <- theta - eta R^{-1} (grad J_state + control_weight * grad J_u).
 // The state-cost gradient comes from the cost itself when it is a DifferentiableCost, or
-// from central finite differences of the summed per-column cost.
+// from central finite differences of the summed per-column cost. The cost's workspace (if it
+// declares one) is kept per worker; its project() hook (if any) is applied after each step.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -52,18 +54,39 @@ class Chomp {
   using Matrix = Eigen::Matrix<double, Dof, Eigen::Dynamic>;
   static constexpr std::string_view where = "motif::Chomp";
 
-  /// The cost is held by reference: it must outlive the optimiser.
+  /// The cost is held by reference: it must outlive the optimiser. The constructor sizes
+  /// the workspace but does not evaluate the cost: the first step() or solve() does.
   Chomp(const Problem<Dof>& problem, const Cost& cost, const ChompParameters& params = {})
       : problem_(problem), state_cost_(&cost), params_(params) {
     problem_.validate(where);
     params_.validate(where);
     control_ = problem_.control_cost();
-    reset(problem_.straight_line());
+    prepare(problem_.straight_line());
   }
+  Chomp(const Problem<Dof>&, Cost&&, const ChompParameters& = {}) = delete;  // the cost would dangle
 
   const ControlCost<Dof>& control_cost() const noexcept { return control_; }
 
+  /// Starts over from `initial` and evaluates it (buffers reused when the sizes match).
   void reset(const Trajectory<Dof>& initial) {
+    prepare(initial);
+    evaluate_initial();
+  }
+  /// The same for a new problem with the same cost and parameters.
+  void reset(const Problem<Dof>& problem, const Trajectory<Dof>& initial) {
+    problem.validate(where);
+    problem_ = problem;
+    control_ = problem_.control_cost();
+    reset(initial);
+  }
+
+ private:
+  void evaluate_initial() {
+    project_iterate(*state_cost_, theta_);
+    cost_ = total_cost(theta_, cost_vector_);
+    evaluated_ = true;
+  }
+  void prepare(const Trajectory<Dof>& initial) {
     detail::check_initial(where, problem_, initial);
     const Index dims = problem_.start.size(), n = problem_.waypoints;
     theta_ = initial;
@@ -72,21 +95,24 @@ class Chomp {
     grad_.setZero(dims, n + 2);
     control_grad_.setZero(dims, n);
     cost_vector_.setZero(n + 2);
-    workers_.assign(1, Worker{initial, Eigen::VectorXd::Zero(n + 2)});
-    cost_ = total_cost(theta_, cost_vector_);
+    workers_.resize(1, Worker{initial, Eigen::VectorXd::Zero(n + 2), make_workspace_for(*state_cost_)});
+    cost_ = std::numeric_limits<double>::quiet_NaN();
+    evaluated_ = false;
   }
+
+ public:
 
   /// Gradient of the state cost with respect to every entry of x (Dof x (N + 2)).
   template <class Executor>
   void state_gradient(const Trajectory<Dof>& x, Executor& executor, Trajectory<Dof>& grad) {
     if constexpr (DifferentiableCost<Cost, Dof>) {
       if (params_.gradient == GradientSource::Automatic) {
-        state_cost_->gradient(x, problem_.dt(), grad);
+        cost_gradient<Dof>(*state_cost_, x, problem_.dt(), grad, workers_[0].workspace);
         return;
       }
     }
-    if (workers_.size() < executor.workers())
-      workers_.resize(executor.workers(), Worker{x, Eigen::VectorXd::Zero(x.cols())});
+    while (workers_.size() < executor.workers())
+      workers_.push_back(Worker{x, Eigen::VectorXd::Zero(x.cols()), make_workspace_for(*state_cost_)});
     const double h = params_.fd_step;
     grad.col(0).setZero();
     grad.col(x.cols() - 1).setZero();
@@ -96,10 +122,10 @@ class Chomp {
       const auto t = static_cast<Index>(i) + 1;
       for (Index d = 0; d < x.rows(); ++d) {
         ws.x(d, t) = x(d, t) + h;
-        state_cost_->evaluate(ws.x, problem_.dt(), ws.cost);
+        evaluate_cost<Dof>(*state_cost_, ws.x, problem_.dt(), ws.cost, ws.workspace);
         const double up = ws.cost.sum();
         ws.x(d, t) = x(d, t) - h;
-        state_cost_->evaluate(ws.x, problem_.dt(), ws.cost);
+        evaluate_cost<Dof>(*state_cost_, ws.x, problem_.dt(), ws.cost, ws.workspace);
         const double down = ws.cost.sum();
         ws.x(d, t) = x(d, t);
         grad(d, t) = (up - down) / (2.0 * h);
@@ -111,6 +137,8 @@ class Chomp {
   /// finite; the trajectory and its cost are then left as they were.
   template <class Executor>
   bool step(Executor& executor) {
+    if (!evaluated_) evaluate_initial();
+    if (!std::isfinite(cost_)) return false;
     const Index n = problem_.waypoints;
     state_gradient(theta_, executor, grad_);
     control_.gradient(theta_, control_grad_);
@@ -121,6 +149,7 @@ class Chomp {
     control_.cholesky().solve_in_place(control_grad_);
     previous_theta_ = theta_;
     theta_.middleCols(1, n) -= params_.step_size * control_grad_;
+    project_iterate(*state_cost_, theta_);
     const double cost = total_cost(theta_, cost_vector_);
     if (!std::isfinite(cost)) {
       theta_ = previous_theta_;
@@ -154,10 +183,11 @@ class Chomp {
   struct Worker {
     Trajectory<Dof> x;
     Eigen::VectorXd cost;
+    workspace_t<Cost> workspace;
   };
 
-  double total_cost(const Trajectory<Dof>& x, Eigen::VectorXd& per_column) const {
-    state_cost_->evaluate(x, problem_.dt(), per_column);
+  double total_cost(const Trajectory<Dof>& x, Eigen::VectorXd& per_column) {
+    evaluate_cost<Dof>(*state_cost_, x, problem_.dt(), per_column, workers_[0].workspace);
     return per_column.sum() + problem_.control_weight * control_.value(x);
   }
 
@@ -171,6 +201,7 @@ class Chomp {
   std::vector<Worker> workers_;
   int iteration_ = 0;
   double cost_ = 0.0;
+  bool evaluated_ = false;
 };
 
 }  // namespace motif

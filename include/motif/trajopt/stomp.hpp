@@ -16,7 +16,10 @@
 //   6. keep the best rollouts for reuse; evaluate the new mean.
 //
 // The rollouts of iteration i draw from rollout_stream(seed, i, k): results are
-// bit-identical for any executor. step() allocates nothing.
+// bit-identical for any executor. step() allocates nothing. A rollout whose cost is not
+// finite gets zero probability and is counted (nonfinite_rollouts()); only a mean whose cost
+// is not finite ends a run (Status::NonFinite). The cost's workspace (if it declares one)
+// is kept per worker; its project() hook (if any) is applied to every rollout and mean.
 #pragma once
 
 #include <Eigen/Core>
@@ -80,6 +83,9 @@ struct StompParameters {
     detail::require_non_negative(where, "params.min_sigma", min_sigma);
     detail::require_positive(where, "params.decay", decay);
     detail::require_positive(where, "params.h", h);
+    // Each slot holds a trajectory: keep the sum far below int overflow and memory limits.
+    detail::require_in_range(where, "params.rollouts", rollouts, 1, 1 << 20);
+    detail::require_in_range(where, "params.reused_rollouts", reused_rollouts, 0, 1 << 20);
     detail::require_at_least(where, "params.max_iterations", max_iterations, 0);
     detail::require_non_negative(where, "params.cost_tolerance", cost_tolerance);
     detail::require_at_least(where, "params.convergence_window", convergence_window, 1);
@@ -96,22 +102,43 @@ class Stomp {
   using Matrix = Eigen::Matrix<double, Dof, Eigen::Dynamic>;
   static constexpr std::string_view where = "motif::Stomp";
 
-  /// The cost is held by reference: it must outlive the optimiser.
+  /// The cost is held by reference: it must outlive the optimiser. The constructor sizes
+  /// the workspace for the problem's straight line but does not evaluate the cost: the first
+  /// step() or solve() does.
   Stomp(const Problem<Dof>& problem, const Cost& cost, const StompParameters& params = {})
       : problem_(problem), state_cost_(&cost), params_(params) {
     problem_.validate(where);
     params_.validate(where);
     control_ = problem_.control_cost();
-    reset(problem_.straight_line(), 0);
+    prepare(problem_.straight_line(), 0);
   }
+  Stomp(const Problem<Dof>&, Cost&&, const StompParameters& = {}) = delete;  // the cost would dangle
 
   const Problem<Dof>& problem() const noexcept { return problem_; }
   const StompParameters& parameters() const noexcept { return params_; }
   const ControlCost<Dof>& control_cost() const noexcept { return control_; }
 
   /// Starts over from `initial` (Dof x (N + 2), endpoints equal to the problem's) with the
-  /// given seed. Allocates the workspace; step() then allocates nothing.
+  /// given seed, and evaluates it. Sizes the workspace (reusing it when the sizes match);
+  /// step() then allocates nothing.
   void reset(const Trajectory<Dof>& initial, std::uint64_t seed) {
+    prepare(initial, seed);
+    evaluate_initial();
+  }
+
+  /// The same for a new problem (start, goal, horizon) with the same cost and parameters.
+  void reset(const Problem<Dof>& problem, const Trajectory<Dof>& initial, std::uint64_t seed) {
+    problem.validate(where);
+    problem_ = problem;
+    control_ = problem_.control_cost();
+    reset(initial, seed);
+  }
+
+  /// Rollouts whose cost was not finite, over the run so far (they got zero probability).
+  std::size_t nonfinite_rollouts() const noexcept { return nonfinite_rollouts_; }
+
+ private:
+  void prepare(const Trajectory<Dof>& initial, std::uint64_t seed) {
     detail::check_initial(where, problem_, initial);
     const Index dims = problem_.start.size(), n = problem_.waypoints;
     const auto slots = static_cast<std::size_t>(params_.rollouts + params_.reused_rollouts);
@@ -133,15 +160,28 @@ class Stomp {
     traj_prob_.setZero(static_cast<Index>(slots));
     update_.setZero(dims, n);
     order_.resize(slots);
+    finite_.assign(slots, 1);
     mean_cost_vector_.setZero(n + 2);
-    scratch_.assign(1, Matrix::Zero(dims, n));  // more on the first step with a larger executor
+    scratch_.resize(1, Matrix::Zero(dims, n));  // more on the first step with a larger executor
+    if (workspaces_.empty()) workspaces_.push_back(make_workspace_for(*state_cost_));
+    nonfinite_rollouts_ = 0;
+    cost_ = std::numeric_limits<double>::quiet_NaN();
+    evaluated_ = false;
+  }
+  void evaluate_initial() {
+    project_iterate(*state_cost_, theta_);
     cost_ = evaluate_mean();
+    evaluated_ = true;
   }
 
-  /// One STOMP iteration. Returns false if a rollout's or the new mean's cost was not
-  /// finite; the mean trajectory and its cost are then left as they were.
+ public:
+  /// One STOMP iteration. Returns false if the new mean's cost was not finite (the mean
+  /// trajectory and its cost are then left as they were); rollouts whose cost was not finite
+  /// only lose their weight. The first step after construction evaluates the initial mean.
   template <class Executor>
   bool step(Executor& executor) {
+    if (!evaluated_) evaluate_initial();
+    if (!std::isfinite(cost_)) return false;
     ensure_scratch(executor.workers());
     const Index n = problem_.waypoints;
     const auto fresh = static_cast<std::size_t>(params_.rollouts);
@@ -158,17 +198,22 @@ class Stomp {
         Xoshiro256 gen = rollout_stream(seed_, iteration_, k);
         sample_smooth_noise(control_.cholesky(), sigma_, gen, eps);
         x.middleCols(1, n) = theta_.middleCols(1, n) + eps;
+        if constexpr (requires { state_cost_->project(x); }) {
+          state_cost_->project(x);
+          eps = x.middleCols(1, n) - theta_.middleCols(1, n);
+        }
       } else {
         eps = x.middleCols(1, n) - theta_.middleCols(1, n);
       }
       const auto kk = static_cast<Index>(k);
       if (k < fresh || params_.reevaluate_reused) {
-        state_cost_->evaluate(x, dt, costs_.col(kk));
+        evaluate_cost<Dof>(*state_cost_, x, dt, costs_.col(kk), workspaces_[worker]);
         control_.add_per_column(x, cw, costs_.col(kk));  // costs_ now holds state + control
       } else {
         costs_.col(kk) = pool_costs_.col(static_cast<Index>(k - fresh));
       }
       totals_(kk) = costs_.col(kk).sum();
+      finite_[k] = std::isfinite(totals_(kk)) ? 1 : 0;
       // ||L^{-1} eps||^2 = eps' R^{-1} eps per dimension, for the noise fit.
       if (params_.noise_update != NoiseUpdate::Adaptive) return;
       Matrix& white = scratch_[worker];
@@ -176,17 +221,19 @@ class Stomp {
       control_.cholesky().solve_lower_in_place(white);
       whitened_.col(kk) = white.rowwise().squaredNorm();
     });
-    for (std::size_t k = 0; k < active; ++k)
-      if (!std::isfinite(totals_(static_cast<Index>(k)))) return false;
+    std::size_t finite_count = 0;
+    for (std::size_t k = 0; k < active; ++k) finite_count += finite_[k];
+    nonfinite_rollouts_ += active - finite_count;
 
-    // 2-3. Per-timestep probabilities.
+    // 2-3. Per-timestep probabilities (zero for a rollout whose cost is not finite).
     const auto act = static_cast<Index>(active);
+    auto usable = [&](Index k) { return finite_[static_cast<std::size_t>(k)] != 0; };
     double gmin = 0.0, grange = 0.0;
     if (params_.scaling == ProbabilityScaling::Global) {
       gmin = std::numeric_limits<double>::infinity();
       double gmax = -gmin;
       for (Index k = 0; k < act; ++k)
-        for (Index t = 0; t < n; ++t) {
+        for (Index t = 0; t < n && usable(k); ++t) {
           const double s = timestep_cost(t, k);
           gmin = std::min(gmin, s);
           gmax = std::max(gmax, s);
@@ -199,6 +246,7 @@ class Stomp {
         lo = std::numeric_limits<double>::infinity();
         double hi = -lo;
         for (Index k = 0; k < act; ++k) {
+          if (!usable(k)) continue;
           const double s = timestep_cost(t, k);
           lo = std::min(lo, s);
           hi = std::max(hi, s);
@@ -208,11 +256,11 @@ class Stomp {
       spread_(t) = range;
       double sum = 0.0;
       for (Index k = 0; k < act; ++k) {
-        const double p = range > 0.0 ? std::exp(-params_.h * (timestep_cost(t, k) - lo) / range) : 1.0;
+        const double p = !usable(k) ? 0.0 : range > 0.0 ? std::exp(-params_.h * (timestep_cost(t, k) - lo) / range) : 1.0;
         prob_(t, k) = p;
         sum += p;
       }
-      prob_.row(t).head(act) /= sum;
+      if (sum > 0.0) prob_.row(t).head(act) /= sum;
     }
 
     // 4. Probability-weighted noise, smoothed by M.
@@ -224,12 +272,14 @@ class Stomp {
       if (top > 0.0)
         for (Index t = 0; t < n; ++t) update_.col(t) *= spread_(t) / top;
     }
+    if (finite_count == 0) update_.setZero();  // spread_ is meaningless then
     control_.project_in_place(update_);
     previous_theta_ = theta_;
     theta_.middleCols(1, n) += update_;
+    project_iterate(*state_cost_, theta_);
 
     // 5. Noise for the next iteration.
-    if (params_.noise_update == NoiseUpdate::Adaptive) {
+    if (params_.noise_update == NoiseUpdate::Adaptive && finite_count > 0) {
       min_max_probabilities(totals_.head(act), traj_prob_.head(act));
       const double g = params_.adaptation_inertia;
       for (Index d = 0; d < sigma_.size(); ++d) {
@@ -237,19 +287,20 @@ class Stomp {
                                         control_.inverse_frobenius_squared());
         sigma_(d) = std::max(g * fitted + (1.0 - g) * sigma_(d), params_.min_sigma);
       }
-    } else {
+    } else if (params_.noise_update == NoiseUpdate::GeometricDecay) {
       sigma_ *= params_.decay;
     }
 
     // 6. Keep the best rollouts, in cost order (ties by index, so the choice is stable).
-    const std::size_t keep = std::min<std::size_t>(pool_.size(), active);
+    const std::size_t keep = std::min<std::size_t>(pool_.size(), finite_count);
     if (keep > 0) {
       std::iota(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(active), std::size_t{0});
       std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(keep),
                         order_.begin() + static_cast<std::ptrdiff_t>(active),
                         [&](std::size_t a, std::size_t b) {
-                          const double ca = totals_(static_cast<Index>(a));
-                          const double cb = totals_(static_cast<Index>(b));
+                          const double inf = std::numeric_limits<double>::infinity();
+                          const double ca = finite_[a] ? totals_(static_cast<Index>(a)) : inf;
+                          const double cb = finite_[b] ? totals_(static_cast<Index>(b)) : inf;
                           return ca < cb || (ca == cb && a < b);
                         });
       for (std::size_t j = 0; j < keep; ++j) {
@@ -280,12 +331,16 @@ class Stomp {
   Result<Dof> solve(const Trajectory<Dof>& initial, std::uint64_t seed, Executor&& executor = {},
                     Callback&& callback = {}) {
     reset(initial, seed);
-    return detail::run_iterations<Dof>(
+    Result<Dof> r = detail::run_iterations<Dof>(
         *this, params_.max_iterations, params_.cost_tolerance, params_.convergence_window, executor,
-        callback, [this](Result<Dof>& r) {
-          if (r.sigma_history.empty()) r.sigma_history.reserve(static_cast<std::size_t>(params_.max_iterations));
-          r.sigma_history.push_back(sigma_);
+        callback, [this](Result<Dof>& res) {
+          if (res.sigma_history.empty())
+            res.sigma_history.reserve(
+                std::min(static_cast<std::size_t>(params_.max_iterations), detail::history_reserve_limit));
+          res.sigma_history.push_back(sigma_);
         });
+    r.nonfinite_rollouts = nonfinite_rollouts_;
+    return r;
   }
 
   IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, &sigma_, &mean_cost_vector_}; }
@@ -299,23 +354,28 @@ class Stomp {
  private:
   double timestep_cost(Index t, Index k) const noexcept { return costs_(t + 1, k); }
 
-  // exp(-h (c - min) / (max - min)), normalised; uniform when all costs are equal.
+  // exp(-h (c - min) / (max - min)) over the finite costs, normalised; uniform when all
+  // are equal; zero for a cost that is not finite.
   template <class In, class Out>
   void min_max_probabilities(const In& c, Out&& p) const noexcept {
-    const double lo = c.minCoeff(), range = c.maxCoeff() - lo;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (Index k = 0; k < c.size(); ++k)
-      p(k) = range > 0.0 ? std::exp(-params_.h * (c(k) - lo) / range) : 1.0;
+      if (finite_[static_cast<std::size_t>(k)]) lo = std::min(lo, c(k)), hi = std::max(hi, c(k));
+    const double range = hi - lo;
+    for (Index k = 0; k < c.size(); ++k)
+      p(k) = !finite_[static_cast<std::size_t>(k)] ? 0.0 : range > 0.0 ? std::exp(-params_.h * (c(k) - lo) / range) : 1.0;
     p /= p.sum();
   }
 
   double evaluate_mean() {
-    state_cost_->evaluate(theta_, problem_.dt(), mean_cost_vector_);
+    evaluate_cost<Dof>(*state_cost_, theta_, problem_.dt(), mean_cost_vector_, workspaces_[0]);
     return mean_cost_vector_.sum() + problem_.control_weight * control_.value(theta_);
   }
 
   void ensure_scratch(std::size_t workers) {
     if (scratch_.size() < workers)
       scratch_.resize(workers, Matrix::Zero(problem_.start.size(), problem_.waypoints));
+    while (workspaces_.size() < workers) workspaces_.push_back(make_workspace_for(*state_cost_));
   }
 
   Problem<Dof> problem_;
@@ -339,6 +399,10 @@ class Stomp {
   Eigen::MatrixXd prob_;           // N x slots
   Matrix update_;
   std::vector<std::size_t> order_;
+  std::vector<unsigned char> finite_;  // per slot: its cost was finite this iteration
+  std::vector<workspace_t<Cost>> workspaces_;  // the cost's scratch, one per worker
+  std::size_t nonfinite_rollouts_ = 0;
+  bool evaluated_ = false;  // the mean's cost is known (reset() or the first step())
 };
 
 }  // namespace motif

@@ -10,11 +10,11 @@
 
 namespace motif::detail {
 
-/// `column(x, t)` is the cost of column t. Returns the summed cost; writes d(sum)/dx.
+/// `column(x, t)` is the cost of column t. `probe` is the caller's scratch (a copy of x is
+/// perturbed in it). Returns the summed cost; writes d(sum)/dx.
 template <int Dof, class Column>
 double local_gradient(const Trajectory<Dof>& x, Index halfwidth, double step, const Column& column,
-                      Eigen::Ref<Trajectory<Dof>> grad) {
-  thread_local Trajectory<Dof> probe;
+                      Trajectory<Dof>& probe, Eigen::Ref<Trajectory<Dof>> grad) {
   probe = x;
   const Index T = x.cols();
   double total = 0.0;

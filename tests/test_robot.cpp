@@ -323,3 +323,164 @@ TEST(Chain, AutodiffScalarGivesJacobianAndMassMatrix) {
   EXPECT_LT(worst_mass, 1e-10);
 }
 
+
+// Prismatic joints and a moved base against KDL: a 5-joint chain mixing revolute and
+// prismatic joints on tilted axes, URDF-style origins, on a rotated and shifted base.
+namespace {
+
+struct MixedChain {
+  motif::SerialChain<5> chain;
+  KDL::Chain kdl;
+};
+
+MixedChain mixed_chain() {
+  MixedChain m;
+  motif::SerialChain<5>& c = m.chain;
+  c.base.rotation = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  c.base.translation = Eigen::Vector3d(0.1, -0.2, 0.3);
+  const Eigen::Vector3d axes[5] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d(1, 0, 1).normalized(),
+                                   Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 1, 1).normalized(), Eigen::Vector3d::UnitX()};
+  const bool prismatic[5] = {false, true, false, true, false};
+  // KDL: a fixed segment for the base, then per joint a fixed origin and the joint itself.
+  KDL::Frame base;
+  for (int r = 0; r < 3; ++r) {
+    base.p(r) = c.base.translation(r);
+    for (int k = 0; k < 3; ++k) base.M(r, k) = c.base.rotation(r, k);
+  }
+  m.kdl.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), base));
+  for (std::size_t i = 0; i < 5; ++i) {
+    motif::Joint& j = c.joints[i];
+    j.before.translation = Eigen::Vector3d(0.05 * double(i), 0.1, 0.2 - 0.03 * double(i));
+    j.before.rotation = Eigen::AngleAxisd(0.3 * double(i + 1), Eigen::Vector3d(0.2, 1, -0.4).normalized()).toRotationMatrix();
+    j.axis = axes[i];
+    j.type = prismatic[i] ? motif::JointType::Prismatic : motif::JointType::Revolute;
+    c.links[i] = motif::LinkInertia::from(0.5 + 0.2 * double(i), Eigen::Vector3d(0.02, -0.01 * double(i), 0.05), 0.01, 0.012,
+                                          0.008, 0.001, -0.0005, 0.0002);
+    KDL::Frame origin;
+    for (int r = 0; r < 3; ++r) {
+      origin.p(r) = j.before.translation(r);
+      for (int k = 0; k < 3; ++k) origin.M(r, k) = j.before.rotation(r, k);
+    }
+    const KDL::Vector axis(axes[i].x(), axes[i].y(), axes[i].z());
+    const motif::LinkInertia& L = c.links[i];
+    // KDL's joint sits at `origin` in the parent with its axis in the parent's frame there.
+    const KDL::Joint kj(origin.p, origin.M * axis, prismatic[i] ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+    m.kdl.addSegment(KDL::Segment(kj, origin,
+                                  KDL::RigidBodyInertia(L.mass, KDL::Vector(L.com.x(), L.com.y(), L.com.z()),
+                                                        KDL::RotationalInertia(L.inertia(0, 0), L.inertia(1, 1), L.inertia(2, 2),
+                                                                               L.inertia(0, 1), L.inertia(0, 2), L.inertia(1, 2)))));
+  }
+  c.lower = Eigen::Matrix<double, 5, 1>::Constant(-1.5);
+  c.upper = Eigen::Matrix<double, 5, 1>::Constant(1.5);
+  return m;
+}
+
+}  // namespace
+
+TEST(MixedChainAgainstKdl, ForwardKinematicsJacobianAndDynamics) {
+  const MixedChain m = mixed_chain();
+  m.chain.validate("test");
+  KDL::ChainFkSolverPos_recursive fk(m.kdl);
+  KDL::ChainJntToJacSolver jsolver(m.kdl);
+  KDL::ChainIdSolver_RNE id(m.kdl, KDL::Vector(0, 0, -9.81));
+  motif::ChainData<5> data;
+  motif::Xoshiro256 g(77);
+  double worst_fk = 0.0, worst_jac = 0.0, worst_tau = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    Eigen::Matrix<double, 5, 1> q, qd, qdd;
+    for (Index i = 0; i < 5; ++i) {
+      q(i) = -1.5 + 3.0 * g.uniform();
+      qd(i) = -2.0 + 4.0 * g.uniform();
+      qdd(i) = -3.0 + 6.0 * g.uniform();
+    }
+    KDL::JntArray kq(5), kqd(5), kqdd(5), ktau(5);
+    kq.data = q;
+    kqd.data = qd;
+    kqdd.data = qdd;
+    motif::forward_kinematics(m.chain, q, data);
+    for (int seg = 1; seg <= 5; ++seg) {
+      KDL::Frame f;
+      ASSERT_GE(fk.JntToCart(kq, f, seg + 1), 0);
+      const Eigen::Isometry3d pose = motif::link_pose(m.chain, data, seg);
+      for (int r = 0; r < 3; ++r) {
+        worst_fk = std::max(worst_fk, std::abs(f.p(r) - pose.translation()(r)));
+        for (int c = 0; c < 3; ++c) worst_fk = std::max(worst_fk, std::abs(f.M(r, c) - pose.linear()(r, c)));
+      }
+    }
+    KDL::Jacobian kj(5);
+    ASSERT_GE(jsolver.JntToJac(kq, kj), 0);
+    Eigen::Matrix<double, 6, 5> jac;
+    motif::jacobian(m.chain, data, 5, Eigen::Vector3d::Zero(), jac);
+    worst_jac = std::max(worst_jac, (kj.data - jac).cwiseAbs().maxCoeff());
+    // point_jacobian agrees with the linear rows at the tip.
+    Eigen::Matrix<double, 3, 5> pj;
+    motif::point_jacobian(m.chain, data, 5, motif::link_point(m.chain, data, 5, Eigen::Vector3d::Zero()), pj);
+    worst_jac = std::max(worst_jac, (pj - jac.topRows<3>()).cwiseAbs().maxCoeff());
+    KDL::Wrenches wrenches(m.kdl.getNrOfSegments(), KDL::Wrench::Zero());
+    ASSERT_GE(id.CartToJnt(kq, kqd, kqdd, wrenches, ktau), 0);
+    Eigen::Matrix<double, 5, 1> tau;
+    motif::inverse_dynamics(m.chain, q, qd, qdd, Eigen::Vector3d(0, 0, -9.81), data, tau);
+    worst_tau = std::max(worst_tau, (ktau.data - tau).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst_fk, 1e-12);
+  EXPECT_LT(worst_jac, 1e-12);
+  EXPECT_LT(worst_tau, 1e-10);
+}
+
+TEST(MixedChain, MassMatrixIsTheInverseDynamicsJacobian) {
+  const MixedChain m = mixed_chain();
+  motif::ChainData<5> data;
+  const Eigen::Matrix<double, 5, 1> q(0.3, -0.4, 0.9, 0.2, -1.1), zero = Eigen::Matrix<double, 5, 1>::Zero();
+  Eigen::Matrix<double, 5, 5> mass;
+  motif::mass_matrix(m.chain, q, data, mass);
+  Eigen::Matrix<double, 5, 1> bias, tau;
+  motif::inverse_dynamics(m.chain, q, zero, zero, Eigen::Vector3d::Zero(), data, bias);
+  for (Index i = 0; i < 5; ++i) {
+    Eigen::Matrix<double, 5, 1> e = zero;
+    e(i) = 1.0;
+    motif::inverse_dynamics(m.chain, q, zero, e, Eigen::Vector3d::Zero(), data, tau);
+    EXPECT_LT((tau - bias - mass.col(i)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(Chain, ValidateNamesTheBrokenPart) {
+  const auto wam = motif::robots::barrett_wam();
+  auto expect_message = [](const motif::SerialChain<Eigen::Dynamic>& c, const std::string& part) {
+    try {
+      c.validate("motif::test");
+      ADD_FAILURE() << "no exception for " << part;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  const motif::SerialChain<Eigen::Dynamic> good = motif::dynamic_chain(wam.chain);
+  good.validate("motif::test");
+  auto bad = good;
+  bad.joints[2].axis = Eigen::Vector3d::Zero();
+  expect_message(bad, "chain.joints[2].axis");
+  bad = good;
+  bad.joints[4].axis(1) = std::nan("");
+  expect_message(bad, "chain.joints[4].axis");
+  bad = good;
+  bad.links.pop_back();
+  expect_message(bad, "chain.links");
+  bad = good;
+  bad.lower.resize(0);
+  bad.upper.resize(0);
+  expect_message(bad, "chain.lower");
+  bad = good;
+  bad.links[1].mass = -1.0;
+  expect_message(bad, "chain.links[1].mass");
+  bad = good;
+  bad.links[3].inertia(0, 0) = std::numeric_limits<double>::infinity();
+  expect_message(bad, "chain.links[3].inertia");
+  bad = good;
+  bad.lower(5) = std::nan("");
+  expect_message(bad, "chain.lower[5]");
+  bad = good;
+  bad.joints[0].before.rotation(0, 0) = 2.0;
+  expect_message(bad, "chain.joints[0].before");
+  // A fixed-Dof chain is unlimited by default (not uninitialised).
+  const motif::SerialChain<3> fresh;
+  EXPECT_TRUE(std::isinf(fresh.lower(0)) && fresh.lower(0) < 0 && std::isinf(fresh.upper(2)));
+}

@@ -19,6 +19,7 @@ motif_test(test_height_map test_height_map.cpp)
 motif_test(test_arm_costs test_arm_costs.cpp)
 motif_test(test_arm_planner test_arm_planner.cpp)
 motif_test(test_robot_models test_robot_models.cpp)
+motif_test(test_bad_input test_bad_input.cpp)
 motif_test(test_pi2 test_pi2.cpp)
 motif_test(test_irl test_irl.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on
@@ -66,3 +67,6 @@ foreach(ref motif_reference_lbfgs motif_reference_liblinear)
     target_link_libraries(test_owlqn PRIVATE ${ref})
   endif()
 endforeach()
+
+# The README's sample is the quickstart program, verbatim.
+add_test(NAME readme_sample COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_sample.cmake)

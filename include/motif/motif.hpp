@@ -2,6 +2,7 @@
 #pragma once
 
 #include "motif/concepts/distance_field.hpp"
+#include "motif/concepts/robot_model.hpp"
 #include "motif/concepts/trajectory_cost.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/config.hpp"
@@ -9,6 +10,7 @@
 #include "motif/core/random.hpp"
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
+#include "motif/costs/control.hpp"
 #include "motif/costs/cost_map_2d.hpp"
 #include "motif/costs/joint_limits.hpp"
 #include "motif/costs/obstacle.hpp"
@@ -20,6 +22,7 @@
 #include "motif/irl/path_integral_irl.hpp"
 #include "motif/optim/owlqn.hpp"
 #include "motif/planning/arm_planner.hpp"
+#include "motif/planning/plan.hpp"
 #include "motif/policy/pi2.hpp"
 #include "motif/robot/body.hpp"
 #include "motif/robot/chain.hpp"

@@ -24,13 +24,20 @@ namespace motif {
 
 class VoxelGrid {
  public:
+  /// At most 2^31 cells (2 GiB of occupancy, 16 GiB of distances): beyond that sizes are an error.
+  static constexpr long long max_cells = 1LL << 31;
+
   VoxelGrid(const Eigen::Vector3d& origin, double resolution, const Eigen::Vector3i& size)
       : origin_(origin), resolution_(resolution), size_(size) {
     constexpr std::string_view where = "motif::VoxelGrid";
     detail::require_finite(where, "origin", origin);
     detail::require_positive(where, "resolution", resolution);
     for (int a = 0; a < 3; ++a) detail::require_at_least(where, "size", size(a), 1);
-    occupied_.assign(static_cast<std::size_t>(size.prod()), 0);
+    // The product in 64 bits: in int it overflows (and would allocate nothing, then be written).
+    const long long cells = static_cast<long long>(size.x()) * size.y() * size.z();
+    if (cells > max_cells)
+      detail::fail_argument(where, "size", "has " + detail::describe(cells) + " cells, more than " + detail::describe(max_cells));
+    occupied_.assign(static_cast<std::size_t>(cells), 0);
   }
 
   const Eigen::Vector3d& origin() const noexcept { return origin_; }  ///< centre of voxel (0,0,0)

@@ -43,7 +43,7 @@ struct IrlFit {
   double loss = 0.0;       ///< the data term of eq 4.6 at the weights (no L1 term)
   double objective = 0.0;  ///< loss + lambda |w|_1
   int iterations = 0;
-  Status status = Status::Converged;
+  Status status = Status::NotRun;
 };
 
 namespace detail {
@@ -128,6 +128,7 @@ inline IrlFit fit_irl(const std::vector<IrlExample>& examples, double lambda, co
   const Index f = examples.front().demonstration.size();
   const Eigen::VectorXd start = w0.size() == 0 ? Eigen::VectorXd::Zero(f) : w0;
   detail::require_size(where, "w0", start.size(), f);
+  detail::require_finite(where, "w0", start);
   return detail::fit_irl_subset(examples, lambda, params, start, [](std::size_t) { return true; });
 }
 

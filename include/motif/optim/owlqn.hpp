@@ -48,7 +48,7 @@ struct OwlqnResult {
   int evaluations = 0;  ///< calls of f
   /// Converged (a tolerance met, or no further decrease possible in floating point),
   /// MaxIterations, or NonFinite (f or its gradient was not finite at the start point).
-  Status status = Status::Converged;
+  Status status = Status::NotRun;
 };
 
 namespace detail {
@@ -99,7 +99,15 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
   Eigen::VectorXd history_values = Eigen::VectorXd::Zero(params.past + 1);
   int stored = 0, next = 0;
 
-  double fx = f(x, g);
+  // The objective must keep its gradient's size: a resize would be written past the buffers.
+  auto call = [&](const Eigen::VectorXd& at, Eigen::VectorXd& grad) {
+    const double v = f(at, grad);
+    if (grad.size() != n) [[unlikely]]
+      detail::fail_argument(where, "f", "resized its gradient to " + detail::describe(grad.size()) + " entries, expected " +
+                                            detail::describe(n));
+    return v;
+  };
+  double fx = call(x, g);
   ++out.evaluations;
   if (!std::isfinite(fx) || !g.allFinite()) {
     out.x = x;
@@ -156,7 +164,7 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
       x_new = x + step * d;
       for (Index i = 0; i < n; ++i)
         if (l1(i) != 0.0 && x_new(i) * orthant(i) <= 0.0) x_new(i) = 0.0;
-      fx_new = f(x_new, g_new);
+      fx_new = call(x_new, g_new);
       ++out.evaluations;
       if (std::isfinite(fx_new) && g_new.allFinite()) {
         value_new = fx_new + detail::l1_norm(x_new, l1);
@@ -168,8 +176,8 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
       step *= 0.5;
     }
     out.iterations = it + 1;
-    if (!accepted) {  // no decrease left at this precision
-      out.status = Status::Converged;
+    if (!accepted) {  // no decrease along the direction: say so rather than claim a minimum
+      out.status = Status::LineSearchFailed;
       break;
     }
 

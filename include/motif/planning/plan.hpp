@@ -39,7 +39,7 @@ struct ChompPlanner {
 
 template <int Dof>
 struct Plan {
-  Status status = Status::MaxIterations;  ///< of the optimiser run (Converged once valid), or Infeasible
+  Status status = Status::NotRun;  ///< of the optimiser run (Converged once valid), or Infeasible
   bool valid = false;                     ///< a valid plan was found (by the caller's test)
   Trajectory<Dof> trajectory;             ///< the lowest-cost valid plan, else the final one
   int iterations = 0;                     ///< iterations run

@@ -26,7 +26,7 @@ struct IkParameters {
 
 template <int Dof>
 struct IkResult {
-  Status status = Status::MaxIterations;  ///< Converged, MaxIterations or NonFinite
+  Status status = Status::NotRun;  ///< Converged, MaxIterations or NonFinite
   JointVector<Dof> q;
   int iterations = 0;
   double position_error = 0.0, orientation_error = 0.0;
@@ -58,11 +58,17 @@ void ik_error(const ChainData<Dof>& data, const IkTarget& target, Eigen::Matrix<
 template <int Dof>
 void check_ik(std::string_view where, const SerialChain<Dof>& chain, const IkTarget& t,
               const JointVector<Dof>& q0, const IkParameters& p) {
+  chain.validate(where);
   check_configuration(where, "q0", chain, q0);
   require_in_range(where, "target.link", static_cast<double>(t.link), 1.0, static_cast<double>(chain.dof()));
   require_finite(where, "target.point", t.point);
   require_finite(where, "target.position", t.position);
-  if (t.orientation) require_finite(where, "target.orientation", *t.orientation);
+  if (t.orientation) {
+    require_finite(where, "target.orientation", *t.orientation);
+    const Eigen::Matrix3d& r = *t.orientation;
+    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0.0)
+      fail_argument(where, "target.orientation", "is not a rotation (R'R = I, det R = 1)");
+  }
   require_at_least(where, "params.max_iterations", p.max_iterations, 1);
   require_positive(where, "params.damping", p.damping);
   require_positive(where, "params.position_tolerance", p.position_tolerance);

@@ -20,6 +20,8 @@ struct Problem {
   Smoothness smoothness{};      ///< derivative weights of the control cost
   double control_weight = 1.0;  ///< factor on J_u in the total cost
 
+  static constexpr Index max_waypoints = Index{1} << 26;
+
   /// Time between columns: N free waypoints plus both endpoints span T in N + 1 steps.
   double dt() const noexcept { return duration / static_cast<double>(waypoints + 1); }
 
@@ -29,9 +31,17 @@ struct Problem {
     detail::require_size(where, "problem.goal", goal.size(), start.size());
     detail::require_finite(where, "problem.start", start);
     detail::require_finite(where, "problem.goal", goal);
-    detail::require_at_least(where, "problem.waypoints", waypoints, 3);
+    // Far below where waypoints + 2 or an (N + 2)-column trajectory would overflow.
+    if (waypoints < 3 || waypoints > max_waypoints)
+      detail::fail_argument(where, "problem.waypoints",
+                            "must lie in [3, " + detail::describe(max_waypoints) + "], got " + detail::describe(waypoints));
     detail::require_positive(where, "problem.duration", duration);
     detail::require_non_negative(where, "problem.control_weight", control_weight);
+    detail::require_non_negative(where, "problem.smoothness.velocity", smoothness.velocity);
+    detail::require_non_negative(where, "problem.smoothness.acceleration", smoothness.acceleration);
+    detail::require_non_negative(where, "problem.smoothness.jerk", smoothness.jerk);
+    if (smoothness.highest_order() == 0)
+      detail::fail_argument(where, "problem.smoothness", "needs at least one positive weight");
   }
 
   ControlCost<Dof> control_cost() const {

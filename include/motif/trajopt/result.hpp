@@ -16,7 +16,7 @@ namespace motif {
 
 template <int Dof>
 struct Result {
-  Status status = Status::MaxIterations;
+  Status status = Status::NotRun;
   int iterations = 0;                         ///< iterations carried out
   Trajectory<Dof> trajectory;                 ///< final mean trajectory, endpoints included
   double cost = 0.0;                          ///< its total cost (state + weighted control)

@@ -1,0 +1,16 @@
+# The README's code sample must be examples/quickstart.cpp exactly, which ctest builds and
+# runs (example_quickstart): so the sample compiles and works as shown.
+file(READ ${SOURCE_DIR}/README.md readme)
+file(READ ${SOURCE_DIR}/examples/quickstart.cpp program)
+string(FIND "${readme}" "```cpp\n" begin)
+if(begin EQUAL -1)
+  message(FATAL_ERROR "README.md has no ```cpp block")
+endif()
+math(EXPR begin "${begin} + 7")
+string(SUBSTRING "${readme}" ${begin} -1 rest)
+string(FIND "${rest}" "```" end)
+string(SUBSTRING "${rest}" 0 ${end} sample)
+if(NOT sample STREQUAL program)
+  message(FATAL_ERROR "README.md's first ```cpp block differs from examples/quickstart.cpp")
+endif()
+message(STATUS "README sample equals examples/quickstart.cpp")

@@ -20,6 +20,7 @@ motif_test(test_arm_costs test_arm_costs.cpp)
 motif_test(test_arm_planner test_arm_planner.cpp)
 motif_test(test_robot_models test_robot_models.cpp)
 motif_test(test_bad_input test_bad_input.cpp)
+motif_test(test_conformance test_conformance.cpp)
 motif_test(test_pi2 test_pi2.cpp)
 motif_test(test_irl test_irl.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on

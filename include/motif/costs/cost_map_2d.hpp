@@ -111,14 +111,17 @@ class PathCost2D {
   const CostMap2D& map() const noexcept { return map_; }
 
   template <class Derived>
-  void evaluate(const Eigen::MatrixBase<Derived>& x, double /*dt*/,
-                Eigen::Ref<Eigen::VectorXd> cost) const noexcept {
+  void evaluate(const Eigen::MatrixBase<Derived>& x, double /*dt*/, Eigen::Ref<Eigen::VectorXd> cost) const {
+    check(x);
+    detail::require_size("motif::PathCost2D", "cost", cost.size(), x.cols());
     cost(0) = 0.0;
     for (Index t = 1; t < x.cols(); ++t) cost(t) = segment(x.col(t - 1), x.col(t), nullptr, nullptr);
   }
 
   template <class Derived, class Grad>
-  double gradient(const Eigen::MatrixBase<Derived>& x, double /*dt*/, Grad&& grad) const noexcept {
+  double gradient(const Eigen::MatrixBase<Derived>& x, double /*dt*/, Grad&& grad) const {
+    check(x);
+    detail::require_size("motif::PathCost2D", "grad", grad.cols(), x.cols(), "columns");
     grad.setZero();
     double total = 0.0;
     Eigen::Vector2d ga, gb;
@@ -146,6 +149,11 @@ class PathCost2D {
   }
 
  private:
+  template <class Derived>
+  static void check(const Eigen::MatrixBase<Derived>& x) {
+    detail::require_size("motif::PathCost2D", "x", x.rows(), 2, "rows");
+    detail::require_at_least("motif::PathCost2D", "x.cols()", x.cols(), 2);
+  }
   // Cost of the segment a -> b, and optionally its gradient with respect to a and b.
   double segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Eigen::Vector2d* ga,
                  Eigen::Vector2d* gb) const noexcept {

@@ -187,6 +187,7 @@ class Chomp {
   };
 
   double total_cost(const Trajectory<Dof>& x, Eigen::VectorXd& per_column) {
+    if (!x.allFinite()) return std::numeric_limits<double>::quiet_NaN();
     evaluate_cost<Dof>(*state_cost_, x, problem_.dt(), per_column, workers_[0].workspace);
     return per_column.sum() + problem_.control_weight * control_.value(x);
   }

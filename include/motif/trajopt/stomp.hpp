@@ -206,7 +206,9 @@ class Stomp {
         eps = x.middleCols(1, n) - theta_.middleCols(1, n);
       }
       const auto kk = static_cast<Index>(k);
-      if (k < fresh || params_.reevaluate_reused) {
+      if (!x.allFinite()) {  // e.g. from a project hook: never handed to the cost
+        costs_.col(kk).setConstant(std::numeric_limits<double>::quiet_NaN());
+      } else if (k < fresh || params_.reevaluate_reused) {
         evaluate_cost<Dof>(*state_cost_, x, dt, costs_.col(kk), workspaces_[worker]);
         control_.add_per_column(x, cw, costs_.col(kk));  // costs_ now holds state + control
       } else {
@@ -368,6 +370,7 @@ class Stomp {
   }
 
   double evaluate_mean() {
+    if (!theta_.allFinite()) return std::numeric_limits<double>::quiet_NaN();
     evaluate_cost<Dof>(*state_cost_, theta_, problem_.dt(), mean_cost_vector_, workspaces_[0]);
     return mean_cost_vector_.sum() + problem_.control_weight * control_.value(theta_);
   }

@@ -31,43 +31,65 @@ else()
   message(STATUS "motif: FCL not found; motif::fcl and the collision tests are not available")
 endif()
 
-# MuJoCo (Debian's libmujoco-dev) runs the contact tasks of motif_pi2_tasks: an optional
-# dependency of the examples, their tests and benchmarks only, never of the library.
-option(MOTIF_USE_MUJOCO "Build the MuJoCo examples, tests and benchmarks if MuJoCo is found" ON)
-if(MOTIF_USE_MUJOCO)
-  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-  find_library(MUJOCO_LIBRARY mujoco)
-endif()
-if(MOTIF_USE_MUJOCO AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
-  add_library(motif_mujoco INTERFACE)
-  target_include_directories(motif_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/examples)
-  target_link_libraries(motif_mujoco INTERFACE motif ${MUJOCO_LIBRARY})
-  target_compile_definitions(motif_mujoco INTERFACE MOTIF_MUJOCO_MODELS="${PROJECT_SOURCE_DIR}/examples/mujoco")
+# motif::urdf adds Debian's urdfdom for the urdf/ room (URDF robots); the rest never needs it.
+find_package(urdfdom QUIET)
+if(urdfdom_FOUND)
+  add_library(motif_urdf INTERFACE)
+  add_library(motif::urdf ALIAS motif_urdf)
+  set_target_properties(motif_urdf PROPERTIES EXPORT_NAME urdf)
+  target_link_libraries(motif_urdf INTERFACE motif urdfdom::urdfdom_model)
+  install(TARGETS motif_urdf EXPORT motifTargets)
 else()
-  message(STATUS "motif: MuJoCo not found (or MOTIF_USE_MUJOCO is off); motif_pi2_tasks and its tests are skipped")
+  message(STATUS "motif: urdfdom not found; motif::urdf and its tests are not available")
 endif()
+install(DIRECTORY robots/urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/motif)
 
-# Reference solvers for the tests and benchmarks of optim/ (never used by the library):
-# libLBFGS (its OWL-QN) and liblinear (L1-regularised logistic regression).
-find_path(LBFGS_INCLUDE_DIR lbfgs.h)
-find_library(LBFGS_LIBRARY lbfgs)
-if(LBFGS_INCLUDE_DIR AND LBFGS_LIBRARY)
-  add_library(motif_reference_lbfgs INTERFACE)
-  target_include_directories(motif_reference_lbfgs INTERFACE ${LBFGS_INCLUDE_DIR})
-  target_link_libraries(motif_reference_lbfgs INTERFACE ${LBFGS_LIBRARY})
-  target_compile_definitions(motif_reference_lbfgs INTERFACE MOTIF_HAVE_LIBLBFGS)
+# Tests, examples and benchmarks only when motif is the top-level project (or when asked).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(MOTIF_TOP_LEVEL ON)
 else()
-  message(STATUS "motif: libLBFGS not found; OWL-QN is not compared with it")
+  set(MOTIF_TOP_LEVEL OFF)
 endif()
-find_path(LIBLINEAR_INCLUDE_DIR linear.h)
-find_library(LIBLINEAR_LIBRARY linear)
-if(LIBLINEAR_INCLUDE_DIR AND LIBLINEAR_LIBRARY)
-  add_library(motif_reference_liblinear INTERFACE)
-  target_include_directories(motif_reference_liblinear INTERFACE ${LIBLINEAR_INCLUDE_DIR})
-  target_link_libraries(motif_reference_liblinear INTERFACE ${LIBLINEAR_LIBRARY})
-  target_compile_definitions(motif_reference_liblinear INTERFACE MOTIF_HAVE_LIBLINEAR)
-else()
-  message(STATUS "motif: liblinear not found; OWL-QN is not compared with it")
+option(MOTIF_BUILD_TESTS "Build motif's tests" ${MOTIF_TOP_LEVEL})
+option(MOTIF_BUILD_EXAMPLES "Build motif's examples" ${MOTIF_TOP_LEVEL})
+option(MOTIF_BUILD_BENCHMARKS "Build motif's benchmarks" ${MOTIF_TOP_LEVEL})
+
+# The optional dependencies of the examples, tests and benchmarks (never of the library),
+# looked for only when those are built: a project that adds motif as a subdirectory gets
+# none of these searches.
+if(MOTIF_BUILD_TESTS OR MOTIF_BUILD_EXAMPLES OR MOTIF_BUILD_BENCHMARKS)
+  # motif_optional(<target> <header> <library> <why>): an INTERFACE target when both are found.
+  function(motif_optional target header library why)
+    find_path(${target}_INCLUDE_DIR ${header})
+    find_library(${target}_LIBRARY ${library})
+    if(${target}_INCLUDE_DIR AND ${target}_LIBRARY)
+      add_library(${target} INTERFACE)
+      target_include_directories(${target} INTERFACE ${${target}_INCLUDE_DIR})
+      target_link_libraries(${target} INTERFACE ${${target}_LIBRARY})
+    else()
+      message(STATUS "motif: ${header} not found; ${why}")
+    endif()
+  endfunction()
+
+  # MuJoCo (Debian's libmujoco-dev) runs the contact tasks of motif_pi2_tasks.
+  option(MOTIF_USE_MUJOCO "Build the MuJoCo examples, tests and benchmarks if MuJoCo is found" ON)
+  if(MOTIF_USE_MUJOCO)
+    motif_optional(motif_mujoco mujoco/mujoco.h mujoco "motif_pi2_tasks and its tests are skipped")
+  endif()
+  if(TARGET motif_mujoco)
+    target_include_directories(motif_mujoco INTERFACE ${PROJECT_SOURCE_DIR}/examples)
+    target_link_libraries(motif_mujoco INTERFACE motif)
+    target_compile_definitions(motif_mujoco INTERFACE MOTIF_MUJOCO_MODELS="${PROJECT_SOURCE_DIR}/examples/mujoco")
+  endif()
+  # Reference solvers for optim/: libLBFGS (its OWL-QN) and liblinear (L1 logistic regression).
+  motif_optional(motif_reference_lbfgs lbfgs.h lbfgs "OWL-QN is not compared with libLBFGS")
+  if(TARGET motif_reference_lbfgs)
+    target_compile_definitions(motif_reference_lbfgs INTERFACE MOTIF_HAVE_LIBLBFGS)
+  endif()
+  motif_optional(motif_reference_liblinear linear.h linear "OWL-QN is not compared with liblinear")
+  if(TARGET motif_reference_liblinear)
+    target_compile_definitions(motif_reference_liblinear INTERFACE MOTIF_HAVE_LIBLINEAR)
+  endif()
 endif()
 
 install(TARGETS motif EXPORT motifTargets)
@@ -81,16 +103,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/motifConfigVersion.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/motifConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/motifConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motif)
-
-# Tests, examples and benchmarks only when motif is the top-level project (or when asked).
-if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
-  set(MOTIF_TOP_LEVEL ON)
-else()
-  set(MOTIF_TOP_LEVEL OFF)
-endif()
-option(MOTIF_BUILD_TESTS "Build motif's tests" ${MOTIF_TOP_LEVEL})
-option(MOTIF_BUILD_EXAMPLES "Build motif's examples" ${MOTIF_TOP_LEVEL})
-option(MOTIF_BUILD_BENCHMARKS "Build motif's benchmarks" ${MOTIF_TOP_LEVEL})
 
 if(MOTIF_BUILD_TESTS OR MOTIF_BUILD_EXAMPLES OR MOTIF_BUILD_BENCHMARKS)
   # Warnings for the project's own code only.

@@ -17,7 +17,8 @@ struct Shelf {
   shelf::World world = shelf::make_world();
   motif::CollisionScene scene = shelf::make_scene(world);
   motif::SignedDistanceField field = shelf::make_field(world, scene);
-  Planner planner{wam.chain, wam.spheres, field, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp), params()};
+  Planner planner{wam.chain, wam.spheres, field,
+                  motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp), params()};
   std::vector<std::optional<shelf::Goal>> goals = shelf::find_goals(wam, planner, scene, world);
   shelf::Vec7 from = goals[3]->q, to = goals[11]->q;  // L1C0 -> L3C2, across the shelf
   motif::Trajectory<7> line = planner.problem(from, to).minimum_control();

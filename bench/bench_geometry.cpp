@@ -12,7 +12,8 @@ motif::VoxelGrid boxes_grid(int n) {
   motif::VoxelGrid g(Eigen::Vector3d::Zero(), 0.02, Eigen::Vector3i(n, n, n));
   motif::Xoshiro256 gen(4);
   for (int b = 0; b < 12; ++b) {
-    const int x0 = int(gen.uniform() * (n - 20)), y0 = int(gen.uniform() * (n - 20)), z0 = int(gen.uniform() * (n - 20));
+    const int x0 = int(gen.uniform() * (n - 20)), y0 = int(gen.uniform() * (n - 20)),
+              z0 = int(gen.uniform() * (n - 20));
     for (int k = z0; k < z0 + 3 + b; ++k)
       for (int j = y0; j < y0 + 15; ++j)
         for (int i = x0; i < x0 + 10; ++i) g.set_occupied(i, j, k);

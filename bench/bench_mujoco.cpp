@@ -37,7 +37,8 @@ void HandControl(benchmark::State& state) {
   ex::sim::Vec6 wrench = ex::sim::Vec6::Zero();
   wrench(2) = -2.0;
   for (auto _ : state) {
-    hand.control(m.get(), d.get(), target, ex::sim::Quat::Identity(), wrench, hand.measured_wrench(d.get()), gains, loop);
+    hand.control(m.get(), d.get(), target, ex::sim::Quat::Identity(), wrench, hand.measured_wrench(d.get()), gains,
+                 loop);
     benchmark::DoNotOptimize(d->xfrc_applied);
   }
 }

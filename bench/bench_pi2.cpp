@@ -23,7 +23,8 @@ void Pi2Iteration(benchmark::State& state) {
   Eigen::MatrixXd basis(n, b);
   for (Index t = 0; t < n; ++t)
     for (Index i = 0; i < b; ++i)
-      basis(t, i) = std::exp(-0.5 * std::pow((static_cast<double>(t) / (n - 1) - static_cast<double>(i) / (b - 1)) / 0.1, 2));
+      basis(t, i) =
+          std::exp(-0.5 * std::pow((static_cast<double>(t) / (n - 1) - static_cast<double>(i) / (b - 1)) / 0.1, 2));
   const CheapTask task{basis};
   motif::Pi2Parameters p;
   p.rollouts = 10;

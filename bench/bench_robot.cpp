@@ -2,8 +2,8 @@
 // run as the baseline.
 #include <benchmark/benchmark.h>
 
-#include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <motif/core/random.hpp>
@@ -36,7 +36,9 @@ struct Inputs {
 };
 const Inputs inputs;
 
-motif::SerialChain<Eigen::Dynamic> dynamic_wam() { return motif::dynamic_chain(motif::robots::barrett_wam().chain); }
+motif::SerialChain<Eigen::Dynamic> dynamic_wam() {
+  return motif::dynamic_chain(motif::robots::barrett_wam().chain);
+}
 
 void WAM_ForwardKinematicsWithSpheres(benchmark::State& state) {
   const auto w = motif::robots::barrett_wam();

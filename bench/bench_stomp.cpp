@@ -9,6 +9,8 @@
 #include <random>
 #include <vector>
 
+#include "cost_fixture.hpp"
+
 namespace {
 
 using motif::Index;
@@ -55,8 +57,10 @@ void StompIterationImpl(benchmark::State& state, Index dims) {
 }
 
 void StompIteration(benchmark::State& state) {
-  if (state.range(0) == 7) StompIterationImpl<7>(state, 7);
-  else StompIterationImpl<2>(state, 2);
+  if (state.range(0) == 7)
+    StompIterationImpl<7>(state, 7);
+  else
+    StompIterationImpl<2>(state, 2);
 }
 void StompIterationDynamic(benchmark::State& state) {
   StompIterationImpl<Eigen::Dynamic>(state, state.range(0));
@@ -110,8 +114,7 @@ void StompIterationDenseBaseline(benchmark::State& state) {
       prob.row(t) /= prob.row(t).sum();
     }
     upd.setZero();
-    for (int k = 0; k < k_rollouts; ++k)
-      upd += eps[static_cast<std::size_t>(k)] * prob.col(k).asDiagonal();
+    for (int k = 0; k < k_rollouts; ++k) upd += eps[static_cast<std::size_t>(k)] * prob.col(k).asDiagonal();
     theta.middleCols(1, n).noalias() += upd * m.transpose();
     benchmark::DoNotOptimize(theta.data());
   }
@@ -156,7 +159,8 @@ void NormalDraws(benchmark::State& state) {
     for (int i = 0; i < 1000; ++i) acc += motif::standard_normal(gen);
   }
   benchmark::DoNotOptimize(acc);
-  state.counters["draws_per_s"] = benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["draws_per_s"] =
+      benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void NormalDrawsStd(benchmark::State& state) {
@@ -167,7 +171,8 @@ void NormalDrawsStd(benchmark::State& state) {
     for (int i = 0; i < 1000; ++i) acc += normal(gen);
   }
   benchmark::DoNotOptimize(acc);
-  state.counters["draws_per_s"] = benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["draws_per_s"] =
+      benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
@@ -176,9 +181,29 @@ void NormalDrawsStd(benchmark::State& state) {
 BENCHMARK(StompIteration)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond);
 BENCHMARK(StompIterationDynamic)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond);
 BENCHMARK(StompIterationDenseBaseline)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond);
-BENCHMARK(StompIterationThreads)->ArgNames({"dof", "N", "K"})->Args({7, 100, 20})->Args({7, 100, 50})->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(StompIterationThreads)
+    ->ArgNames({"dof", "N", "K"})
+    ->Args({7, 100, 20})
+    ->Args({7, 100, 50})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 BENCHMARK(ChompIteration)->ArgNames({"dof", "N"})->Args({7, 100})->Unit(benchmark::kMicrosecond);
-BENCHMARK(StompMazeSolve)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK(StompMazeSolve)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->UseRealTime();
 BENCHMARK(NormalDraws)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDrawsStd)->Unit(benchmark::kMicrosecond);
+// The fixture a user times their own cost with (bench/cost_fixture.hpp), here on the seed's
+// SADDLE map along a 102-column path.
+const bool path_cost_registered = [] {
+  motif::Trajectory<2> x(2, 102);
+  for (Index t = 0; t < x.cols(); ++t) x.col(t) = Eigen::Vector2d::Constant(static_cast<double>(t) / 101.0);
+  return motif::bench::register_cost<2>("UserCostFixture/PathCost2D",
+                                        motif::PathCost2D(motif::CostMap2D::named("SADDLE")), x, 0.01);
+}();
+
 BENCHMARK_MAIN();

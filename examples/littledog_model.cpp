@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
       const Eigen::Vector3d hip = dog.chain(l).joints[0].before.translation;
       const Eigen::Vector3d foot = dog.foot_position(l, q);
       json << (l == Leg::LeftFront ? "" : ",") << "[[" << hip.x() << "," << hip.y() << "," << hip.z() << "]";
-      for (int k = 0; k < 3; ++k) json << ",[" << d.origin[k].x() << "," << d.origin[k].y() << "," << d.origin[k].z() << "]";
+      for (int k = 0; k < 3; ++k)
+        json << ",[" << d.origin[k].x() << "," << d.origin[k].y() << "," << d.origin[k].z() << "]";
       json << ",[" << foot.x() << "," << foot.y() << "," << foot.z() << "]]";
     }
     const Eigen::Vector3d com = motif::robots::littledog_center_of_mass(dog, Eigen::Isometry3d::Identity(), all);

@@ -55,8 +55,12 @@ inline int id_of(const mjModel* m, mjtObj type, const char* name) {
 }
 
 // MuJoCo stores quaternions as (w, x, y, z).
-inline Quat quat_at(const mjtNum* q) { return Quat(q[0], q[1], q[2], q[3]); }
-inline Vec3 vec_at(const mjtNum* v) { return Vec3(v[0], v[1], v[2]); }
+inline Quat quat_at(const mjtNum* q) {
+  return Quat(q[0], q[1], q[2], q[3]);
+}
+inline Vec3 vec_at(const mjtNum* v) {
+  return Vec3(v[0], v[1], v[2]);
+}
 
 /// Rotation vector of a (the axis-angle of a, angle in [0, pi]).
 inline Vec3 rotation_vector(const Quat& a) {
@@ -72,7 +76,9 @@ inline double smooth_step(double s) {
 }
 
 /// Uniform in [-half_width, half_width].
-inline double uniform(motif::Xoshiro256& rng, double half_width) { return half_width * (2.0 * rng.uniform() - 1.0); }
+inline double uniform(motif::Xoshiro256& rng, double half_width) {
+  return half_width * (2.0 * rng.uniform() - 1.0);
+}
 
 /// Row `row` of a policy theta (rows: dimensions, columns: `theta.cols()` equal steps over
 /// `duration`) at time t: piecewise linear through the steps' centres, constant beyond.
@@ -85,10 +91,10 @@ inline double profile_at(const Eigen::MatrixXd& theta, Eigen::Index row, double 
 }
 
 struct HandGains {
-  double kp = 150.0, kd = 30.0;  ///< translational stiffness N/m and damping N s/m
-  double kr = 3.0, dr = 0.3;     ///< rotational stiffness N m/rad and damping N m s/rad
-  double kp_force = 1.0;         ///< proportional gain of the force loop (seed: 1)
-  double ki_force = 0.0;         ///< integral gain of the force loop, 1/s (seed: 0 door, 0.1 pen)
+  double kp = 150.0, kd = 30.0;    ///< translational stiffness N/m and damping N s/m
+  double kr = 3.0, dr = 0.3;       ///< rotational stiffness N m/rad and damping N m s/rad
+  double kp_force = 1.0;           ///< proportional gain of the force loop (seed: 1)
+  double ki_force = 0.0;           ///< integral gain of the force loop, 1/s (seed: 0 door, 0.1 pen)
   Vec6 force_axes = Vec6::Ones();  ///< 1 where the force loop acts, 0 where its gains are zero
   double sensor_filter = 0.02;     ///< s, time constant of the sensor's low-pass filter
 };
@@ -166,7 +172,6 @@ class CompliantHand {
     x[3] = q.w(), x[4] = q.x(), x[5] = q.y(), x[6] = q.z();
     for (int i = 0; i < 6; ++i) d->qvel[m->jnt_dofadr[joint_] + i] = 0.0;
   }
-
 
  private:
   int wrist_, hand_, site_, joint_, force_, torque_;

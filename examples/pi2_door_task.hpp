@@ -33,8 +33,8 @@ struct DoorOutcome {
 
 class DoorTask {
  public:
-  static constexpr int steps = 100;          ///< policy and cost discretisation (seed: 100)
-  static constexpr double duration = 10.0;   ///< s (seed: 10)
+  static constexpr int steps = 100;              ///< policy and cost discretisation (seed: 100)
+  static constexpr double duration = 10.0;       ///< s (seed: 10)
   static constexpr double latch_release = 0.55;  ///< handle angle that frees the door, rad
   static constexpr double success_angle = 0.45;  ///< door angle at the end that counts as open, rad
   static constexpr int dims = 6;
@@ -42,7 +42,7 @@ class DoorTask {
   DoorWeights weights;
   sim::HandGains gains;
   double sensor_noise_force = 0.2, sensor_noise_torque = 0.02;  ///< N, N m (per sample)
-  double start_offset = 0.003;  ///< m, uniform start error of the hand per episode
+  double start_offset = 0.003;                                  ///< m, uniform start error of the hand per episode
   /// The policy's torque rows are in units of torque_unit N m, so that one noise level
   /// explores forces (N) and torques alike.
   double torque_unit = 0.1;
@@ -61,7 +61,9 @@ class DoorTask {
   /// The demonstration: handle turned down past the latch, then the door pulled open while
   /// the handle is let go back; the hand's pose is the grip's along the way (a kinesthetic
   /// demonstration of a rigid grasp).
-  static double handle_demo(double t) { return 0.8 * (sim::smooth_step((t - 0.5) / 2.0) - 0.6 * sim::smooth_step((t - 5.0) / 1.5)); }
+  static double handle_demo(double t) {
+    return 0.8 * (sim::smooth_step((t - 0.5) / 2.0) - 0.6 * sim::smooth_step((t - 5.0) / 1.5));
+  }
   static double door_demo(double t) { return 0.7 * sim::smooth_step((t - 3.0) / 6.0); }
 
   void run(const Eigen::MatrixXd& theta, motif::Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> costs) const {
@@ -79,7 +81,8 @@ class DoorTask {
     const mjModel* m = model_.get();
     sim::DataPtr data = sim::make_data(m);
     mjData* d = data.get();
-    const sim::Vec3 offset(sim::uniform(rng, start_offset), sim::uniform(rng, start_offset), sim::uniform(rng, start_offset));
+    const sim::Vec3 offset(sim::uniform(rng, start_offset), sim::uniform(rng, start_offset),
+                           sim::uniform(rng, start_offset));
     hand_.place(m, d, demo_p_[0] + offset, demo_q_[0]);
     mj_forward(m, d);
     sim::ForceLoopState loop;
@@ -92,7 +95,8 @@ class DoorTask {
       sim::Vec6 sensed = hand_.measured_wrench(d);
       for (int i = 0; i < 3; ++i) sensed(i) += sensor_noise_force * motif::standard_normal(rng);
       for (int i = 3; i < 6; ++i) sensed(i) += sensor_noise_torque * motif::standard_normal(rng);
-      hand_.control(m, d, demo_p_[static_cast<std::size_t>(k)], demo_q_[static_cast<std::size_t>(k)], w_d, sensed, gains, loop);
+      hand_.control(m, d, demo_p_[static_cast<std::size_t>(k)], demo_q_[static_cast<std::size_t>(k)], w_d, sensed,
+                    gains, loop);
       // The latch holds the door shut until the handle is turned past its release angle.
       const double door = d->qpos[door_q_], handle = d->qpos[handle_q_];
       const bool latched = handle < latch_release && door < 0.03;
@@ -100,14 +104,14 @@ class DoorTask {
 
       const double e_door = door - door_demo(t), e_handle = handle - handle_demo(t);
       const sim::Vec3 e_p = hand_.position(d) - demo_p_[static_cast<std::size_t>(k)];
-      const sim::Vec3 e_r = sim::rotation_vector(demo_q_[static_cast<std::size_t>(k)] * hand_.orientation(d).conjugate());
+      const sim::Vec3 e_r =
+          sim::rotation_vector(demo_q_[static_cast<std::size_t>(k)] * hand_.orientation(d).conjugate());
       const sim::Vec6 e_w = w_d - sensed;
-      const double r = weights.door * e_door * e_door + weights.handle * e_handle * e_handle +
-                       weights.position * e_p.squaredNorm() + weights.orientation * e_r.squaredNorm() +
-                       weights.force_magnitude * w_d.head<3>().squaredNorm() +
-                       weights.torque_magnitude * w_d.tail<3>().squaredNorm() +
-                       weights.force_tracking * e_w.head<3>().squaredNorm() +
-                       weights.torque_tracking * e_w.tail<3>().squaredNorm();
+      const double r =
+          weights.door * e_door * e_door + weights.handle * e_handle * e_handle + weights.position * e_p.squaredNorm() +
+          weights.orientation * e_r.squaredNorm() + weights.force_magnitude * w_d.head<3>().squaredNorm() +
+          weights.torque_magnitude * w_d.tail<3>().squaredNorm() +
+          weights.force_tracking * e_w.head<3>().squaredNorm() + weights.torque_tracking * e_w.tail<3>().squaredNorm();
       costs(std::min(k / per_bin, steps - 1)) += r / per_bin;
       out.handle_max = std::max(out.handle_max, handle);
       if (trace && k % 10 == 0) trace->push_back({t, door, handle, door_demo(t), handle_demo(t), w_d, sensed});
@@ -127,7 +131,6 @@ class DoorTask {
     w.tail<3>() *= torque_unit;
     return w;
   }
-
 
   static constexpr std::string_view where = "motif::examples::DoorTask";
 

@@ -38,18 +38,18 @@ struct PenOutcome {
 
 class PenTask {
  public:
-  static constexpr int steps = 100;             ///< policy and cost discretisation (seed: 100)
-  static constexpr double grasp_time = 6.0;     ///< s (seed: 6 s grasp + 6 s lift)
+  static constexpr int steps = 100;          ///< policy and cost discretisation (seed: 100)
+  static constexpr double grasp_time = 6.0;  ///< s (seed: 6 s grasp + 6 s lift)
   static constexpr double duration = 12.0;
-  static constexpr double lift = 0.12;          ///< m
-  static constexpr double slip_travel = 0.0385;  ///< pads closed past the pen: it slipped out, m
+  static constexpr double lift = 0.12;                               ///< m
+  static constexpr double slip_travel = 0.0385;                      ///< pads closed past the pen: it slipped out, m
   static constexpr double finger_open = 0.0, finger_closed = 0.042;  ///< pad travel, m
 
   PenWeights weights;
   sim::HandGains gains;
-  double finger_kp = 300.0, finger_kd = 5.0;  ///< low-gain pad PD, N/m and N s/m
+  double finger_kp = 300.0, finger_kd = 5.0;                    ///< low-gain pad PD, N/m and N s/m
   double sensor_noise_force = 0.2, sensor_noise_torque = 0.01;  ///< N, N m
-  double start_offset = 0.001;  ///< m, uniform start error of the hand per episode
+  double start_offset = 0.001;                                  ///< m, uniform start error of the hand per episode
   /// The stochastic version of the task: each episode draws the pen's offset and friction
   /// uniformly from these half-widths around `nominal`.
   double random_offset = 0.0, random_friction = 0.0;
@@ -75,7 +75,9 @@ class PenTask {
   }
 
   /// The demonstration: the hand held over the pen while the fingers close, then lifted.
-  static double finger_demo(double t) { return finger_open + (finger_closed - finger_open) * sim::smooth_step((t - 0.5) / 4.0); }
+  static double finger_demo(double t) {
+    return finger_open + (finger_closed - finger_open) * sim::smooth_step((t - 0.5) / 4.0);
+  }
   double hand_height_demo(double t) const { return home_.z() + lift * sim::smooth_step((t - grasp_time - 0.5) / 3.0); }
 
   /// The pen of one episode: `nominal`, with the random offset and friction of the
@@ -147,7 +149,8 @@ class PenTask {
                        weights.finger_tracking * finger_error + weights.force_magnitude * w_d(2) * w_d(2);
       costs(std::min(k / per_bin, steps - 1)) += r / per_bin;
       if (trace && k % 10 == 0)
-        trace->push_back({t, w_d(2), sensed(2), finger_mean, f_demo, d->xpos[3 * pen_body_ + 2], hand_.position(d).z(), d->xpos[3 * pen_body_ + 1]});
+        trace->push_back({t, w_d(2), sensed(2), finger_mean, f_demo, d->xpos[3 * pen_body_ + 2], hand_.position(d).z(),
+                          d->xpos[3 * pen_body_ + 1]});
       mj_step(m, d);
     }
     out.pen_height = d->xpos[3 * pen_body_ + 2];
@@ -156,7 +159,6 @@ class PenTask {
     out.cost = costs.sum();
     return out;
   }
-
 
   static constexpr std::string_view where = "motif::examples::PenTask";
 

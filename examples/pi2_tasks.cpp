@@ -43,10 +43,10 @@ struct Options {
   std::filesystem::path out = "out";
   std::filesystem::path models = MOTIF_MUJOCO_MODELS;
   std::size_t threads = 1;
-  int runs = 5;             ///< learning runs per variant of the stochastic pen
-  int iterations = 40;      ///< the most PI2 iterations of a run on the fixed tasks
+  int runs = 5;                    ///< learning runs per variant of the stochastic pen
+  int iterations = 40;             ///< the most PI2 iterations of a run on the fixed tasks
   int stochastic_iterations = 30;  ///< PI2 iterations of each run on the stochastic pen
-  bool quick = false;       ///< the test suite's smoke run: fewer runs and evaluations
+  bool quick = false;              ///< the test suite's smoke run: fewer runs and evaluations
 };
 
 /// R: the squared-acceleration cost of a 100-step profile with zero ends, scaled so that
@@ -156,11 +156,15 @@ void write_row(std::ostream& os, const Eigen::MatrixXd& m, Eigen::Index row) {
 
 void write_run(std::ostream& os, const LearningRun& r, const Evaluation& baseline) {
   os << "{\"trials_to_success\": ";
-  if (r.trials_to_success < 0) os << "null"; else os << r.trials_to_success;
+  if (r.trials_to_success < 0)
+    os << "null";
+  else
+    os << r.trials_to_success;
   os << ", \"final_success_rate\": " << r.final_eval.success_rate << ", \"final_cost_mean\": " << r.final_eval.cost_mean
      << ", \"final_cost_sd\": " << r.final_eval.cost_sd << ", \"evaluations\": " << r.final_eval.episodes
-     << ", \"learning_episodes\": " << r.evaluations << ", \"iterations\": " << r.iterations << ", \"baseline_success_rate\": " << baseline.success_rate
-     << ", \"baseline_cost_mean\": " << baseline.cost_mean << ", \"curve\": {\"trials\": [";
+     << ", \"learning_episodes\": " << r.evaluations << ", \"iterations\": " << r.iterations
+     << ", \"baseline_success_rate\": " << baseline.success_rate << ", \"baseline_cost_mean\": " << baseline.cost_mean
+     << ", \"curve\": {\"trials\": [";
   for (std::size_t i = 0; i < r.curve.size(); ++i) os << (i ? ", " : "") << r.curve[i].trials;
   os << "], \"cost\": [";
   for (std::size_t i = 0; i < r.curve.size(); ++i) os << (i ? ", " : "") << r.curve[i].cost;
@@ -183,13 +187,20 @@ std::optional<Options> parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
-    if (a == "--out" && has) o.out = argv[++i];
-    else if (a == "--models" && has) o.models = argv[++i];
-    else if (a == "--threads" && has) o.threads = static_cast<std::size_t>(std::stoul(argv[++i]));
-    else if (a == "--runs" && has) o.runs = std::stoi(argv[++i]);
-    else if (a == "--iterations" && has) o.iterations = std::stoi(argv[++i]);
-    else if (a == "--stochastic-iterations" && has) o.stochastic_iterations = std::stoi(argv[++i]);
-    else if (a == "--quick") o.quick = true;
+    if (a == "--out" && has)
+      o.out = argv[++i];
+    else if (a == "--models" && has)
+      o.models = argv[++i];
+    else if (a == "--threads" && has)
+      o.threads = static_cast<std::size_t>(std::stoul(argv[++i]));
+    else if (a == "--runs" && has)
+      o.runs = std::stoi(argv[++i]);
+    else if (a == "--iterations" && has)
+      o.iterations = std::stoi(argv[++i]);
+    else if (a == "--stochastic-iterations" && has)
+      o.stochastic_iterations = std::stoi(argv[++i]);
+    else if (a == "--quick")
+      o.quick = true;
     else {
       std::cerr << "usage: motif_pi2_tasks [--out DIR] [--models DIR] [--threads T] [--runs R] [--iterations I]\n"
                    "                       [--stochastic-iterations I] [--quick]\n";
@@ -235,13 +246,14 @@ int main(int argc, char** argv) {
   // Eq 3.27's floor on the adapted noise. It matters on the stochastic pen: with a floor of
   // 0.5 N re-evaluated runs ended at 95% success (3 runs), with 1 N at 100% (docs/pi2.md).
   door_params.min_sigma = 1.0;
-  const Evaluation door_baseline = evaluate(Eigen::MatrixXd::Zero(6, DoorTask::steps), final_door, 1000, door_episode, pool);
+  const Evaluation door_baseline =
+      evaluate(Eigen::MatrixXd::Zero(6, DoorTask::steps), final_door, 1000, door_episode, pool);
   const LearningRun door_run = learn(door, 6, door_params, 1, o.iterations, true, 1, final_door, door_episode, pool);
   std::cout << "door: zero-force replay " << door_baseline.success_rate * 100 << "% success; learned in "
             << door_run.trials_to_success << " trials (" << door_run.iterations << " iterations), final "
-            << door_run.final_eval.success_rate * 100 << "% of " << final_door << ", cost " << door_run.final_eval.cost_mean
-            << " +- " << door_run.final_eval.cost_sd << "   [seed: 100% after 110 trials, 498.1 +- 5.3 over 23]  ("
-            << seconds_since(t0) << " s)\n";
+            << door_run.final_eval.success_rate * 100 << "% of " << final_door << ", cost "
+            << door_run.final_eval.cost_mean << " +- " << door_run.final_eval.cost_sd
+            << "   [seed: 100% after 110 trials, 498.1 +- 5.3 over 23]  (" << seconds_since(t0) << " s)\n";
 
   // Pen, fixed position (as the seed learned it): the z force only.
   PenTask pen((o.models / "pen.xml").string());
@@ -255,13 +267,14 @@ int main(int argc, char** argv) {
   };
   motif::Pi2Parameters pen_params = door_params;
   pen_params.sigma0 = 3.0;
-  const Evaluation pen_baseline = evaluate(Eigen::MatrixXd::Zero(1, PenTask::steps), final_pen, 1000, pen_episode(pen), pool);
+  const Evaluation pen_baseline =
+      evaluate(Eigen::MatrixXd::Zero(1, PenTask::steps), final_pen, 1000, pen_episode(pen), pool);
   const LearningRun pen_run = learn(pen, 1, pen_params, 1, o.iterations, true, 1, final_pen, pen_episode(pen), pool);
   std::cout << "pen: zero-force replay " << pen_baseline.success_rate * 100 << "% success; learned in "
             << pen_run.trials_to_success << " trials (" << pen_run.iterations << " iterations), final "
-            << pen_run.final_eval.success_rate * 100 << "% of " << final_pen << ", cost " << pen_run.final_eval.cost_mean
-            << " +- " << pen_run.final_eval.cost_sd << "   [seed: 100% after 90 trials, 47.1 +- 0.8 over 21]  ("
-            << seconds_since(t0) << " s)\n";
+            << pen_run.final_eval.success_rate * 100 << "% of " << final_pen << ", cost "
+            << pen_run.final_eval.cost_mean << " +- " << pen_run.final_eval.cost_sd
+            << "   [seed: 100% after 90 trials, 47.1 +- 0.8 over 21]  (" << seconds_since(t0) << " s)\n";
 
   // Fig 3.17: a pen policy against pen offsets along the closing direction and yaw errors.
   const std::vector<double> offsets = {-0.02, -0.015, -0.01, -0.005, 0.0, 0.005, 0.01, 0.015, 0.02};
@@ -306,9 +319,8 @@ int main(int argc, char** argv) {
     motif::Pi2Parameters p = pen_params;
     p.reevaluate_reused = variant == 0;
     for (int r = 0; r < runs; ++r)
-      stochastic[variant].push_back(
-          learn(noisy_pen, 1, p, 100 + static_cast<std::uint64_t>(r), budget, false, o.quick ? 2 : 5, final_pen,
-                pen_episode(noisy_pen), pool));
+      stochastic[variant].push_back(learn(noisy_pen, 1, p, 100 + static_cast<std::uint64_t>(r), budget, false,
+                                          o.quick ? 2 : 5, final_pen, pen_episode(noisy_pen), pool));
     double rate = 0.0, worst = 1.0, cost = 0.0;
     int perfect = 0;
     for (const auto& run : stochastic[variant]) {
@@ -317,10 +329,10 @@ int main(int argc, char** argv) {
       worst = std::min(worst, run.final_eval.success_rate);
       perfect += run.final_eval.all();
     }
-    std::cout << "stochastic pen, " << (variant == 0 ? "re-evaluating" : "not re-evaluating") << " reused rollouts: "
-              << runs << " runs of " << budget << " iterations, final success " << rate * 100 << "% on average, "
-              << perfect << "/" << runs << " runs always successful, worst run " << worst * 100 << "%, mean cost "
-              << cost << "  (" << seconds_since(t0) << " s)\n";
+    std::cout << "stochastic pen, " << (variant == 0 ? "re-evaluating" : "not re-evaluating")
+              << " reused rollouts: " << runs << " runs of " << budget << " iterations, final success " << rate * 100
+              << "% on average, " << perfect << "/" << runs << " runs always successful, worst run " << worst * 100
+              << "%, mean cost " << cost << "  (" << seconds_since(t0) << " s)\n";
   }
 
   // Beyond the seed: the same grid for the first policy learned on the stochastic pen.
@@ -334,8 +346,10 @@ int main(int argc, char** argv) {
   write_run(json, door_run, door_baseline);
   json << ",\n  \"pen\": ";
   write_run(json, pen_run, pen_baseline);
-  json << ",\n  \"seed\": {\"door\": {\"trials_to_success\": 110, \"final_success_rate\": 1.0, \"final_cost_mean\": 498.1, "
-          "\"final_cost_sd\": 5.3, \"evaluations\": 23}, \"pen\": {\"trials_to_success\": 90, \"final_success_rate\": 1.0, "
+  json << ",\n  \"seed\": {\"door\": {\"trials_to_success\": 110, \"final_success_rate\": 1.0, \"final_cost_mean\": "
+          "498.1, "
+          "\"final_cost_sd\": 5.3, \"evaluations\": 23}, \"pen\": {\"trials_to_success\": 90, \"final_success_rate\": "
+          "1.0, "
           "\"final_cost_mean\": 47.1, \"final_cost_sd\": 0.8, \"evaluations\": 21}},\n";
   for (int variant = 0; variant < 2; ++variant) {
     json << "  \"" << (variant == 0 ? "pen_stochastic_reevaluated" : "pen_stochastic_not_reevaluated") << "\": [";
@@ -346,12 +360,14 @@ int main(int argc, char** argv) {
     json << "],\n";
   }
   json << "  \"pen_stochastic_setup\": {\"offset_half_width\": " << noisy_pen.random_offset
-       << ", \"friction_half_width\": " << noisy_pen.random_friction << ", \"friction\": " << noisy_pen.nominal.friction << "},\n";
+       << ", \"friction_half_width\": " << noisy_pen.random_friction << ", \"friction\": " << noisy_pen.nominal.friction
+       << "},\n";
   json << "  \"robustness\": {\"offsets\": ";
   write_array(json, offsets);
   json << ", \"yaw_degrees\": ";
   write_array(json, yaws);
-  for (const auto& [name, g] : {std::pair{"success", &grid}, std::pair{"success_stochastic_policy", &grid_stochastic}}) {
+  for (const auto& [name, g] :
+       {std::pair{"success", &grid}, std::pair{"success_stochastic_policy", &grid_stochastic}}) {
     json << ", \"" << name << "\": [";
     for (std::size_t y = 0; y < yaws.size(); ++y) {
       json << (y ? ", " : "") << '[';

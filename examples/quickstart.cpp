@@ -19,8 +19,8 @@ int main() {
   double closest = 1.0;
   for (Eigen::Index t = 0; t < result.trajectory.cols(); ++t)
     closest = std::min(closest, (result.trajectory.col(t) - Eigen::Vector2d(0.5, 0.5)).norm());
-  std::cout << "cost " << result.cost_history.front() << " -> " << result.cost << " after "
-            << result.iterations << " iterations (" << motif::to_string(result.status)
-            << "); closest approach to the disc centre " << closest << " (radius 0.3)\n";
+  std::cout << "cost " << result.cost_history.front() << " -> " << result.cost << " after " << result.iterations
+            << " iterations (" << motif::to_string(result.status) << "); closest approach to the disc centre "
+            << closest << " (radius 0.3)\n";
   return closest >= 0.3 ? 0 : 1;
 }

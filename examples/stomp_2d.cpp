@@ -36,7 +36,7 @@ motif::Problem<2> seed_problem() {
   p.duration = 1.0;
   p.smoothness = g_acceleration ? motif::Smoothness{0.0, 1.0, 0.0}   // the original code
                                 : motif::Smoothness{1.0, 0.0, 0.0};  // squared velocities (sec 3.3.1)
-  p.control_weight = 1e-4;                          // "0.0001 theta' R theta" (eq 3.28)
+  p.control_weight = 1e-4;                                           // "0.0001 theta' R theta" (eq 3.28)
   return p;
 }
 
@@ -81,8 +81,7 @@ struct Curves {
 };
 
 // R runs of STOMP on `map` with seeds 0..R-1, in parallel over runs.
-Curves run_many(motif::ThreadPool& pool, const std::string& map, const motif::StompParameters& sp,
-                int runs) {
+Curves run_many(motif::ThreadPool& pool, const std::string& map, const motif::StompParameters& sp, int runs) {
   const auto problem = seed_problem();
   const motif::PathCost2D cost(motif::CostMap2D::named(map));
   std::vector<std::vector<double>> costs(static_cast<std::size_t>(runs)), sigmas(costs.size());
@@ -134,11 +133,14 @@ int main(int argc, char** argv) {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--runs" && i + 1 < argc) runs = std::atoi(argv[++i]);
-    else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (a == "--smoothness" && i + 1 < argc && (std::string(argv[i + 1]) == "velocity" ||
-                                                     std::string(argv[i + 1]) == "acceleration"))
+    if (a == "--out" && i + 1 < argc)
+      out = argv[++i];
+    else if (a == "--runs" && i + 1 < argc)
+      runs = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else if (a == "--smoothness" && i + 1 < argc &&
+             (std::string(argv[i + 1]) == "velocity" || std::string(argv[i + 1]) == "acceleration"))
       g_acceleration = std::string(argv[++i]) == "acceleration";
     else {
       std::cerr << "usage: motif_stomp_2d [--out DIR] [--runs R] [--threads T] "
@@ -163,8 +165,8 @@ int main(int argc, char** argv) {
   // Fig 3.3: one run (seed 0) of each method on each map, as drawn in the seed; plus STOMP's
   // collision-free rate over `runs` seeds.
   std::cout << "Fig 3.3: 500 iterations, STOMP K=50 sigma0=1 adaptive; CHOMP step 0.1\n";
-  std::cout << std::left << std::setw(15) << "map" << std::setw(8) << "method" << std::setw(12)
-            << "final cost" << std::setw(14) << "obstacle cost" << std::setw(15) << "collision-free"
+  std::cout << std::left << std::setw(15) << "map" << std::setw(8) << "method" << std::setw(12) << "final cost"
+            << std::setw(14) << "obstacle cost" << std::setw(15) << "collision-free"
             << "STOMP free over runs\n";
   bool first_record = true;
   std::ostringstream ablation, ablation_table;
@@ -206,13 +208,11 @@ int main(int argc, char** argv) {
               << (method == 0 ? "STOMP" : "CHOMP") << "\", \"final_cost\": " << r.cost
               << ", \"obstacle_cost\": " << obstacle_cost(cost, r.trajectory)
               << ", \"collision_free\": " << (free ? "true" : "false");
-      if (method == 0)
-        summary << ", \"collision_free_runs\": " << many.collision_free << ", \"runs\": " << runs;
+      if (method == 0) summary << ", \"collision_free_runs\": " << many.collision_free << ", \"runs\": " << runs;
       summary << "}";
       first_record = false;
-      std::cout << std::setw(15) << name << std::setw(8) << (method == 0 ? "STOMP" : "CHOMP")
-                << std::setw(12) << r.cost << std::setw(14) << obstacle_cost(cost, r.trajectory)
-                << std::setw(15) << (free ? "yes" : "no");
+      std::cout << std::setw(15) << name << std::setw(8) << (method == 0 ? "STOMP" : "CHOMP") << std::setw(12) << r.cost
+                << std::setw(14) << obstacle_cost(cost, r.trajectory) << std::setw(15) << (free ? "yes" : "no");
       if (method == 0) std::cout << many.collision_free << "/" << runs;
       std::cout << "\n";
     }
@@ -266,14 +266,17 @@ int main(int argc, char** argv) {
   const int ks[] = {5, 10, 20, 50, 100};
   for (int i = 0; i < 5; ++i) {
     const Curves c = run_many(pool, "MAZE", seed_stomp(1.0, true, ks[i]), runs);
-    f36 << (i ? ",\n" : "") << "    {\"map\": \"MAZE\", \"K\": " << ks[i] << ", \"sigma0\": 1, \"adaptation\": true, \"cost\": "
-        << at_iterations(c) << ", \"collision_free_runs\": " << c.collision_free << "}";
-    c36 << (i ? ",\n" : "") << "    {\"K\": " << ks[i] << ", \"mean\": " << json_array(c.mean) << ", \"sd\": " << json_array(c.sd) << "}";
-    std::cout << "  K=" << std::setw(4) << ks[i] << c.mean[10] << " / " << c.mean[50] << " / " << c.mean[100]
-              << " / " << c.mean[500] << "   collision-free " << c.collision_free << "/" << runs << "\n";
+    f36 << (i ? ",\n" : "") << "    {\"map\": \"MAZE\", \"K\": " << ks[i]
+        << ", \"sigma0\": 1, \"adaptation\": true, \"cost\": " << at_iterations(c)
+        << ", \"collision_free_runs\": " << c.collision_free << "}";
+    c36 << (i ? ",\n" : "") << "    {\"K\": " << ks[i] << ", \"mean\": " << json_array(c.mean)
+        << ", \"sd\": " << json_array(c.sd) << "}";
+    std::cout << "  K=" << std::setw(4) << ks[i] << c.mean[10] << " / " << c.mean[50] << " / " << c.mean[100] << " / "
+              << c.mean[500] << "   collision-free " << c.collision_free << "/" << runs << "\n";
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary << "  \"fig3_6\": [\n" << f36.str() << "\n  ],\n  \"seconds\": " << seconds << ", \"threads\": " << threads << "\n}\n";
+  summary << "  \"fig3_6\": [\n"
+          << f36.str() << "\n  ],\n  \"seconds\": " << seconds << ", \"threads\": " << threads << "\n}\n";
   curves << "  \"fig3_6\": [\n" << c36.str() << "\n  ]\n}\n";
   std::ofstream(out / "stomp_2d.json") << summary.str();
   std::ofstream(out / "stomp_2d_curves.json") << curves.str();

@@ -15,18 +15,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <motif/core/executor.hpp>
 #include <numeric>
 #include <string>
 #include <vector>
-
-#include <motif/core/executor.hpp>
 
 #include "wam_shelf_world.hpp"
 
 namespace {
 
-using shelf::Vec7;
 using motif::Index;
+using shelf::Vec7;
 using Planner = motif::ArmPlanner<motif::SerialChain<7>, motif::SignedDistanceField>;
 
 struct Options {
@@ -41,11 +40,16 @@ std::optional<Options> parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) o.out = argv[++i];
-    else if (a == "--threads" && i + 1 < argc) o.threads = std::stoi(argv[++i]);
-    else if (a == "--repeats" && i + 1 < argc) o.repeats = std::stoi(argv[++i]);
-    else if (a == "--chomp-step" && i + 1 < argc) o.chomp_step = std::stod(argv[++i]);
-    else if (a == "--scan") o.scan = true;
+    if (a == "--out" && i + 1 < argc)
+      o.out = argv[++i];
+    else if (a == "--threads" && i + 1 < argc)
+      o.threads = std::stoi(argv[++i]);
+    else if (a == "--repeats" && i + 1 < argc)
+      o.repeats = std::stoi(argv[++i]);
+    else if (a == "--chomp-step" && i + 1 < argc)
+      o.chomp_step = std::stod(argv[++i]);
+    else if (a == "--scan")
+      o.scan = true;
     else {
       std::cerr << "usage: motif_wam_shelf [--out DIR] [--threads T] [--repeats R] [--chomp-step S] [--scan]\n";
       return std::nullopt;
@@ -66,7 +70,8 @@ void scan(const motif::robots::BarrettWam& wam) {
         const shelf::World world = shelf::make_world({front, bottom, lateral});
         const motif::CollisionScene scene = shelf::make_scene(world);
         const motif::SignedDistanceField field = shelf::make_field(world, scene);
-        const Planner planner(wam.chain, wam.spheres, field, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp),
+        const Planner planner(wam.chain, wam.spheres, field,
+                              motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp),
                               shelf::planning_parameters());
         std::string which;
         int n = 0;
@@ -76,11 +81,11 @@ void scan(const motif::robots::BarrettWam& wam) {
             ++n;
             which += " " + world.cabinets[c].name();
           }
-        std::printf("front %.2f bottom %.2f lateral %.2f: %2d reachable:%s\n", front, bottom, lateral, n, which.c_str());
+        std::printf("front %.2f bottom %.2f lateral %.2f: %2d reachable:%s\n", front, bottom, lateral, n,
+                    which.c_str());
         std::fflush(stdout);
       }
 }
-
 
 struct Scenario {
   std::string name;
@@ -118,7 +123,8 @@ double worst_tilt(const motif::robots::BarrettWam& wam, const motif::Trajectory<
   auto data = upright.make_workspace();
   double worst = upright(Vec7(x.col(0)), data).cwiseAbs().maxCoeff();
   for (Index t = 1; t < x.cols(); ++t) {
-    const Index steps = std::max<Index>(1, static_cast<Index>(std::ceil((x.col(t) - x.col(t - 1)).cwiseAbs().maxCoeff() / 0.01)));
+    const Index steps =
+        std::max<Index>(1, static_cast<Index>(std::ceil((x.col(t) - x.col(t - 1)).cwiseAbs().maxCoeff() / 0.01)));
     for (Index s = 1; s <= steps; ++s) {
       const double a = static_cast<double>(s) / static_cast<double>(steps);
       worst = std::max(worst, upright(Vec7((1 - a) * x.col(t - 1) + a * x.col(t)), data).cwiseAbs().maxCoeff());
@@ -130,8 +136,8 @@ double worst_tilt(const motif::robots::BarrettWam& wam, const motif::Trajectory<
 // Success as the issue defines it: the planner found a plan, it respects the joint limits,
 // FCL finds no contact between the link capsules and the shelf at 0.01 rad steps, and (when
 // constrained) the gripper's roll and pitch stay within the tolerance at those steps.
-bool exact_success(const motif::robots::BarrettWam& wam, const motif::CollisionScene& scene, const motif::ArmPlan<7>& plan,
-                   bool constrained, double tolerance) {
+bool exact_success(const motif::robots::BarrettWam& wam, const motif::CollisionScene& scene,
+                   const motif::ArmPlan<7>& plan, bool constrained, double tolerance) {
   if (!plan.valid) return false;
   const motif::JointLimitCost<7> limits(wam.chain.lower, wam.chain.upper);
   if (!limits.within(plan.trajectory)) return false;
@@ -169,7 +175,8 @@ void write_path(std::ostream& os, const motif::robots::BarrettWam& wam, const mo
 }
 
 // Summed |tau| over the joints at every column.
-std::vector<double> summed_torque(const motif::TorqueCost<motif::SerialChain<7>>& torque, const motif::Trajectory<7>& x, double dt) {
+std::vector<double> summed_torque(const motif::TorqueCost<motif::SerialChain<7>>& torque, const motif::Trajectory<7>& x,
+                                  double dt) {
   std::vector<double> v;
   for (Index t = 0; t < x.cols(); ++t) v.push_back(torque.torques(x, dt, t).cwiseAbs().sum());
   return v;
@@ -211,9 +218,8 @@ int main(int argc, char** argv) {
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count());
 
   motif::ThreadPool pool(static_cast<std::size_t>(options->threads));
-  const std::vector<Scenario> scenarios = {{"stomp_unconstrained", false, false},
-                                           {"chomp_unconstrained", true, false},
-                                           {"stomp_constrained", false, true}};
+  const std::vector<Scenario> scenarios = {
+      {"stomp_unconstrained", false, false}, {"chomp_unconstrained", true, false}, {"stomp_constrained", false, true}};
   motif::ChompParameters chomp;
   chomp.step_size = options->chomp_step;
   chomp.max_iterations = 500;
@@ -227,8 +233,8 @@ int main(int argc, char** argv) {
        << ", \"lateral\": " << world.placement.lateral << "},\n  \"boxes\": [";
   for (std::size_t i = 0; i < world.boxes.size(); ++i) {
     const auto& b = world.boxes[i];
-    json << (i ? ", " : "") << "{\"size\": [" << b.size.x() << ", " << b.size.y() << ", " << b.size.z() << "], \"center\": ["
-         << b.center.x() << ", " << b.center.y() << ", " << b.center.z() << "]}";
+    json << (i ? ", " : "") << "{\"size\": [" << b.size.x() << ", " << b.size.y() << ", " << b.size.z()
+         << "], \"center\": [" << b.center.x() << ", " << b.center.y() << ", " << b.center.z() << "]}";
   }
   json << "],\n  \"scenarios\": {";
   struct Row {
@@ -252,7 +258,8 @@ int main(int argc, char** argv) {
         for (int r = 0; r < options->repeats; ++r) {
           const std::uint64_t seed = 1 + static_cast<std::uint64_t>(trials);
           const motif::ArmPlan<7> plan =
-              sc.chomp ? planner.plan_chomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)], chomp, pool)
+              sc.chomp ? planner.plan_chomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
+                                            chomp, pool)
                        : planner.plan_stomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
                                             shelf::stomp_parameters(sc.constrained), seed, pool);
           ++trials;
@@ -270,18 +277,21 @@ int main(int argc, char** argv) {
       }
     const Stats t = stats(times), it = stats(iterations);
     rows.push_back({sc.name, successes, trials, t, it});
-    std::printf("%-20s %3d/%d successful (planner's own test %d), time %.4f +- %.4f s (median %.4f), iterations %.1f +- %.1f\n",
-                sc.name.c_str(), successes, trials, planner_valid, t.mean, t.sd, t.median, it.mean, it.sd);
+    std::printf(
+        "%-20s %3d/%d successful (planner's own test %d), time %.4f +- %.4f s (median %.4f), iterations %.1f +- %.1f\n",
+        sc.name.c_str(), successes, trials, planner_valid, t.mean, t.sd, t.median, it.mean, it.sd);
     std::fflush(stdout);
-    json << (si ? "," : "") << "\n    \"" << sc.name << "\": {\"successes\": " << successes << ", \"trials\": " << trials
-         << ", \"planner_valid\": " << planner_valid << ", \"time_mean_s\": " << t.mean << ", \"time_sd_s\": " << t.sd
-         << ", \"time_median_s\": " << t.median << ", \"iterations_mean\": " << it.mean << ", \"iterations_sd\": " << it.sd
-         << ", \"iterations_median\": " << it.median << "}";
+    json << (si ? "," : "") << "\n    \"" << sc.name << "\": {\"successes\": " << successes
+         << ", \"trials\": " << trials << ", \"planner_valid\": " << planner_valid << ", \"time_mean_s\": " << t.mean
+         << ", \"time_sd_s\": " << t.sd << ", \"time_median_s\": " << t.median << ", \"iterations_mean\": " << it.mean
+         << ", \"iterations_sd\": " << it.sd << ", \"iterations_median\": " << it.median << "}";
   }
-  json << "\n  },\n  \"seed_table\": {\"stomp_unconstrained\": {\"successes\": 210, \"time_mean_s\": 0.88, \"time_sd_s\": 0.40, "
+  json << "\n  },\n  \"seed_table\": {\"stomp_unconstrained\": {\"successes\": 210, \"time_mean_s\": 0.88, "
+          "\"time_sd_s\": 0.40, "
           "\"iterations_mean\": 52.1, \"iterations_sd\": 26.6}, \"chomp_unconstrained\": {\"successes\": 149, "
           "\"time_mean_s\": 0.71, \"time_sd_s\": 0.25, \"iterations_mean\": 167.1, \"iterations_sd\": 113.8}, "
-          "\"stomp_constrained\": {\"successes\": 196, \"time_mean_s\": 1.86, \"time_sd_s\": 1.25, \"iterations_mean\": 110.1, "
+          "\"stomp_constrained\": {\"successes\": 196, \"time_mean_s\": 1.86, \"time_sd_s\": 1.25, "
+          "\"iterations_mean\": 110.1, "
           "\"iterations_sd\": 78.0}},\n";
 
   std::printf("\nTable 3.3 (this run | seed, PR2)\n");
@@ -290,11 +300,17 @@ int main(int argc, char** argv) {
   const char* seed_time[3] = {"0.88 +- 0.40", "0.71 +- 0.25", "1.86 +- 1.25"};
   const char* seed_iter[3] = {"52.1 +- 26.6", "167.1 +- 113.8", "110.1 +- 78.0"};
   std::printf("%-28s", "successful plans");
-  for (int i = 0; i < 3; ++i) std::printf(" %3d/%-3d | %-14s", rows[static_cast<std::size_t>(i)].successes, rows[static_cast<std::size_t>(i)].trials, seed_success[i]);
+  for (int i = 0; i < 3; ++i)
+    std::printf(" %3d/%-3d | %-14s", rows[static_cast<std::size_t>(i)].successes,
+                rows[static_cast<std::size_t>(i)].trials, seed_success[i]);
   std::printf("\n%-28s", "planning time to success (s)");
-  for (int i = 0; i < 3; ++i) std::printf(" %.3f+-%.3f | %-12s", rows[static_cast<std::size_t>(i)].time.mean, rows[static_cast<std::size_t>(i)].time.sd, seed_time[i]);
+  for (int i = 0; i < 3; ++i)
+    std::printf(" %.3f+-%.3f | %-12s", rows[static_cast<std::size_t>(i)].time.mean,
+                rows[static_cast<std::size_t>(i)].time.sd, seed_time[i]);
   std::printf("\n%-28s", "iterations to success");
-  for (int i = 0; i < 3; ++i) std::printf(" %5.1f+-%-5.1f | %-12s", rows[static_cast<std::size_t>(i)].iterations.mean, rows[static_cast<std::size_t>(i)].iterations.sd, seed_iter[i]);
+  for (int i = 0; i < 3; ++i)
+    std::printf(" %5.1f+-%-5.1f | %-12s", rows[static_cast<std::size_t>(i)].iterations.mean,
+                rows[static_cast<std::size_t>(i)].iterations.sd, seed_iter[i]);
   std::printf("\n");
 
   // Fig 3.10(a): cost against iteration, 10 trials of one constrained problem, 200 iterations.
@@ -335,7 +351,7 @@ int main(int argc, char** argv) {
         shelf::make_field(pole_scene, Eigen::Vector3d(0.4, -0.35, -1.3), Eigen::Vector3d(1.1, 0.35, 1.3));
     motif::ArmPlanningParameters tp = base;
     tp.duration = 4.0;
-    tp.control_weight = 1e-2;  // slow, smooth: keeps the torque term from rushing the arm down
+    tp.control_weight = 1e-2;   // slow, smooth: keeps the torque term from rushing the arm down
     tp.extra_iterations = 500;  // optimise the whole budget: torques improve long after validity
     Vec7 start, goal;
     start << -0.8, 1.45, 0.0, 0.25, 0.0, 0.0, 0.0;
@@ -351,16 +367,20 @@ int main(int argc, char** argv) {
       std::vector<double> totals;
       int ok = 0;
       for (int r = 0; r < 10; ++r) {
-        const motif::ArmPlan<7> plan = tplanner.plan_stomp(start, goal, shelf::stomp_parameters(false), 500 + static_cast<std::uint64_t>(r), pool);
-        ok += plan.valid && motif::trajectory_collision_free(wam.chain, wam.capsules, plan.trajectory, pole_scene, 0.01);
-        const std::vector<double> tau = summed_torque(torque, plan.trajectory, tp.duration / static_cast<double>(tp.waypoints + 1));
+        const motif::ArmPlan<7> plan =
+            tplanner.plan_stomp(start, goal, shelf::stomp_parameters(false), 500 + static_cast<std::uint64_t>(r), pool);
+        ok +=
+            plan.valid && motif::trajectory_collision_free(wam.chain, wam.capsules, plan.trajectory, pole_scene, 0.01);
+        const std::vector<double> tau =
+            summed_torque(torque, plan.trajectory, tp.duration / static_cast<double>(tp.waypoints + 1));
         totals.push_back(std::accumulate(tau.begin(), tau.end(), 0.0));
         json << (r ? ", " : "");
         write_array(json, tau);
       }
       const Stats st = stats(totals);
-      std::printf("torque experiment %s: %d/10 collision-free, summed |tau| over the motion %.1f +- %.1f N m (per column)\n",
-                  with_torque ? "with torque term   " : "without torque term", ok, st.mean, st.sd);
+      std::printf(
+          "torque experiment %s: %d/10 collision-free, summed |tau| over the motion %.1f +- %.1f N m (per column)\n",
+          with_torque ? "with torque term   " : "without torque term", ok, st.mean, st.sd);
       json << "], \"collision_free\": " << ok << ", \"total_mean\": " << st.mean << ", \"total_sd\": " << st.sd << '}';
     }
     json << "}\n}\n";

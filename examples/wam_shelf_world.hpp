@@ -56,13 +56,17 @@ inline World make_world(const Placement& p = {}) {
   w.placement = p;
   const double cx = p.front + 0.5 * depth;
   for (int i = 0; i <= 5; ++i)  // horizontal planks, bottom to top
-    w.boxes.push_back({Eigen::Vector3d(depth, width, thickness), Eigen::Vector3d(cx, p.lateral, p.bottom + 0.015 + pitch * i)});
-  for (double y : {0.5 * width - 0.5 * thickness, 0.5 * divider_gap, -0.5 * divider_gap, -0.5 * width + 0.5 * thickness})
-    w.boxes.push_back({Eigen::Vector3d(depth, thickness, height), Eigen::Vector3d(cx, p.lateral + y, p.bottom + 0.5 * height)});
+    w.boxes.push_back(
+        {Eigen::Vector3d(depth, width, thickness), Eigen::Vector3d(cx, p.lateral, p.bottom + 0.015 + pitch * i)});
+  for (double y :
+       {0.5 * width - 0.5 * thickness, 0.5 * divider_gap, -0.5 * divider_gap, -0.5 * width + 0.5 * thickness})
+    w.boxes.push_back(
+        {Eigen::Vector3d(depth, thickness, height), Eigen::Vector3d(cx, p.lateral + y, p.bottom + 0.5 * height)});
   const double column_y[3] = {0.25 * (width - thickness + divider_gap), 0.0, -0.25 * (width - thickness + divider_gap)};
   for (int level = 0; level < 5; ++level)
     for (int column = 0; column < 3; ++column)
-      w.cabinets.push_back({level, column, Eigen::Vector3d(cx, p.lateral + column_y[column], p.bottom + 0.015 + pitch * (level + 0.5))});
+      w.cabinets.push_back(
+          {level, column, Eigen::Vector3d(cx, p.lateral + column_y[column], p.bottom + 0.015 + pitch * (level + 0.5))});
   return w;
 }
 
@@ -159,8 +163,8 @@ std::optional<Goal> find_goal(const motif::robots::BarrettWam& wam, const Planne
         if (!planner.valid(ends)) continue;
         const double clearance = motif::robot_clearance(wam.chain, wam.capsules, *q, scene);
         if (clearance <= 0.0) continue;
-        const bool better = !best || (prefer ? (*q - *prefer).norm() < (best->q - *prefer).norm()
-                                             : clearance > best->clearance);
+        const bool better =
+            !best || (prefer ? (*q - *prefer).norm() < (best->q - *prefer).norm() : clearance > best->clearance);
         if (better) best = Goal{*q, clearance};
       }
     }

@@ -5,6 +5,10 @@ cd "$(dirname "$0")/.."
 source scripts/common.sh
 motif_install_packages
 jobs=$(nproc)
+# House style first: clang-format (the repository's .clang-format) must leave every source as it is.
+echo "== clang-format =="
+git ls-files '*.hpp' '*.cpp' | xargs clang-format --dry-run --Werror
+echo "clang-format: $(git ls-files '*.hpp' '*.cpp' | wc -l) files clean"
 for preset in release asan; do
   echo "== $preset =="
   cmake --preset "$preset" >/dev/null

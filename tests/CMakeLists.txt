@@ -71,3 +71,40 @@ endforeach()
 
 # The README's sample is the quickstart program, verbatim.
 add_test(NAME readme_sample COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_sample.cmake)
+
+# House rules: the include rules between rooms (docs/design.md) ...
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_FOUND)
+  add_test(NAME room_rules COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_rooms.py)
+endif()
+# ... and every public header compiles on its own (one translation unit each, built with the
+# tests; off in the asan preset, where it would only repeat the work).
+option(MOTIF_CHECK_HEADERS "Compile every public header on its own" ON)
+if(MOTIF_CHECK_HEADERS)
+  file(GLOB_RECURSE motif_headers RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/motif/*.hpp)
+  set(motif_header_units)
+  foreach(header ${motif_headers})
+    if((header MATCHES "^motif/collision/" AND NOT TARGET motif::fcl) OR (header MATCHES "^motif/urdf/" AND NOT TARGET motif::urdf))
+      continue()
+    endif()
+    string(MAKE_C_IDENTIFIER ${header} id)
+    set(unit ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+    file(CONFIGURE OUTPUT ${unit} CONTENT "#include <${header}>\n#include <${header}>\nint motif_header_${id}() { return 0; }\n")
+    list(APPEND motif_header_units ${unit})
+  endforeach()
+  add_library(motif_header_check OBJECT ${motif_header_units})
+  target_link_libraries(motif_header_check PRIVATE motif::motif motif_warnings)
+  foreach(dep motif::fcl motif::urdf)
+    if(TARGET ${dep})
+      target_link_libraries(motif_header_check PRIVATE ${dep})
+    endif()
+  endforeach()
+endif()
+
+# URDF robots (motif::urdf): the shipped URDFs against the C++ models, and bad files.
+if(TARGET motif::urdf)
+  add_executable(test_urdf test_urdf.cpp)
+  target_link_libraries(test_urdf PRIVATE motif::urdf motif_warnings GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_urdf PRIVATE MOTIF_URDF_DIR="${PROJECT_SOURCE_DIR}/robots/urdf")
+  gtest_discover_tests(test_urdf DISCOVERY_TIMEOUT 60)
+endif()

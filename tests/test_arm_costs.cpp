@@ -143,7 +143,8 @@ TEST(TorqueCost, HandCheckedValue) {
 
 TEST(TorqueCost, GradientMatchesFiniteDifferences) {
   const auto wam = motif::robots::barrett_wam();
-  const motif::TorqueCost<motif::SerialChain<7>> cost(wam.chain, Eigen::Vector3d(0, 0, -9.81), wam.torque_limit.cwiseInverse());
+  const motif::TorqueCost<motif::SerialChain<7>> cost(wam.chain, Eigen::Vector3d(0, 0, -9.81),
+                                                      wam.torque_limit.cwiseInverse());
   motif::Xoshiro256 g(4);
   const motif::Trajectory<7> x = wam_trajectory(g, 10);
   motif::Trajectory<7> grad(7, 10);
@@ -202,7 +203,8 @@ TEST(WeightedSum, TermsFeaturesAndGradient) {
   using Obstacle = motif::ObstacleCost<motif::SerialChain<7>, Ball>;
   motif::WeightedSum<7, Obstacle, motif::JointLimitCost<7>, motif::TorqueCost<motif::SerialChain<7>>> sum(
       Eigen::Vector3d(2.0, 3.0, 0.5), Obstacle(wam.chain, wam.spheres, ball, 0.1),
-      motif::JointLimitCost<7>(0.1 * wam.chain.lower, 0.1 * wam.chain.upper), motif::TorqueCost<motif::SerialChain<7>>(wam.chain));
+      motif::JointLimitCost<7>(0.1 * wam.chain.lower, 0.1 * wam.chain.upper),
+      motif::TorqueCost<motif::SerialChain<7>>(wam.chain));
   static_assert(motif::FeatureCost<decltype(sum), 7>);
   static_assert(motif::DifferentiableCost<decltype(sum), 7>);
   motif::Xoshiro256 g(6);
@@ -244,7 +246,8 @@ TEST(ArmCosts, BadInput) {
   EXPECT_THROW(ok.evaluate(x, 0.0, c), std::invalid_argument);
   x(2, 3) = std::nan("");
   EXPECT_THROW(ok.evaluate(x, 0.1, c), std::invalid_argument);
-  EXPECT_THROW(motif::TorqueCost<motif::SerialChain<7>>(wam.chain, Eigen::Vector3d(0, 0, std::nan(""))), std::invalid_argument);
+  EXPECT_THROW(motif::TorqueCost<motif::SerialChain<7>>(wam.chain, Eigen::Vector3d(0, 0, std::nan(""))),
+               std::invalid_argument);
   const motif::Trajectory<Eigen::Dynamic> wrong = motif::Trajectory<Eigen::Dynamic>::Zero(6, 5);
   const motif::JointLimitCost<Eigen::Dynamic> limits(Eigen::VectorXd::Zero(7), Eigen::VectorXd::Ones(7));
   EXPECT_THROW(limits.evaluate(wrong, 0.1, c), std::invalid_argument);

@@ -42,8 +42,8 @@ Eigen::Matrix<double, 7, 1> pose(double q1) {
 TEST(ArmPlanner, GoesAroundAWall) {
   const auto wam = motif::robots::barrett_wam();
   motif::ArmPlanningParameters params;
-  const motif::ArmPlanner<motif::SerialChain<7>, BoxField> planner(wam.chain, wam.spheres, wall,
-                                                motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp), params);
+  const motif::ArmPlanner<motif::SerialChain<7>, BoxField> planner(
+      wam.chain, wam.spheres, wall, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp), params);
   const auto start = pose(0.9), goal = pose(-0.9);
   const motif::Problem<7> problem = planner.problem(start, goal);
   ASSERT_FALSE(planner.valid(problem.minimum_control())) << "the straight line must cross the wall";
@@ -66,7 +66,8 @@ TEST(ArmPlanner, GoesAroundAWall) {
       motif::forward_kinematics(wam.chain, q, data);
       motif::sphere_centers(wam.chain, data, wam.spheres, centers);
       for (Index b = 0; b < centers.cols(); ++b)
-        worst = std::min(worst, wall.distance(centers.col(b), nullptr) - wam.spheres[static_cast<std::size_t>(b)].radius);
+        worst =
+            std::min(worst, wall.distance(centers.col(b), nullptr) - wam.spheres[static_cast<std::size_t>(b)].radius);
     }
   EXPECT_GT(worst, 0.0);
   std::printf("wall: valid after %d iterations (%.1f ms); closest sphere %.3f m from the wall\n",
@@ -75,8 +76,8 @@ TEST(ArmPlanner, GoesAroundAWall) {
 
 TEST(ArmPlanner, EndpointsInCollisionAreInfeasibleAndOutsideLimitsThrow) {
   const auto wam = motif::robots::barrett_wam();
-  const motif::ArmPlanner<motif::SerialChain<7>, BoxField> planner(wam.chain, wam.spheres, wall,
-                                                motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp));
+  const motif::ArmPlanner<motif::SerialChain<7>, BoxField> planner(
+      wam.chain, wam.spheres, wall, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp));
   // Straight forward and down: the hand sits in the wall.
   const auto inside = pose(0.0);
   motif::StompParameters stomp;

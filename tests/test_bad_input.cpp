@@ -25,7 +25,9 @@ std::string message_of(F&& f) {
   }
   return "";
 }
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // A ball whose field is NaN in a shell around it (a broken or undefined field near obstacles).
 struct NanNearBall {
@@ -44,7 +46,8 @@ TEST(BadInput, NanDistanceNeverCountsAsFree) {
   motif::ArmPlanningParameters params;
   params.waypoints = 30;
   const motif::ArmPlanner<motif::SerialChain<3>, NanNearBall> planner(
-      arm, motif::test::planar_arm_spheres(), field, motif::UprightViolation<motif::SerialChain<3>>(arm, 1, {}), params);
+      arm, motif::test::planar_arm_spheres(), field, motif::UprightViolation<motif::SerialChain<3>>(arm, 1, {}),
+      params);
   const Eigen::Vector3d start(-1.0, 0.5, 0.5), goal(1.0, -0.5, -0.5);
   const auto line = planner.problem(start, goal).minimum_control();
   EXPECT_FALSE(planner.valid(line)) << "a straight line through a NaN region passed the validity test";
@@ -134,12 +137,14 @@ TEST(BadInput, InverseDynamicsWithMissingInertias) {
   motif::ChainData<Eigen::Dynamic> data;
   Eigen::VectorXd tau(7);
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
-  const std::string m = message_of([&] { motif::inverse_dynamics(chain, q, q, q, Eigen::Vector3d(0, 0, -9.81), data, tau); });
+  const std::string m =
+      message_of([&] { motif::inverse_dynamics(chain, q, q, q, Eigen::Vector3d(0, 0, -9.81), data, tau); });
   EXPECT_TRUE(contains(m, "chain.links")) << m;
 }
 
 TEST(BadInput, VoxelGridWhoseCellCountOverflowsInt) {
-  const std::string m = message_of([] { motif::VoxelGrid g(Eigen::Vector3d::Zero(), 0.01, Eigen::Vector3i(1 << 11, 1 << 11, 1 << 11)); });
+  const std::string m =
+      message_of([] { motif::VoxelGrid g(Eigen::Vector3d::Zero(), 0.01, Eigen::Vector3i(1 << 11, 1 << 11, 1 << 11)); });
   EXPECT_TRUE(contains(m, "motif::VoxelGrid") && contains(m, "size")) << m;
 }
 
@@ -148,7 +153,9 @@ TEST(BadInput, SphereOnALinkTheChainDoesNotHave) {
   motif::ChainData<7> data;
   motif::forward_kinematics(wam.chain, wam.home, data);
   Eigen::Matrix3Xd c;
-  const std::string m = message_of([&] { motif::sphere_centers(wam.chain, data, {{9, Eigen::Vector3d::Zero(), 0.1}}, c); });
+  const std::string m = message_of([&] {
+    motif::sphere_centers(wam.chain, data, {{9, Eigen::Vector3d::Zero(), 0.1}}, c);
+  });
   EXPECT_TRUE(contains(m, "spheres[0].link")) << m;
 }
 
@@ -187,7 +194,8 @@ TEST(BadInput, RolloutCountsThatOverflow) {
   motif::StompParameters sp;
   sp.rollouts = INT_MAX;
   sp.reused_rollouts = INT_MAX;
-  EXPECT_TRUE(contains(message_of([&] { motif::Stomp<2, motif::test::QuadraticCost<2>> s(p, q, sp); }), "params.rollouts"));
+  EXPECT_TRUE(
+      contains(message_of([&] { motif::Stomp<2, motif::test::QuadraticCost<2>> s(p, q, sp); }), "params.rollouts"));
   motif::Pi2Parameters pp;
   pp.rollouts = 10;
   pp.reused_rollouts = INT_MAX;
@@ -208,7 +216,9 @@ TEST(BadInput, HugeIterationBudgetDoesNotReserveIt) {
   sp.max_iterations = INT_MAX;
   motif::Stomp<2, motif::test::QuadraticCost<2>> stomp(p, q, sp);
   int calls = 0;
-  auto stop_after_three = [&](const motif::IterationInfo<2>&) { return ++calls >= 3 ? motif::Control::Stop : motif::Control::Continue; };
+  auto stop_after_three = [&](const motif::IterationInfo<2>&) {
+    return ++calls >= 3 ? motif::Control::Stop : motif::Control::Continue;
+  };
   const motif::Result<2> r = stomp.solve(p.straight_line(), 1, motif::SequentialExecutor{}, stop_after_three);
   EXPECT_EQ(r.iterations, 3);
   EXPECT_EQ(r.status, motif::Status::Cancelled);
@@ -219,7 +229,8 @@ TEST(BadInput, ZeroOrNanJointAxisIsRejectedByTheCosts) {
   const motif::test::BallField field{Eigen::Vector3d(1, 0, 0), 0.1};
   for (double v : {0.0, std::nan("")}) {
     arm.joints[1].axis = Eigen::Vector3d(0, 0, v);
-    const std::string m = message_of([&] { motif::ObstacleCost cost(arm, motif::test::planar_arm_spheres(), field, 0.05); });
+    const std::string m =
+        message_of([&] { motif::ObstacleCost cost(arm, motif::test::planar_arm_spheres(), field, 0.05); });
     EXPECT_TRUE(contains(m, "motif::ObstacleCost") && contains(m, "chain.joints[1].axis")) << m;
   }
 }

@@ -47,7 +47,6 @@ TEST(BandedCholesky, MatchesDenseFactorAndSolves) {
 
 TEST(BandedCholesky, RejectsIndefinite) {
   Eigen::MatrixXd band(2, 3);
-  band << 1, 1, 1,
-          0, 2, 0;  // R(1,0) = 2 > sqrt(R00 R11)
+  band << 1, 1, 1, 0, 2, 0;  // R(1,0) = 2 > sqrt(R00 R11)
   EXPECT_THROW(motif::BandedCholesky{band}, std::invalid_argument);
 }

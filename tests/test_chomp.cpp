@@ -12,9 +12,7 @@ namespace {
 // The same quadratic without a gradient: CHOMP must fall back to finite differences.
 struct QuadraticNoGradient {
   QuadraticCost<3> q;
-  void evaluate(const motif::Trajectory<3>& x, double dt, Eigen::Ref<Eigen::VectorXd> c) const {
-    q.evaluate(x, dt, c);
-  }
+  void evaluate(const motif::Trajectory<3>& x, double dt, Eigen::Ref<Eigen::VectorXd> c) const { q.evaluate(x, dt, c); }
 };
 static_assert(!motif::DifferentiableCost<QuadraticNoGradient, 3>);
 static_assert(motif::DifferentiableCost<QuadraticCost<3>, 3>);
@@ -32,8 +30,7 @@ TEST(Chomp, ConvergesToAnalyticOptimum) {
   motif::Chomp<3, QuadraticCost<3>> chomp(p, q, cp);
   const auto r = chomp.solve(p.straight_line());
   EXPECT_LT((r.trajectory - best).cwiseAbs().maxCoeff(), 1e-6);
-  for (std::size_t i = 1; i < r.cost_history.size(); ++i)
-    EXPECT_LE(r.cost_history[i], r.cost_history[i - 1] + 1e-12);
+  for (std::size_t i = 1; i < r.cost_history.size(); ++i) EXPECT_LE(r.cost_history[i], r.cost_history[i - 1] + 1e-12);
 }
 
 TEST(Chomp, FiniteDifferenceGradientMatchesAnalytic) {

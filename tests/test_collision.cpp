@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-
 #include <motif/collision/scene.hpp>
 #include <motif/core/random.hpp>
 #include <motif/robots/barrett_wam.hpp>
@@ -84,7 +83,7 @@ TEST(Collision, RobotCapsulesAndTunnelling) {
   // A 3 cm plank standing at x = 0.5 in front of the arm.
   scene.add_box(Eigen::Vector3d(0.03, 1.2, 1.6), at(0.5, 0.0, 0.6));
   Eigen::Matrix<double, 7, 1> reach_front, reach_back;
-  reach_front << 0.0, 1.2, 0.0, 0.3, 0.0, 0.0, 0.0;   // leaning toward +x, through the plank
+  reach_front << 0.0, 1.2, 0.0, 0.3, 0.0, 0.0, 0.0;     // leaning toward +x, through the plank
   reach_back << 3.14159, 1.2, 0.0, 0.3, 0.0, 0.0, 0.0;  // the same, facing -x
   Eigen::Matrix<double, 7, 1> upright = Eigen::Matrix<double, 7, 1>::Zero();
   EXPECT_LE(motif::robot_clearance(wam.chain, wam.capsules, reach_front, scene), 0.0);
@@ -113,8 +112,9 @@ TEST(Collision, BadInput) {
   motif::CollisionScene scene;
   EXPECT_THROW(scene.add_box(Eigen::Vector3d(0.1, -0.1, 0.1), Eigen::Isometry3d::Identity()), std::invalid_argument);
   EXPECT_THROW(scene.add_sphere(0.0, Eigen::Isometry3d::Identity()), std::invalid_argument);
-  EXPECT_THROW(scene.add_mesh(Eigen::Matrix3Xd::Zero(3, 3), Eigen::Matrix3Xi::Constant(3, 1, 5), Eigen::Isometry3d::Identity()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      scene.add_mesh(Eigen::Matrix3Xd::Zero(3, 3), Eigen::Matrix3Xi::Constant(3, 1, 5), Eigen::Isometry3d::Identity()),
+      std::invalid_argument);
   const auto wam = motif::robots::barrett_wam();
   motif::Trajectory<7> x = motif::Trajectory<7>::Zero(7, 2);
   EXPECT_THROW(motif::trajectory_collision_free(wam.chain, wam.capsules, x, scene, 0.0), std::invalid_argument);

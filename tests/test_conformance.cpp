@@ -83,7 +83,9 @@ struct ObstacleDynamicCase {
 };
 struct TorqueCase {
   static constexpr int Dof = 7;
-  static auto cost() { return motif::TorqueCost(wam().chain, Eigen::Vector3d(0, 0, -9.81), wam().torque_limit.cwiseInverse()); }
+  static auto cost() {
+    return motif::TorqueCost(wam().chain, Eigen::Vector3d(0, 0, -9.81), wam().torque_limit.cwiseInverse());
+  }
   static motif::Trajectory<7> x() { return wam_line<7>(); }
 };
 struct TorqueDynamicCase {
@@ -104,7 +106,8 @@ struct JointLimitCase {
 struct JointLimitDynamicCase {
   static constexpr int Dof = Eigen::Dynamic;
   static auto cost() {
-    return motif::JointLimitCost<Eigen::Dynamic>(0.3 * Eigen::VectorXd(wam().chain.lower), 0.3 * Eigen::VectorXd(wam().chain.upper));
+    return motif::JointLimitCost<Eigen::Dynamic>(0.3 * Eigen::VectorXd(wam().chain.lower),
+                                                 0.3 * Eigen::VectorXd(wam().chain.upper));
   }
   static motif::Trajectory<Eigen::Dynamic> x() { return wam_line<Eigen::Dynamic>(); }
 };
@@ -124,7 +127,8 @@ struct ArmSumCase {  // the arm planner's weighted sum, signed weights
     motif::ArmPlanningParameters p;
     p.weights = {1.0, 0.5, 1e-3, -2.0};
     static const motif::ArmPlanner<motif::SerialChain<7>, motif::test::BallField> planner(
-        wam().chain, wam().spheres, ball(), motif::UprightViolation<motif::SerialChain<7>>(wam().chain, 7, wam().grasp), p);
+        wam().chain, wam().spheres, ball(), motif::UprightViolation<motif::SerialChain<7>>(wam().chain, 7, wam().grasp),
+        p);
     return planner.cost();
   }
   static motif::Trajectory<7> x() { return wam_line<7>(); }
@@ -288,9 +292,7 @@ struct PlanarArmModel {
   static motif::SerialChain<3> robot() { return motif::test::planar_arm(); }
 };
 struct LittleDogLegModel {
-  static motif::SerialChain<3> robot() {
-    return motif::robots::littledog().chain(motif::robots::Leg::LeftFront);
-  }
+  static motif::SerialChain<3> robot() { return motif::robots::littledog().chain(motif::robots::Leg::LeftFront); }
 };
 struct FreeFlyerModel {
   static motif::test::FreeFlyer robot() { return {}; }
@@ -364,7 +366,8 @@ TYPED_TEST(RobotModelConformance, InverseDynamicsIsLinearInAccelerationWithTheMa
     auto data = robot.make_data();
     const Index n = robot.dof();
     const auto q = inside_limits(robot, 0.7);
-    const Eigen::Matrix<double, Dof, 1> qd = 0.3 * inside_limits(robot, 2.2), zero = Eigen::Matrix<double, Dof, 1>::Zero(n);
+    const Eigen::Matrix<double, Dof, 1> qd = 0.3 * inside_limits(robot, 2.2),
+                                        zero = Eigen::Matrix<double, Dof, 1>::Zero(n);
     const Eigen::Vector3d g(0, 0, -9.81);
     Eigen::Matrix<double, Dof, 1> bias(n), tau(n);
     inverse_dynamics(robot, q, qd, zero, g, data, bias);
@@ -377,7 +380,7 @@ TYPED_TEST(RobotModelConformance, InverseDynamicsIsLinearInAccelerationWithTheMa
     }
     EXPECT_LT((m - m.transpose()).cwiseAbs().maxCoeff(), 1e-10);
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(m)).eigenvalues().minCoeff(), 0.0);
-    if constexpr (requires(Eigen::Matrix<double, Dof, Dof>& mm) { mass_matrix(robot, q, data, mm); }) {
+    if constexpr (requires(Eigen::Matrix<double, Dof, Dof> & mm) { mass_matrix(robot, q, data, mm); }) {
       Eigen::Matrix<double, Dof, Dof> mm(n, n);
       mass_matrix(robot, q, data, mm);
       EXPECT_LT((mm - m).cwiseAbs().maxCoeff(), 1e-10);
@@ -447,7 +450,8 @@ TYPED_TEST(OptimiserConformance, Pi2IsBitIdenticalOnOneAndTwoThreads) {
     Index dims;
     void run(const Eigen::MatrixXd& theta, motif::Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> c) const {
       const double jitter = 0.01 * motif::standard_normal(rng);
-      for (Index t = 0; t + 1 < c.size(); ++t) c(t) = (theta.col(t % theta.cols()).array() - 0.5 - jitter).square().sum();
+      for (Index t = 0; t + 1 < c.size(); ++t)
+        c(t) = (theta.col(t % theta.cols()).array() - 0.5 - jitter).square().sum();
       c(c.size() - 1) = 0.0;
     }
   };

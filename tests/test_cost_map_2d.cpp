@@ -51,7 +51,6 @@ TEST(PathCost2D, StraightLineCollidesAndIntegrates) {
   EXPECT_EQ(c(0), 0.0);
   // A path around the obstacle is collision-free.
   motif::Trajectory<2> around(2, 3);
-  around << 0.01, 0.05, 0.99,
-            0.01, 0.95, 0.99;
+  around << 0.01, 0.05, 0.99, 0.01, 0.95, 0.99;
   EXPECT_TRUE(cost.collision_free(around));
 }

@@ -72,7 +72,8 @@ TEST(DistanceField, GradientMatchesFiniteDifferences) {
   const auto g = random_grid(gen, Eigen::Vector3i(12, 10, 8), 0.1);
   const motif::SignedDistanceField sdf(g);
   for (int n = 0; n < 500; ++n) {
-    const Eigen::Vector3d p = g.origin() + Eigen::Vector3d(gen.uniform() * 0.55, gen.uniform() * 0.45, gen.uniform() * 0.35);
+    const Eigen::Vector3d p =
+        g.origin() + Eigen::Vector3d(gen.uniform() * 0.55, gen.uniform() * 0.45, gen.uniform() * 0.35);
     Eigen::Vector3d grad;
     sdf.distance(p, &grad);
     const double h = 1e-7;

@@ -22,9 +22,10 @@ TEST(Executor, ThreadPoolVisitsEveryIndexOnce) {
 
 TEST(Executor, ThreadPoolRethrows) {
   motif::ThreadPool pool(2);
-  EXPECT_THROW(pool.parallel_for(100, [](std::size_t i, std::size_t) {
-                 if (i == 37) throw std::runtime_error("boom");
-               }),
+  EXPECT_THROW(pool.parallel_for(100,
+                                 [](std::size_t i, std::size_t) {
+                                   if (i == 37) throw std::runtime_error("boom");
+                                 }),
                std::runtime_error);
   // Still usable afterwards.
   std::atomic<int> n{0};

@@ -18,22 +18,14 @@ TEST(FiniteDifference, StencilsAreBinomial) {
 // Eq 3.5 for N = 4 and dt = 1, written out by hand.
 TEST(FiniteDifference, AccelerationMatrixByHand) {
   Eigen::MatrixXd expected(6, 4);
-  expected << 1, 0, 0, 0,
-             -2, 1, 0, 0,
-              1, -2, 1, 0,
-              0, 1, -2, 1,
-              0, 0, 1, -2,
-              0, 0, 0, 1;
+  expected << 1, 0, 0, 0, -2, 1, 0, 0, 1, -2, 1, 0, 0, 1, -2, 1, 0, 0, 1, -2, 0, 0, 0, 1;
   EXPECT_EQ(motif::difference_matrix(2, 4, 1.0), expected);
   EXPECT_TRUE(motif::difference_matrix(2, 4, 0.5).isApprox(expected / 0.25));
 }
 
 TEST(FiniteDifference, VelocityMatrixAndOffsetByHand) {
   Eigen::MatrixXd expected(4, 3);
-  expected << 1, 0, 0,
-             -1, 1, 0,
-              0, -1, 1,
-              0, 0, -1;
+  expected << 1, 0, 0, -1, 1, 0, 0, -1, 1, 0, 0, -1;
   EXPECT_EQ(motif::difference_matrix(1, 3, 1.0), expected);
   // Padded [s, t1, t2, t3, g]: velocities t1 - s, t2 - t1, t3 - t2, g - t3.
   EXPECT_EQ(motif::difference_offset(1, 3, 1.0, 2.0, 5.0), Eigen::Vector4d(-2, 0, 0, 5));
@@ -54,8 +46,7 @@ TEST(FiniteDifference, ApplyingToPaddedSequence) {
     Eigen::VectorXd direct(n + d);
     const Eigen::VectorXd st = motif::difference_stencil(d);
     for (Index m = 0; m < n + d; ++m) direct(m) = st.dot(padded.segment(m, d + 1)) / std::pow(dt, d);
-    const Eigen::VectorXd viaA = motif::difference_matrix(d, n, dt) * theta +
-                                 motif::difference_offset(d, n, dt, s, g);
+    const Eigen::VectorXd viaA = motif::difference_matrix(d, n, dt) * theta + motif::difference_offset(d, n, dt, s, g);
     EXPECT_TRUE(viaA.isApprox(direct, 1e-12)) << "order " << d;
   }
 }

@@ -37,8 +37,8 @@ Trajectory<Dof> quadratic_optimum(const Problem<Dof>& p, const QuadraticCost<Dof
   const Eigen::MatrixXd h = p.control_weight * cc.dense() + q.weight * Eigen::MatrixXd::Identity(n, n);
   Trajectory<Dof> x = q.target;
   for (Index d = 0; d < x.rows(); ++d) {
-    const Eigen::VectorXd rhs = q.weight * q.target.row(d).segment(1, n).transpose() -
-                                p.control_weight * cc.linear_term().row(d).transpose();
+    const Eigen::VectorXd rhs =
+        q.weight * q.target.row(d).segment(1, n).transpose() - p.control_weight * cc.linear_term().row(d).transpose();
     x.row(d).segment(1, n) = h.ldlt().solve(rhs).transpose();
   }
   x.col(0) = p.start;

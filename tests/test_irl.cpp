@@ -14,7 +14,8 @@ using motif::Index;
 namespace {
 
 // Examples whose demonstration is the best of K + 1 random candidates under w_true.
-std::vector<motif::IrlExample> optimal_demonstrations(const Eigen::VectorXd& w_true, int count, int k, std::uint64_t seed) {
+std::vector<motif::IrlExample> optimal_demonstrations(const Eigen::VectorXd& w_true, int count, int k,
+                                                      std::uint64_t seed) {
   motif::Xoshiro256 rng(seed);
   const Index f = w_true.size();
   std::vector<motif::IrlExample> out;
@@ -60,7 +61,8 @@ TEST(Irl, GradientMatchesCentralDifferences) {
       Eigen::VectorXd a = w, b = w;
       a(i) += h;
       b(i) -= h;
-      const double fd = (motif::irl_loss(examples, a, nullptr, include) - motif::irl_loss(examples, b, nullptr, include)) / (2 * h);
+      const double fd =
+          (motif::irl_loss(examples, a, nullptr, include) - motif::irl_loss(examples, b, nullptr, include)) / (2 * h);
       EXPECT_NEAR(g(i), fd, 1e-6 * std::max(1.0, std::abs(fd))) << include << " " << i;
     }
   }
@@ -102,8 +104,10 @@ TEST(Irl, RecoversSparseWeightsFromOptimalDemonstrations) {
   const double cosine = w.dot(w_true) / (w.norm() * w_true.norm());
   double irrelevant = 0.0, relevant = std::numeric_limits<double>::infinity();
   for (Index i = 0; i < 10; ++i) {
-    if (w_true(i) == 0.0) irrelevant = std::max(irrelevant, std::abs(w(i)));
-    else relevant = std::min(relevant, std::abs(w(i)));
+    if (w_true(i) == 0.0)
+      irrelevant = std::max(irrelevant, std::abs(w(i)));
+    else
+      relevant = std::min(relevant, std::abs(w(i)));
   }
   const auto test = optimal_demonstrations(w_true, 200, 20, 2);
   int picked = 0;
@@ -114,10 +118,11 @@ TEST(Irl, RecoversSparseWeightsFromOptimalDemonstrations) {
     return z;
   };
   const motif::IrlFit strong = motif::fit_irl(train, 16.0), plain = motif::fit_irl(train, 0.0);
-  std::printf("lambda %.4g (tried %zu): cosine %.4f, largest irrelevant |w| %.3f, smallest relevant %.3f, "
-              "%d/200 demonstrations picked; lambda 16: %d of 7 irrelevant zero; lambda 0: %d\n",
-              cv.lambda, cv.lambdas.size(), cosine, irrelevant, relevant, picked, zeros_among_irrelevant(strong.weights),
-              zeros_among_irrelevant(plain.weights));
+  std::printf(
+      "lambda %.4g (tried %zu): cosine %.4f, largest irrelevant |w| %.3f, smallest relevant %.3f, "
+      "%d/200 demonstrations picked; lambda 16: %d of 7 irrelevant zero; lambda 0: %d\n",
+      cv.lambda, cv.lambdas.size(), cosine, irrelevant, relevant, picked, zeros_among_irrelevant(strong.weights),
+      zeros_among_irrelevant(plain.weights));
   EXPECT_GT(cosine, 0.99);
   EXPECT_GE(picked, 180);
   EXPECT_LT(irrelevant, 0.1 * relevant);
@@ -141,14 +146,16 @@ TEST(Irl, CrossValidationWalksDownAndStopsWhenHeldOutLossRises) {
     EXPECT_GT(cv.held_out_loss.back(), *best);  // stopped on a rise
   }
   // Until then the held-out loss never rose.
-  for (std::size_t i = 0; i + 2 < cv.held_out_loss.size(); ++i) EXPECT_LE(cv.held_out_loss[i + 1], cv.held_out_loss[i]) << i;
+  for (std::size_t i = 0; i + 2 < cv.held_out_loss.size(); ++i)
+    EXPECT_LE(cv.held_out_loss[i + 1], cv.held_out_loss[i]) << i;
   EXPECT_LT(cv.lambda, 256.0);
 }
 
 TEST(Irl, BadInput) {
   const motif::IrlExample good{Eigen::VectorXd::Zero(3), Eigen::MatrixXd::Ones(4, 3)};
   EXPECT_THROW(motif::fit_irl({}, 1.0), std::invalid_argument);
-  EXPECT_THROW(motif::fit_irl({good, {Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Ones(4, 2)}}, 1.0), std::invalid_argument);
+  EXPECT_THROW(motif::fit_irl({good, {Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Ones(4, 2)}}, 1.0),
+               std::invalid_argument);
   EXPECT_THROW(motif::fit_irl({{Eigen::VectorXd::Zero(3), Eigen::MatrixXd::Ones(4, 2)}}, 1.0), std::invalid_argument);
   EXPECT_THROW(motif::fit_irl({{Eigen::VectorXd::Zero(3), Eigen::MatrixXd(0, 3)}}, 1.0), std::invalid_argument);
   motif::IrlExample nan = good;

@@ -52,7 +52,8 @@ TEST(LittleDog, LegInverseKinematicsRoundTrips) {
     // Far away, too close to the hip axis, NaN.
     EXPECT_TRUE(motif::robots::leg_inverse_kinematics(dog, l, Eigen::Vector3d(0.5, 0.5, -0.5), false).empty());
     EXPECT_TRUE(motif::robots::leg_inverse_kinematics(dog, l, c.joints[0].before.translation, false).empty());
-    EXPECT_THROW(motif::robots::leg_inverse_kinematics(dog, l, Eigen::Vector3d(std::nan(""), 0, 0)), std::invalid_argument);
+    EXPECT_THROW(motif::robots::leg_inverse_kinematics(dog, l, Eigen::Vector3d(std::nan(""), 0, 0)),
+                 std::invalid_argument);
   }
   EXPECT_EQ(reachable, 8000);
   EXPECT_GT(solutions, reachable);  // most points have more than one solution

@@ -6,13 +6,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <string_view>
-#include <vector>
-
 #include <motif/concepts/robot_model.hpp>
 #include <motif/core/check.hpp>
 #include <motif/robot/body.hpp>
 #include <motif/robot/chain.hpp>
+#include <string_view>
+#include <vector>
 
 namespace motif::test {
 
@@ -101,7 +100,8 @@ void inverse_dynamics(const FreeFlyer& f, const Eigen::MatrixBase<Q>&, const Eig
 
 /// Three spheres on the flyer's body: a rod along its x axis.
 inline std::vector<BodySphere> flyer_spheres() {
-  return {{1, Eigen::Vector3d(-0.3, 0, 0), 0.1}, {1, Eigen::Vector3d(0, 0, 0), 0.1}, {1, Eigen::Vector3d(0.3, 0, 0), 0.1}};
+  return {
+      {1, Eigen::Vector3d(-0.3, 0, 0), 0.1}, {1, Eigen::Vector3d(0, 0, 0), 0.1}, {1, Eigen::Vector3d(0.3, 0, 0), 0.1}};
 }
 
 /// The user's own analytic DistanceField: a ball obstacle.

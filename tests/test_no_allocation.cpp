@@ -4,10 +4,9 @@
 
 #include <atomic>
 #include <cstdlib>
-#include <new>
-
 #include <motif/optim/owlqn.hpp>
 #include <motif/policy/pi2.hpp>
+#include <new>
 
 #include "test_helpers.hpp"
 
@@ -21,8 +20,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 template <int Dof, class Exec>
 void expect_no_allocation_in_step(Exec& exec, int reuse) {

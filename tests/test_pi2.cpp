@@ -29,7 +29,8 @@ Eigen::MatrixXd gaussian_basis(Index n, Index b) {
   Eigen::MatrixXd g(n, b);
   for (Index t = 0; t < n; ++t) {
     for (Index i = 0; i < b; ++i) {
-      const double c = static_cast<double>(i) / static_cast<double>(b - 1), x = static_cast<double>(t) / static_cast<double>(n - 1);
+      const double c = static_cast<double>(i) / static_cast<double>(b - 1),
+                   x = static_cast<double>(t) / static_cast<double>(n - 1);
       g(t, i) = std::exp(-0.5 * std::pow((x - c) / 0.15, 2));
     }
     g.row(t) /= g.row(t).sum();

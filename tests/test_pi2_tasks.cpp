@@ -42,7 +42,8 @@ TEST(CompliantHand, HoldsPoseAndRealisesDesiredForceOnTable) {
   g.ki_force = 2.0;
   sim::ForceLoopState loop;
   for (int k = 0; k < 500; ++k) {
-    hand.control(m.get(), d.get(), start, sim::Quat::Identity(), sim::Vec6::Zero(), hand.measured_wrench(d.get()), g, loop);
+    hand.control(m.get(), d.get(), start, sim::Quat::Identity(), sim::Vec6::Zero(), hand.measured_wrench(d.get()), g,
+                 loop);
     mj_step(m.get(), d.get());
   }
   EXPECT_LT((hand.position(d.get()) - start).norm(), 1e-3);
@@ -83,7 +84,8 @@ TEST(DoorTask, ZeroForceReplayFailsAndPushingTheHandleDownOpensTheDoor) {
 
 TEST(DoorTask, EpisodesAreReproducibleAndDependOnTheirGenerator) {
   const DoorTask task(models + "/door.xml");
-  const Eigen::MatrixXd theta = pulse(Eigen::MatrixXd::Zero(6, DoorTask::steps), 2, -10.0, 0.5, 4.0, DoorTask::duration);
+  const Eigen::MatrixXd theta =
+      pulse(Eigen::MatrixXd::Zero(6, DoorTask::steps), 2, -10.0, 0.5, 4.0, DoorTask::duration);
   Eigen::VectorXd a(DoorTask::steps + 1), b(DoorTask::steps + 1), c(DoorTask::steps + 1);
   motif::Xoshiro256 r1(11), r2(11), r3(12);
   task.run(theta, r1, a);

@@ -83,4 +83,3 @@ TEST(Random, ZigguratNormalCdf) {
     EXPECT_NEAR(double(below[j]) / n, cdf, 0.0015) << "at " << grid[j];
   }
 }
-

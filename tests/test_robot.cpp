@@ -5,8 +5,8 @@
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <motif/core/random.hpp>
-#include <unsupported/Eigen/AutoDiff>
 #include <motif/robots/barrett_wam.hpp>
+#include <unsupported/Eigen/AutoDiff>
 
 #include "kdl_wam.hpp"
 
@@ -77,17 +77,19 @@ TEST(WamAgainstKdl, ToolPoseAndRollPitchYaw) {
     f.M.GetRPY(roll, pitch, yaw);
     const Eigen::Vector3d rpy = motif::roll_pitch_yaw(pose.linear());
     worst_rpy = std::max(worst_rpy, (rpy - Eigen::Vector3d(roll, pitch, yaw)).cwiseAbs().maxCoeff());
-    const Eigen::Matrix3d rebuilt = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
+    const Eigen::Matrix3d rebuilt =
+        (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     worst_rebuilt = std::max(worst_rebuilt, (rebuilt - pose.linear()).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst_pose, 1e-9);
   EXPECT_LT(worst_rpy, 1e-9);
   EXPECT_LT(worst_rebuilt, 1e-12);
   // Gimbal lock: pitch +pi/2, roll folded into yaw.
-  const Eigen::Matrix3d locked = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
-                                  Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY())).toRotationMatrix();
+  const Eigen::Matrix3d locked =
+      (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
   const Eigen::Vector3d rpy = motif::roll_pitch_yaw(locked);
   EXPECT_EQ(rpy.x(), 0.0);
   EXPECT_NEAR(rpy.y(), 0.5 * M_PI, 1e-12);
@@ -122,7 +124,8 @@ TEST(WamAgainstKdl, Jacobian) {
         motif::ChainData<7> dp, dm;
         motif::forward_kinematics(wam.chain, qp, dp);
         motif::forward_kinematics(wam.chain, qm, dm);
-        const Eigen::Vector3d fd = ((dp.rotation[4] * local + dp.origin[4]) - (dm.rotation[4] * local + dm.origin[4])) / (2 * h);
+        const Eigen::Vector3d fd =
+            ((dp.rotation[4] * local + dp.origin[4]) - (dm.rotation[4] * local + dm.origin[4])) / (2 * h);
         worst_fd = std::max(worst_fd, (fd - jac.block<3, 1>(0, i)).cwiseAbs().maxCoeff());
       }
     }
@@ -174,8 +177,8 @@ TEST(Wam, MassMatrixConsistentWithInverseDynamics) {
       qdd(i) = 2 * g.uniform() - 1;
     }
     motif::inverse_dynamics(wam.chain, q, qd, qdd, Eigen::Vector3d(0, 0, -9.81), data, tau);
-    motif::inverse_dynamics(wam.chain, q, qd, Eigen::Matrix<double, 7, 1>::Zero().eval(),
-                            Eigen::Vector3d(0, 0, -9.81), data, bias);
+    motif::inverse_dynamics(wam.chain, q, qd, Eigen::Matrix<double, 7, 1>::Zero().eval(), Eigen::Vector3d(0, 0, -9.81),
+                            data, bias);
     EXPECT_LT((m * qdd + bias - tau).cwiseAbs().maxCoeff(), 1e-10);
   }
 }
@@ -271,14 +274,16 @@ TEST(Chain, FloatScalarFollowsDouble) {
   double worst_fk = 0.0, worst_tau = 0.0;
   for (int n = 0; n < 100; ++n) {
     const auto q = random_q(g, wam);
-    const Eigen::Matrix<double, 7, 1> qd = Eigen::Matrix<double, 7, 1>::Random(), qdd = Eigen::Matrix<double, 7, 1>::Random();
+    const Eigen::Matrix<double, 7, 1> qd = Eigen::Matrix<double, 7, 1>::Random(),
+                                      qdd = Eigen::Matrix<double, 7, 1>::Random();
     motif::forward_kinematics(wam.chain, q, dd);
     motif::forward_kinematics(chain, q.cast<float>(), df);
     worst_fk = std::max(worst_fk, (df.origin[6].cast<double>() - dd.origin[6]).norm());
     Eigen::Matrix<double, 7, 1> td;
     Eigen::Matrix<float, 7, 1> tf;
     motif::inverse_dynamics(wam.chain, q, qd, qdd, Eigen::Vector3d(0, 0, -9.81), dd, td);
-    motif::inverse_dynamics(chain, q.cast<float>(), qd.cast<float>(), qdd.cast<float>(), Eigen::Vector3f(0, 0, -9.81f), df, tf);
+    motif::inverse_dynamics(chain, q.cast<float>(), qd.cast<float>(), qdd.cast<float>(), Eigen::Vector3f(0, 0, -9.81f),
+                            df, tf);
     worst_tau = std::max(worst_tau, (tf.cast<double>() - td).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst_fk, 1e-5);
@@ -306,7 +311,8 @@ TEST(Chain, AutodiffScalarGivesJacobianAndMassMatrix) {
     motif::forward_kinematics(wam.chain, q, dd);
     Eigen::Matrix<double, 6, 7> jac;
     motif::jacobian(wam.chain, dd, 7, wam.tool.translation, jac);
-    for (int r = 0; r < 3; ++r) worst_jac = std::max(worst_jac, (tool(r).derivatives().transpose() - jac.row(r)).cwiseAbs().maxCoeff());
+    for (int r = 0; r < 3; ++r)
+      worst_jac = std::max(worst_jac, (tool(r).derivatives().transpose() - jac.row(r)).cwiseAbs().maxCoeff());
 
     // tau is linear in qdd with slope M(q): seed the accelerations instead.
     Eigen::Matrix<Ad, 7, 1> qc, qdd, tau;
@@ -317,12 +323,12 @@ TEST(Chain, AutodiffScalarGivesJacobianAndMassMatrix) {
     motif::inverse_dynamics(chain, qc, zero, qdd, motif::Vector3<Ad>(Ad(0.0), Ad(0.0), Ad(-9.81)), da, tau);
     Eigen::Matrix<double, 7, 7> mass;
     motif::mass_matrix(wam.chain, q, dd, mass);
-    for (Index r = 0; r < 7; ++r) worst_mass = std::max(worst_mass, (tau(r).derivatives().transpose() - mass.row(r)).cwiseAbs().maxCoeff());
+    for (Index r = 0; r < 7; ++r)
+      worst_mass = std::max(worst_mass, (tau(r).derivatives().transpose() - mass.row(r)).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst_jac, 1e-12);
   EXPECT_LT(worst_mass, 1e-10);
 }
-
 
 // Prismatic joints and a moved base against KDL: a 5-joint chain mixing revolute and
 // prismatic joints on tilted axes, URDF-style origins, on a rotated and shifted base.
@@ -339,7 +345,8 @@ MixedChain mixed_chain() {
   c.base.rotation = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   c.base.translation = Eigen::Vector3d(0.1, -0.2, 0.3);
   const Eigen::Vector3d axes[5] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d(1, 0, 1).normalized(),
-                                   Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 1, 1).normalized(), Eigen::Vector3d::UnitX()};
+                                   Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 1, 1).normalized(),
+                                   Eigen::Vector3d::UnitX()};
   const bool prismatic[5] = {false, true, false, true, false};
   // KDL: a fixed segment for the base, then per joint a fixed origin and the joint itself.
   KDL::Frame base;
@@ -351,11 +358,12 @@ MixedChain mixed_chain() {
   for (std::size_t i = 0; i < 5; ++i) {
     motif::Joint& j = c.joints[i];
     j.before.translation = Eigen::Vector3d(0.05 * double(i), 0.1, 0.2 - 0.03 * double(i));
-    j.before.rotation = Eigen::AngleAxisd(0.3 * double(i + 1), Eigen::Vector3d(0.2, 1, -0.4).normalized()).toRotationMatrix();
+    j.before.rotation =
+        Eigen::AngleAxisd(0.3 * double(i + 1), Eigen::Vector3d(0.2, 1, -0.4).normalized()).toRotationMatrix();
     j.axis = axes[i];
     j.type = prismatic[i] ? motif::JointType::Prismatic : motif::JointType::Revolute;
-    c.links[i] = motif::LinkInertia::from(0.5 + 0.2 * double(i), Eigen::Vector3d(0.02, -0.01 * double(i), 0.05), 0.01, 0.012,
-                                          0.008, 0.001, -0.0005, 0.0002);
+    c.links[i] = motif::LinkInertia::from(0.5 + 0.2 * double(i), Eigen::Vector3d(0.02, -0.01 * double(i), 0.05), 0.01,
+                                          0.012, 0.008, 0.001, -0.0005, 0.0002);
     KDL::Frame origin;
     for (int r = 0; r < 3; ++r) {
       origin.p(r) = j.before.translation(r);
@@ -365,10 +373,11 @@ MixedChain mixed_chain() {
     const motif::LinkInertia& L = c.links[i];
     // KDL's joint sits at `origin` in the parent with its axis in the parent's frame there.
     const KDL::Joint kj(origin.p, origin.M * axis, prismatic[i] ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
-    m.kdl.addSegment(KDL::Segment(kj, origin,
-                                  KDL::RigidBodyInertia(L.mass, KDL::Vector(L.com.x(), L.com.y(), L.com.z()),
-                                                        KDL::RotationalInertia(L.inertia(0, 0), L.inertia(1, 1), L.inertia(2, 2),
-                                                                               L.inertia(0, 1), L.inertia(0, 2), L.inertia(1, 2)))));
+    m.kdl.addSegment(
+        KDL::Segment(kj, origin,
+                     KDL::RigidBodyInertia(L.mass, KDL::Vector(L.com.x(), L.com.y(), L.com.z()),
+                                           KDL::RotationalInertia(L.inertia(0, 0), L.inertia(1, 1), L.inertia(2, 2),
+                                                                  L.inertia(0, 1), L.inertia(0, 2), L.inertia(1, 2)))));
   }
   c.lower = Eigen::Matrix<double, 5, 1>::Constant(-1.5);
   c.upper = Eigen::Matrix<double, 5, 1>::Constant(1.5);

@@ -105,8 +105,8 @@ TYPED_TEST(RobotModelSeam, PlansAroundABallTheStraightLineHits) {
   const BallField field = C::field();
   motif::ArmPlanningParameters params;
   params.waypoints = 60;
-  const motif::ArmPlanner<Robot, BallField> planner(robot, C::spheres(), field,
-                                                    motif::UprightViolation<Robot>(robot, 1, motif::RigidTransform{}), params);
+  const motif::ArmPlanner<Robot, BallField> planner(
+      robot, C::spheres(), field, motif::UprightViolation<Robot>(robot, 1, motif::RigidTransform{}), params);
   const auto straight = planner.problem(C::start(), C::goal()).minimum_control();
   ASSERT_FALSE(planner.valid(straight)) << "the straight line must hit the ball";
   motif::StompParameters stomp;

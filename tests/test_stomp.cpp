@@ -81,14 +81,13 @@ TEST_P(StompConvex, DescendsToAnalyticOptimum) {
     }
     EXPECT_LE(next, prev * (1 + 1e-3)) << "block at " << b;
   }
-    // Endpoints never move.
+  // Endpoints never move.
   EXPECT_EQ(r.trajectory.col(0), p.start);
   EXPECT_EQ(r.trajectory.col(p.waypoints + 1), p.goal);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scaling, StompConvex,
-                         ::testing::Values(motif::ProbabilityScaling::Global,
-                                           motif::ProbabilityScaling::PerTimestep));
+                         ::testing::Values(motif::ProbabilityScaling::Global, motif::ProbabilityScaling::PerTimestep));
 
 // Spread weighting moves timesteps with equal rollout costs less: on the convex problem it
 // still descends, only more slowly.
@@ -221,7 +220,8 @@ TEST(Stomp, RolloutReuseKeepsAtMostConfiguredAndReevaluates) {
   std::vector<double> first_costs;
   for (int k = 0; k < 6; ++k) {
     cost.QuadraticCost<2>::evaluate(after_first[static_cast<std::size_t>(k)], p.dt(), c);
-    first_costs.push_back(c.sum() + p.control_weight * stomp.control_cost().value(after_first[static_cast<std::size_t>(k)]));
+    first_costs.push_back(c.sum() +
+                          p.control_weight * stomp.control_cost().value(after_first[static_cast<std::size_t>(k)]));
   }
   std::vector<double> sorted = first_costs;
   std::sort(sorted.begin(), sorted.end());
@@ -251,13 +251,13 @@ TEST(Stomp, CallbackStopsAndToleranceConverges) {
   motif::StompParameters sp;
   motif::Stomp<2, QuadraticCost<2>> stomp(p, q, sp);
   int seen = 0;
-  const auto r = stomp.solve(p.straight_line(), 1, motif::SequentialExecutor{},
-                             [&](const motif::IterationInfo<2>& info) {
-                               ++seen;
-                               EXPECT_EQ(info.iteration, seen);
-                               EXPECT_NE(info.sigma, nullptr);
-                               return info.iteration == 7 ? motif::Control::Stop : motif::Control::Continue;
-                             });
+  const auto r =
+      stomp.solve(p.straight_line(), 1, motif::SequentialExecutor{}, [&](const motif::IterationInfo<2>& info) {
+        ++seen;
+        EXPECT_EQ(info.iteration, seen);
+        EXPECT_NE(info.sigma, nullptr);
+        return info.iteration == 7 ? motif::Control::Stop : motif::Control::Continue;
+      });
   EXPECT_EQ(r.status, motif::Status::Cancelled);
   EXPECT_EQ(r.iterations, 7);
   EXPECT_EQ(r.sigma_history.size(), 7u);

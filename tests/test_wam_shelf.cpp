@@ -14,7 +14,8 @@ TEST(WamShelf, SevenCabinetsReachableTheRestReported) {
   ASSERT_EQ(world.cabinets.size(), 15u);
   const motif::CollisionScene scene = shelf::make_scene(world);
   const motif::SignedDistanceField field = shelf::make_field(world, scene);
-  const Planner planner(wam.chain, wam.spheres, field, motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp));
+  const Planner planner(wam.chain, wam.spheres, field,
+                        motif::UprightViolation<motif::SerialChain<7>>(wam.chain, 7, wam.grasp));
   const auto goals = shelf::find_goals(wam, planner, scene, world);
   std::vector<std::size_t> reachable;
   for (std::size_t c = 0; c < goals.size(); ++c) {
@@ -34,8 +35,9 @@ TEST(WamShelf, SevenCabinetsReachableTheRestReported) {
   const motif::ArmPlan<7> plan =
       planner.plan_stomp(goals[reachable.front()]->q, goals[reachable.back()]->q, shelf::stomp_parameters(false), 3);
   ASSERT_TRUE(plan.valid);
-  EXPECT_FALSE(motif::trajectory_collision_free(wam.chain, wam.capsules, planner.problem(goals[reachable.front()]->q,
-                                                goals[reachable.back()]->q).minimum_control(), scene))
+  EXPECT_FALSE(motif::trajectory_collision_free(
+      wam.chain, wam.capsules,
+      planner.problem(goals[reachable.front()]->q, goals[reachable.back()]->q).minimum_control(), scene))
       << "the straight line should cross the shelf";
   EXPECT_TRUE(motif::trajectory_collision_free(wam.chain, wam.capsules, plan.trajectory, scene, 0.01));
 }

@@ -4,11 +4,12 @@
 // interpolated finely enough that a fast motion cannot tunnel through a thin plank.
 #pragma once
 
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
 #include <limits>
 #include <memory>
 #include <type_traits>
@@ -210,15 +211,20 @@ bool robot_collides(const Robot& chain, const std::vector<LinkCapsule>& capsules
 /// index (fractional) through `where_hit` if given.
 template <RobotModel Robot, int Dof = Robot::compile_time_dof>
 bool trajectory_collision_free(const Robot& chain, const std::vector<LinkCapsule>& capsules,
-                               const std::type_identity_t<Trajectory<Dof>>& x, const CollisionScene& scene, double max_joint_step = 0.01,
-                               double* where_hit = nullptr) {
+                               const std::type_identity_t<Trajectory<Dof>>& x, const CollisionScene& scene,
+                               double max_joint_step = 0.01, double* where_hit = nullptr) {
   detail::require_positive("motif::trajectory_collision_free", "max_joint_step", max_joint_step);
   detail::require_finite("motif::trajectory_collision_free", "x", x);
   for (Index t = 0; t < x.cols(); ++t) {
-    const Index steps = t == 0 ? 1 : std::max<Index>(1, static_cast<Index>(std::ceil((x.col(t) - x.col(t - 1)).cwiseAbs().maxCoeff() / max_joint_step)));
+    const Index steps =
+        t == 0
+            ? 1
+            : std::max<Index>(
+                  1, static_cast<Index>(std::ceil((x.col(t) - x.col(t - 1)).cwiseAbs().maxCoeff() / max_joint_step)));
     for (Index s = (t == 0 ? 0 : 1); s <= (t == 0 ? 0 : steps); ++s) {
       const double a = t == 0 ? 1.0 : double(s) / double(steps);
-      const JointVector<Dof> q = t == 0 ? JointVector<Dof>(x.col(0)) : JointVector<Dof>((1 - a) * x.col(t - 1) + a * x.col(t));
+      const JointVector<Dof> q =
+          t == 0 ? JointVector<Dof>(x.col(0)) : JointVector<Dof>((1 - a) * x.col(t - 1) + a * x.col(t));
       if (robot_collides(chain, capsules, q, scene)) {
         if (where_hit) *where_hit = t == 0 ? 0.0 : double(t - 1) + a;
         return false;

@@ -41,38 +41,40 @@
 namespace motif {
 
 template <class M>
-concept RobotModel =
-    requires { typename M::Scalar; typename M::Data; { M::compile_time_dof } -> std::convertible_to<int>; } &&
-    requires(const M& m, typename M::Data& d, const typename M::Data& cd,
-             const JointVector<M::compile_time_dof, typename M::Scalar>& q, Index link,
-             const Eigen::Matrix<typename M::Scalar, 3, 1>& p,
-             Eigen::Matrix<typename M::Scalar, 3, M::compile_time_dof>& jac) {
-      { m.dof() } -> std::convertible_to<Index>;
-      { m.link_count() } -> std::convertible_to<Index>;
-      { m.make_data() } -> std::same_as<typename M::Data>;
-      { m.lower_limits() } -> std::convertible_to<JointVector<M::compile_time_dof, typename M::Scalar>>;
-      { m.upper_limits() } -> std::convertible_to<JointVector<M::compile_time_dof, typename M::Scalar>>;
-      forward_kinematics(m, q, d);
-      { link_point(m, cd, link, p) } -> std::convertible_to<Eigen::Matrix<typename M::Scalar, 3, 1>>;
-      point_jacobian(m, cd, link, p, jac);
-    };
+concept RobotModel = requires {
+  typename M::Scalar;
+  typename M::Data;
+  { M::compile_time_dof } -> std::convertible_to<int>;
+}
+&&requires(const M& m, typename M::Data& d, const typename M::Data& cd,
+           const JointVector<M::compile_time_dof, typename M::Scalar>& q, Index link,
+           const Eigen::Matrix<typename M::Scalar, 3, 1>& p,
+           Eigen::Matrix<typename M::Scalar, 3, M::compile_time_dof>& jac) {
+  { m.dof() } -> std::convertible_to<Index>;
+  { m.link_count() } -> std::convertible_to<Index>;
+  { m.make_data() } -> std::same_as<typename M::Data>;
+  { m.lower_limits() } -> std::convertible_to<JointVector<M::compile_time_dof, typename M::Scalar>>;
+  { m.upper_limits() } -> std::convertible_to<JointVector<M::compile_time_dof, typename M::Scalar>>;
+  forward_kinematics(m, q, d);
+  { link_point(m, cd, link, p) } -> std::convertible_to<Eigen::Matrix<typename M::Scalar, 3, 1>>;
+  point_jacobian(m, cd, link, p, jac);
+};
 
 template <class M>
-concept FrameModel = RobotModel<M> && requires(const M& m, const typename M::Data& cd, Index link,
-                                               const Eigen::Matrix<typename M::Scalar, 3, 1>& p,
-                                               Eigen::Matrix<typename M::Scalar, 6, M::compile_time_dof>& jac6) {
+concept FrameModel = RobotModel<M> &&
+    requires(const M& m, const typename M::Data& cd, Index link, const Eigen::Matrix<typename M::Scalar, 3, 1>& p,
+             Eigen::Matrix<typename M::Scalar, 6, M::compile_time_dof>& jac6) {
   { link_pose(m, cd, link) } -> std::convertible_to<Eigen::Transform<typename M::Scalar, 3, Eigen::Isometry>>;
   jacobian(m, cd, link, p, jac6);
 };
 
 template <class M>
-concept DynamicsModel =
-    RobotModel<M> && requires(const M& m, typename M::Data& d,
-                              const JointVector<M::compile_time_dof, typename M::Scalar>& q,
-                              const Eigen::Matrix<typename M::Scalar, 3, 1>& gravity,
-                              JointVector<M::compile_time_dof, typename M::Scalar>& tau) {
-      inverse_dynamics(m, q, q, q, gravity, d, tau);
-    };
+concept DynamicsModel = RobotModel<M> &&
+    requires(const M& m, typename M::Data& d, const JointVector<M::compile_time_dof, typename M::Scalar>& q,
+             const Eigen::Matrix<typename M::Scalar, 3, 1>& gravity,
+             JointVector<M::compile_time_dof, typename M::Scalar>& tau) {
+  inverse_dynamics(m, q, q, q, gravity, d, tau);
+};
 
 /// Checks a model once at an algorithm's entry (its own validate(), if it has one).
 template <RobotModel M>

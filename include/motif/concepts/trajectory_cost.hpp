@@ -75,66 +75,64 @@ using workspace_t = typename detail::workspace_of<C>::type;
 
 template <class C>
 workspace_t<C> make_workspace_for(const C& cost) {
-  if constexpr (HasWorkspace<C>) return cost.make_workspace();
-  else return {};
+  if constexpr (HasWorkspace<C>)
+    return cost.make_workspace();
+  else
+    return {};
 }
 
 template <class C, int Dof>
-concept TrajectoryCost =
-    requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> out) {
-      { c.evaluate(x, dt, out) };
-    } ||
-    (HasWorkspace<C> && requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> out,
-                                 workspace_t<C>& ws) {
-      { c.evaluate(x, dt, out, ws) };
-    });
+concept TrajectoryCost = requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> out) {
+  {c.evaluate(x, dt, out)};
+}
+|| (HasWorkspace<C> && requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> out,
+                                workspace_t<C>& ws) { {c.evaluate(x, dt, out, ws)}; });
 
 template <class C, int Dof>
-concept DifferentiableCost =
-    TrajectoryCost<C, Dof> &&
-    (requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> g) {
-      { c.gradient(x, dt, g) } -> std::convertible_to<double>;
-    } ||
-     (HasWorkspace<C> && requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> g,
-                                  workspace_t<C>& ws) {
-       { c.gradient(x, dt, g, ws) } -> std::convertible_to<double>;
-     }));
+concept DifferentiableCost = TrajectoryCost<C, Dof> &&(requires(const C& c, const Trajectory<Dof>& x, double dt,
+                                                                Eigen::Ref<Trajectory<Dof>> g) {
+  { c.gradient(x, dt, g) } -> std::convertible_to<double>;
+} || (HasWorkspace<C> &&
+      requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> g, workspace_t<C>& ws) {
+        { c.gradient(x, dt, g, ws) } -> std::convertible_to<double>;
+      }));
 
 template <class C, int Dof>
-concept FeatureCost =
-    TrajectoryCost<C, Dof> && requires(const C& c) {
-      { c.feature_count() } -> std::convertible_to<Index>;
-    } &&
-    (requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f) {
-      { c.features(x, dt, f) };
-    } ||
-     (HasWorkspace<C> && requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f,
-                                  workspace_t<C>& ws) {
-       { c.features(x, dt, f, ws) };
-     }));
+concept FeatureCost = TrajectoryCost<C, Dof> && requires(const C& c) {
+  { c.feature_count() } -> std::convertible_to<Index>;
+} &&(requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f) {
+  {c.features(x, dt, f)};
+} || (HasWorkspace<C> && requires(const C& c, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f,
+                                  workspace_t<C>& ws) { {c.features(x, dt, f, ws)}; }));
 
 /// Per-column cost of x into `out`, with the cost's workspace if it has one.
 template <int Dof, class C>
 void evaluate_cost(const C& cost, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> out,
                    workspace_t<C>& ws) {
-  if constexpr (requires { cost.evaluate(x, dt, out, ws); }) cost.evaluate(x, dt, out, ws);
-  else cost.evaluate(x, dt, out);
+  if constexpr (requires { cost.evaluate(x, dt, out, ws); })
+    cost.evaluate(x, dt, out, ws);
+  else
+    cost.evaluate(x, dt, out);
 }
 
 /// Summed cost of x; its gradient by every entry of x into `grad`.
 template <int Dof, class C>
 double cost_gradient(const C& cost, const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad,
                      workspace_t<C>& ws) {
-  if constexpr (requires { cost.gradient(x, dt, grad, ws); }) return cost.gradient(x, dt, grad, ws);
-  else return cost.gradient(x, dt, grad);
+  if constexpr (requires { cost.gradient(x, dt, grad, ws); })
+    return cost.gradient(x, dt, grad, ws);
+  else
+    return cost.gradient(x, dt, grad);
 }
 
 /// Unweighted features of x (feature_count() x columns) into `f`.
 template <int Dof, class C>
 void cost_features(const C& cost, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f,
                    workspace_t<C>& ws) {
-  if constexpr (requires { cost.features(x, dt, f, ws); }) cost.features(x, dt, f, ws);
-  else cost.features(x, dt, f);
+  if constexpr (requires { cost.features(x, dt, f, ws); })
+    cost.features(x, dt, f, ws);
+  else
+    cost.features(x, dt, f);
 }
 
 /// Calls cost.project(x) when the cost has that hook; otherwise leaves x alone.

@@ -14,7 +14,6 @@
 
 #include "motif/core/config.hpp"
 
-
 namespace motif {
 
 /// SplitMix64 finaliser: a bijective 64-bit mixer.
@@ -58,17 +57,13 @@ class Xoshiro256 {
   double uniform() noexcept { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
 
  private:
-  static constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept {
-    return (x << k) | (x >> (64 - k));
-  }
+  static constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
   std::array<std::uint64_t, 4> s_{};
 };
 
 /// The stream of one rollout: independent of thread count and evaluation order.
-inline Xoshiro256 rollout_stream(std::uint64_t seed, std::uint64_t iteration,
-                                 std::uint64_t rollout) noexcept {
-  const std::uint64_t key =
-      mix64(mix64(seed ^ 0x6a09e667f3bcc909ULL) + 0x9e3779b97f4a7c15ULL * (iteration + 1));
+inline Xoshiro256 rollout_stream(std::uint64_t seed, std::uint64_t iteration, std::uint64_t rollout) noexcept {
+  const std::uint64_t key = mix64(mix64(seed ^ 0x6a09e667f3bcc909ULL) + 0x9e3779b97f4a7c15ULL * (iteration + 1));
   return Xoshiro256(mix64(key ^ (0xbb67ae8584caa73bULL * (rollout + 1))));
 }
 
@@ -76,11 +71,11 @@ namespace detail {
 
 struct ZigguratTables {
   static constexpr int layers = 256;
-  static constexpr double r = 3.6541528853610088;   // start of the tail
-  static constexpr double v = 4.92867323399e-3;     // area of every layer
-  std::array<double, layers + 1> x{};      // layer edges, x[0] = v / f(r) (base strip width)
-  std::array<double, layers> ratio{};      // x[i+1] / x[i]: the always-accept fraction
-  std::array<double, layers + 1> f{};      // exp(-x^2 / 2) at the edges
+  static constexpr double r = 3.6541528853610088;  // start of the tail
+  static constexpr double v = 4.92867323399e-3;    // area of every layer
+  std::array<double, layers + 1> x{};              // layer edges, x[0] = v / f(r) (base strip width)
+  std::array<double, layers> ratio{};              // x[i+1] / x[i]: the always-accept fraction
+  std::array<double, layers + 1> f{};              // exp(-x^2 / 2) at the edges
 
   ZigguratTables() noexcept {
     const auto pdf = [](double t) { return std::exp(-0.5 * t * t); };

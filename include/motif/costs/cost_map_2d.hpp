@@ -33,13 +33,13 @@ struct Ellipse {
 
 class CostMap2D {
  public:
-  static constexpr std::array<std::string_view, 8> map_names = {
-      "OFFSET", "OFFSET-BOOL", "CENTERED", "CENTERED-BOOL",
-      "MAZE",   "MAZE-BOOL",   "SADDLE",   "SADDLE-BOOL"};
+  static constexpr std::array<std::string_view, 8> map_names = {"OFFSET", "OFFSET-BOOL", "CENTERED", "CENTERED-BOOL",
+                                                                "MAZE",   "MAZE-BOOL",   "SADDLE",   "SADDLE-BOOL"};
 
-  CostMap2D(std::vector<Ellipse> ellipses, bool boolean, double bound_penalty = 100.0,
-            double gradient_step = 0.002)
-      : ellipses_(std::move(ellipses)), boolean_(boolean), bound_penalty_(bound_penalty),
+  CostMap2D(std::vector<Ellipse> ellipses, bool boolean, double bound_penalty = 100.0, double gradient_step = 0.002)
+      : ellipses_(std::move(ellipses)),
+        boolean_(boolean),
+        bound_penalty_(bound_penalty),
         gradient_step_(gradient_step) {
     constexpr std::string_view where = "motif::CostMap2D";
     for (const auto& e : ellipses_) {
@@ -61,11 +61,11 @@ class CostMap2D {
     if (base == "OFFSET") return CostMap2D({e(0.6, 0.4, 0.5, 0.5)}, boolean);
     if (base == "CENTERED") return CostMap2D({e(0.5, 0.5, 0.3, 0.3)}, boolean);
     if (base == "MAZE") return CostMap2D({e(0.3, 0.0, 0.1, 0.7), e(0.7, 1.0, 0.1, 0.7)}, boolean);
-    if (base == "SADDLE")
-      return CostMap2D({e(0.57, 0.43, 0.2, 0.2), e(0.43, 0.57, 0.2, 0.2)}, boolean);
+    if (base == "SADDLE") return CostMap2D({e(0.57, 0.43, 0.2, 0.2), e(0.43, 0.57, 0.2, 0.2)}, boolean);
     detail::fail_argument("motif::CostMap2D::named", "name",
                           "must be one of OFFSET, CENTERED, MAZE, SADDLE (optionally with "
-                          "-BOOL), got '" + std::string(name) + "'");
+                          "-BOOL), got '" +
+                              std::string(name) + "'");
   }
 
   const std::vector<Ellipse>& ellipses() const noexcept { return ellipses_; }

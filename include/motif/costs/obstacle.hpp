@@ -31,7 +31,8 @@ namespace motif {
 
 template <RobotModel Robot, DistanceField Field>
 class ObstacleCost {
-  static_assert(std::is_same_v<typename Robot::Scalar, double>, "motif::ObstacleCost needs a double-valued robot model");
+  static_assert(std::is_same_v<typename Robot::Scalar, double>,
+                "motif::ObstacleCost needs a double-valued robot model");
 
  public:
   static constexpr int Dof = Robot::compile_time_dof;

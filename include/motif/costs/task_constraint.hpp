@@ -90,8 +90,10 @@ class TaskConstraintCost {
  private:
   auto violations(const Trajectory<Dof>& x, Index t, Workspace& ws) const {
     ws.q = x.col(t);
-    if constexpr (HasWorkspace<Violation>) return violation_(static_cast<const JointVector<Dof>&>(ws.q), ws.violation);
-    else return violation_(static_cast<const JointVector<Dof>&>(ws.q));
+    if constexpr (HasWorkspace<Violation>)
+      return violation_(static_cast<const JointVector<Dof>&>(ws.q), ws.violation);
+    else
+      return violation_(static_cast<const JointVector<Dof>&>(ws.q));
   }
   double column(const Trajectory<Dof>& x, Index t, Workspace& ws) const {
     return (violations(x, t, ws).cwiseAbs().array() - deadband_).cwiseMax(0.0).sum();
@@ -132,9 +134,9 @@ class UprightViolation {
 
 template <FrameModel Robot>
 TaskConstraintCost<Robot::compile_time_dof, UprightViolation<Robot>> upright_constraint(const Robot& robot, Index link,
-                                                                                         const RigidTransform& offset) {
-  return TaskConstraintCost<Robot::compile_time_dof, UprightViolation<Robot>>(UprightViolation<Robot>(robot, link, offset),
-                                                                                robot.dof());
+                                                                                        const RigidTransform& offset) {
+  return TaskConstraintCost<Robot::compile_time_dof, UprightViolation<Robot>>(
+      UprightViolation<Robot>(robot, link, offset), robot.dof());
 }
 
 }  // namespace motif

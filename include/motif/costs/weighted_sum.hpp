@@ -37,28 +37,31 @@ struct SignedWeights {
 
 /// A term that gives several feature rows: feature_count() and features(x, dt, f[, ws]).
 template <class T, int Dof>
-concept FeatureRows =
-    requires(const T& t) {
-      { t.feature_count() } -> std::convertible_to<Index>;
-    } &&
-    (requires(const T& t, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f) { t.features(x, dt, f); } ||
-     requires(const T& t, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f, workspace_t<T>& ws) {
-       t.features(x, dt, f, ws);
-     });
+concept FeatureRows = requires(const T& t) {
+  { t.feature_count() } -> std::convertible_to<Index>;
+}
+&&(
+    requires(const T& t, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f) {
+      t.features(x, dt, f);
+    } ||
+    requires(const T& t, const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f, workspace_t<T>& ws) {
+      t.features(x, dt, f, ws);
+    });
 
 /// A term whose gradient a WeightedSum can take: a one-row DifferentiableCost, or a term of
 /// several rows with weighted_gradient(x, dt, w, grad) (summed cost w . features, gradient).
 template <class T, int Dof>
-concept WeightedGradientTerm =
-    (FeatureRows<T, Dof> && requires(const T& t, const Trajectory<Dof>& x, double dt, const Eigen::VectorXd& w,
-                                     Eigen::Ref<Trajectory<Dof>> g) {
-      { t.weighted_gradient(x, dt, w, g) } -> std::convertible_to<double>;
-    }) || (!FeatureRows<T, Dof> && DifferentiableCost<T, Dof>);
+concept WeightedGradientTerm = (FeatureRows<T, Dof> &&
+                                requires(const T& t, const Trajectory<Dof>& x, double dt, const Eigen::VectorXd& w,
+                                         Eigen::Ref<Trajectory<Dof>> g) {
+                                  { t.weighted_gradient(x, dt, w, g) } -> std::convertible_to<double>;
+                                }) ||
+                               (!FeatureRows<T, Dof> && DifferentiableCost<T, Dof>);
 
 template <int Dof, class Policy, class... Terms>
 class BasicWeightedSum {
   static_assert(sizeof...(Terms) > 0, "motif::WeightedSum needs at least one term");
-  static_assert(((TrajectoryCost<Terms, Dof> || FeatureRows<Terms, Dof>) && ...),
+  static_assert(((TrajectoryCost<Terms, Dof> || FeatureRows<Terms, Dof>)&&...),
                 "motif::WeightedSum: every term must have `void evaluate(const motif::Trajectory<Dof>&, "
                 "double dt, Eigen::Ref<Eigen::VectorXd> cost) const` or feature_count() and features()");
 
@@ -79,14 +82,17 @@ class BasicWeightedSum {
 
   BasicWeightedSum(Eigen::VectorXd weights, Terms... terms) : terms_(std::move(terms)...) {
     offsets_[0] = 0;
-    for_each_term([&](const auto& term, Index i) { offsets_[static_cast<std::size_t>(i) + 1] = offsets_[static_cast<std::size_t>(i)] + rows_of(term); });
+    for_each_term([&](const auto& term, Index i) {
+      offsets_[static_cast<std::size_t>(i) + 1] = offsets_[static_cast<std::size_t>(i)] + rows_of(term);
+    });
     set_weights(std::move(weights));
   }
 
   Workspace make_workspace() const {
     return [&]<std::size_t... I>(std::index_sequence<I...>) {
       return Workspace{std::tuple<workspace_t<Terms>...>(make_workspace_for(std::get<I>(terms_))...), {}, {}, {}};
-    }(std::index_sequence_for<Terms...>{});
+    }
+    (std::index_sequence_for<Terms...>{});
   }
 
   const Eigen::VectorXd& weights() const noexcept { return weights_; }
@@ -97,8 +103,9 @@ class BasicWeightedSum {
     if constexpr (!Policy::allows_negative)
       for (Index i = 0; i < w.size(); ++i)
         if (w(i) < 0.0)
-          detail::fail_argument(where, "weights", "must be non-negative (use SignedWeightedSum for learned weights), but entry " +
-                                                      detail::describe(i) + " is " + detail::describe(w(i)));
+          detail::fail_argument(where, "weights",
+                                "must be non-negative (use SignedWeightedSum for learned weights), but entry " +
+                                    detail::describe(i) + " is " + detail::describe(w(i)));
     weights_ = std::move(w);
   }
 
@@ -155,19 +162,22 @@ class BasicWeightedSum {
     detail::require_size(where, "cost", cost.size(), x.cols());
     ws.part.resize(x.cols());
     cost.setZero();
-    for_each_term([&](const auto& term, Index i, auto& term_ws) {
-      using T = std::decay_t<decltype(term)>;
-      const Index off = offsets_[static_cast<std::size_t>(i)], rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
-      if (weights_.segment(off, rows).isZero(0.0)) return;
-      if constexpr (multi_row<T>) {
-        ws.rows.resize(rows, x.cols());
-        cost_features<Dof>(term, x, dt, ws.rows, term_ws);
-        cost.noalias() += ws.rows.transpose() * weights_.segment(off, rows);
-      } else {
-        evaluate_cost<Dof>(term, x, dt, ws.part, term_ws);
-        cost += weights_(off) * ws.part;
-      }
-    }, ws);
+    for_each_term(
+        [&](const auto& term, Index i, auto& term_ws) {
+          using T = std::decay_t<decltype(term)>;
+          const Index off = offsets_[static_cast<std::size_t>(i)],
+                      rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
+          if (weights_.segment(off, rows).isZero(0.0)) return;
+          if constexpr (multi_row<T>) {
+            ws.rows.resize(rows, x.cols());
+            cost_features<Dof>(term, x, dt, ws.rows, term_ws);
+            cost.noalias() += ws.rows.transpose() * weights_.segment(off, rows);
+          } else {
+            evaluate_cost<Dof>(term, x, dt, ws.part, term_ws);
+            cost += weights_(off) * ws.part;
+          }
+        },
+        ws);
   }
   void evaluate(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> cost) const {
     Workspace ws = make_workspace();
@@ -179,16 +189,19 @@ class BasicWeightedSum {
     detail::require_size("motif::WeightedSum::features", "f", f.rows(), feature_count(), "rows");
     detail::require_size("motif::WeightedSum::features", "f", f.cols(), x.cols(), "columns");
     ws.part.resize(x.cols());
-    for_each_term([&](const auto& term, Index i, auto& term_ws) {
-      using T = std::decay_t<decltype(term)>;
-      const Index off = offsets_[static_cast<std::size_t>(i)], rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
-      if constexpr (multi_row<T>) {
-        cost_features<Dof>(term, x, dt, f.middleRows(off, rows), term_ws);
-      } else {
-        evaluate_cost<Dof>(term, x, dt, ws.part, term_ws);
-        f.row(off) = ws.part.transpose();
-      }
-    }, ws);
+    for_each_term(
+        [&](const auto& term, Index i, auto& term_ws) {
+          using T = std::decay_t<decltype(term)>;
+          const Index off = offsets_[static_cast<std::size_t>(i)],
+                      rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
+          if constexpr (multi_row<T>) {
+            cost_features<Dof>(term, x, dt, f.middleRows(off, rows), term_ws);
+          } else {
+            evaluate_cost<Dof>(term, x, dt, ws.part, term_ws);
+            f.row(off) = ws.part.transpose();
+          }
+        },
+        ws);
   }
   void features(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::MatrixXd> f) const {
     Workspace ws = make_workspace();
@@ -198,30 +211,31 @@ class BasicWeightedSum {
   /// Available when every one-row term is a DifferentiableCost and every term of several rows
   /// has weighted_gradient(x, dt, w, grad[, ws]).
   double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad, Workspace& ws) const
-    requires(WeightedGradientTerm<Terms, Dof> && ...)
-  {
+      requires(WeightedGradientTerm<Terms, Dof>&&...) {
     detail::require_size(where, "grad", grad.cols(), x.cols(), "columns");
     ws.part_gradient.resize(x.rows(), x.cols());
     grad.setZero();
     double total = 0.0;
-    for_each_term([&](const auto& term, Index i, auto& term_ws) {
-      using T = std::decay_t<decltype(term)>;
-      const Index off = offsets_[static_cast<std::size_t>(i)], rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
-      if (weights_.segment(off, rows).isZero(0.0)) return;
-      if constexpr (multi_row<T>) {
-        const Eigen::VectorXd w = weights_.segment(off, rows);
-        total += term.weighted_gradient(x, dt, w, ws.part_gradient);
-      } else {
-        total += weights_(off) * cost_gradient<Dof>(term, x, dt, ws.part_gradient, term_ws);
-        ws.part_gradient *= weights_(off);
-      }
-      grad += ws.part_gradient;
-    }, ws);
+    for_each_term(
+        [&](const auto& term, Index i, auto& term_ws) {
+          using T = std::decay_t<decltype(term)>;
+          const Index off = offsets_[static_cast<std::size_t>(i)],
+                      rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
+          if (weights_.segment(off, rows).isZero(0.0)) return;
+          if constexpr (multi_row<T>) {
+            const Eigen::VectorXd w = weights_.segment(off, rows);
+            total += term.weighted_gradient(x, dt, w, ws.part_gradient);
+          } else {
+            total += weights_(off) * cost_gradient<Dof>(term, x, dt, ws.part_gradient, term_ws);
+            ws.part_gradient *= weights_(off);
+          }
+          grad += ws.part_gradient;
+        },
+        ws);
     return total;
   }
   double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad) const
-    requires(WeightedGradientTerm<Terms, Dof> && ...)
-  {
+      requires(WeightedGradientTerm<Terms, Dof>&&...) {
     Workspace ws = make_workspace();
     return gradient(x, dt, grad, ws);
   }
@@ -239,8 +253,10 @@ class BasicWeightedSum {
   }
   template <class T>
   static std::string term_name(const T& term, Index i) {
-    if constexpr (requires { term.name(); }) return std::string(term.name());
-    else return "term" + detail::describe(i);
+    if constexpr (requires { term.name(); })
+      return std::string(term.name());
+    else
+      return "term" + detail::describe(i);
   }
   Index feature_index(std::string_view name) const {
     const std::vector<std::string> names = feature_names();
@@ -260,13 +276,15 @@ class BasicWeightedSum {
   void for_each_term(F&& f) const {
     [&]<std::size_t... I>(std::index_sequence<I...>) {
       (f(std::get<I>(terms_), static_cast<Index>(I)), ...);
-    }(std::index_sequence_for<Terms...>{});
+    }
+    (std::index_sequence_for<Terms...>{});
   }
   template <class F>
   void for_each_term(F&& f, Workspace& ws) const {
     [&]<std::size_t... I>(std::index_sequence<I...>) {
       (f(std::get<I>(terms_), static_cast<Index>(I), std::get<I>(ws.terms)), ...);
-    }(std::index_sequence_for<Terms...>{});
+    }
+    (std::index_sequence_for<Terms...>{});
   }
   std::tuple<Terms...> terms_;
   std::array<Index, sizeof...(Terms) + 1> offsets_{};

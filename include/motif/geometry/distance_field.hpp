@@ -36,7 +36,8 @@ class VoxelGrid {
     // The product in 64 bits: in int it overflows (and would allocate nothing, then be written).
     const long long cells = static_cast<long long>(size.x()) * size.y() * size.z();
     if (cells > max_cells)
-      detail::fail_argument(where, "size", "has " + detail::describe(cells) + " cells, more than " + detail::describe(max_cells));
+      detail::fail_argument(where, "size",
+                            "has " + detail::describe(cells) + " cells, more than " + detail::describe(max_cells));
     occupied_.assign(static_cast<std::size_t>(cells), 0);
   }
 
@@ -44,8 +45,9 @@ class VoxelGrid {
   double resolution() const noexcept { return resolution_; }
   const Eigen::Vector3i& size() const noexcept { return size_; }
   std::size_t index(int i, int j, int k) const noexcept {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(size_.x()) *
-                                             (static_cast<std::size_t>(j) + static_cast<std::size_t>(size_.y()) * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(size_.x()) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(size_.y()) * static_cast<std::size_t>(k));
   }
   bool occupied(int i, int j, int k) const noexcept { return occupied_[index(i, j, k)] != 0; }
   void set_occupied(int i, int j, int k, bool value = true) {
@@ -68,8 +70,8 @@ class VoxelGrid {
 namespace detail {
 
 // Exact 1-D squared distance transform of f (n samples, stride s) into d, with scratch v, z.
-inline void squared_distance_1d(const double* f, double* d, int n, std::ptrdiff_t stride, int* v,
-                                double* z, double* g) noexcept {
+inline void squared_distance_1d(const double* f, double* d, int n, std::ptrdiff_t stride, int* v, double* z,
+                                double* g) noexcept {
   for (int q = 0; q < n; ++q) g[q] = f[q * stride];
   int k = 0;
   v[0] = 0;
@@ -147,8 +149,10 @@ class SignedDistanceField {
     const double half = 0.5 * resolution_;
     for (std::size_t c = 0; c < n; ++c) {
       double d;
-      if (grid.cells()[c] != 0) d = half - resolution_ * std::sqrt(to_free[c]);
-      else d = resolution_ * std::sqrt(to_occupied[c]) - half;
+      if (grid.cells()[c] != 0)
+        d = half - resolution_ * std::sqrt(to_free[c]);
+      else
+        d = resolution_ * std::sqrt(to_occupied[c]) - half;
       distance_[c] = std::clamp(d, -max_distance, max_distance);
     }
   }
@@ -190,21 +194,23 @@ class SignedDistanceField {
     const double c01 = c001 + x * (c101 - c001), c11 = c011 + x * (c111 - c011);
     const double c0 = c00 + y * (c10 - c00), c1 = c01 + y * (c11 - c01);
     if (gradient) {
-      const double dx = (1 - z) * ((1 - y) * (c100 - c000) + y * (c110 - c010)) +
-                        z * ((1 - y) * (c101 - c001) + y * (c111 - c011));
+      const double dx =
+          (1 - z) * ((1 - y) * (c100 - c000) + y * (c110 - c010)) + z * ((1 - y) * (c101 - c001) + y * (c111 - c011));
       const double dy = (1 - z) * (c10 - c00) + z * (c11 - c01);
       const double dz = c1 - c0;
-      *gradient = Eigen::Vector3d(inside_axis[0] && size_.x() > 1 ? dx : 0.0,
-                                  inside_axis[1] && size_.y() > 1 ? dy : 0.0,
-                                  inside_axis[2] && size_.z() > 1 ? dz : 0.0) / resolution_;
+      *gradient =
+          Eigen::Vector3d(inside_axis[0] && size_.x() > 1 ? dx : 0.0, inside_axis[1] && size_.y() > 1 ? dy : 0.0,
+                          inside_axis[2] && size_.z() > 1 ? dz : 0.0) /
+          resolution_;
     }
     return c0 + z * (c1 - c0);
   }
 
  private:
   std::size_t index(int i, int j, int k) const noexcept {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(size_.x()) *
-                                             (static_cast<std::size_t>(j) + static_cast<std::size_t>(size_.y()) * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(size_.x()) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(size_.y()) * static_cast<std::size_t>(k));
   }
   Eigen::Vector3d origin_;
   double resolution_;

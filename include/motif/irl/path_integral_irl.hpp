@@ -18,12 +18,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <motif/core/check.hpp>
-#include <motif/core/status.hpp>
-#include <motif/core/types.hpp>
-#include <motif/optim/owlqn.hpp>
 #include <string>
 #include <vector>
+
+#include "motif/core/check.hpp"
+#include "motif/core/status.hpp"
+#include "motif/core/types.hpp"
+#include "motif/optim/owlqn.hpp"
 
 namespace motif {
 
@@ -93,8 +94,8 @@ double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& 
   return loss;
 }
 
-inline double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w, Eigen::VectorXd* gradient = nullptr,
-                       bool include_demonstration = true) {
+inline double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w,
+                       Eigen::VectorXd* gradient = nullptr, bool include_demonstration = true) {
   return irl_loss(examples, w, gradient, include_demonstration, [](std::size_t) { return true; });
 }
 
@@ -133,10 +134,10 @@ inline IrlFit fit_irl(const std::vector<IrlExample>& examples, double lambda, co
 }
 
 struct IrlCrossValidation {
-  std::vector<double> lambdas;         ///< tried, largest first
-  std::vector<double> held_out_loss;   ///< summed over folds, per lambda tried
-  double lambda = 0.0;                 ///< the best
-  IrlFit fit;                          ///< on all examples with lambda * folds / (folds - 1)
+  std::vector<double> lambdas;        ///< tried, largest first
+  std::vector<double> held_out_loss;  ///< summed over folds, per lambda tried
+  double lambda = 0.0;                ///< the best
+  IrlFit fit;                         ///< on all examples with lambda * folds / (folds - 1)
 };
 
 /// Chooses lambda by `folds`-fold cross-validation as the seed's implementation did: lambda

@@ -13,18 +13,19 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <motif/core/check.hpp>
-#include <motif/core/status.hpp>
-#include <motif/core/types.hpp>
 #include <string_view>
 #include <utility>
+
+#include "motif/core/check.hpp"
+#include "motif/core/status.hpp"
+#include "motif/core/types.hpp"
 
 namespace motif {
 
 struct OwlqnParameters {
-  int history = 10;             ///< m: (s, y) pairs kept for the inverse-Hessian estimate
+  int history = 10;  ///< m: (s, y) pairs kept for the inverse-Hessian estimate
   int max_iterations = 1000;
-  double tolerance = 1e-10;     ///< stop when F decreases by less than this, relatively, over `past` iterations
+  double tolerance = 1e-10;  ///< stop when F decreases by less than this, relatively, over `past` iterations
   int past = 3;
   double gradient_tolerance = 1e-8;  ///< ... or when |pseudo-gradient| <= this * max(1, |x|)
   int max_line_search = 50;
@@ -71,7 +72,9 @@ inline void pseudo_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& g, 
   }
 }
 
-inline double l1_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& c) { return c.dot(x.cwiseAbs()); }
+inline double l1_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& c) {
+  return c.dot(x.cwiseAbs());
+}
 
 }  // namespace detail
 
@@ -103,8 +106,9 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
   auto call = [&](const Eigen::VectorXd& at, Eigen::VectorXd& grad) {
     const double v = f(at, grad);
     if (grad.size() != n) [[unlikely]]
-      detail::fail_argument(where, "f", "resized its gradient to " + detail::describe(grad.size()) + " entries, expected " +
-                                            detail::describe(n));
+      detail::fail_argument(
+          where, "f",
+          "resized its gradient to " + detail::describe(grad.size()) + " entries, expected " + detail::describe(n));
     return v;
   };
   double fx = call(x, g);
@@ -215,7 +219,8 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
 template <class Objective>
 OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, double lambda, const OwlqnParameters& params = {}) {
   if (!(lambda >= 0.0) || !std::isfinite(lambda))
-    detail::fail_argument("motif::minimize_l1", "lambda", "must be finite and non-negative, but is " + detail::describe(lambda));
+    detail::fail_argument("motif::minimize_l1", "lambda",
+                          "must be finite and non-negative, but is " + detail::describe(lambda));
   return minimize_l1(std::forward<Objective>(f), x0, Eigen::VectorXd::Constant(x0.size(), lambda), params);
 }
 

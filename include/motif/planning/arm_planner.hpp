@@ -52,8 +52,8 @@ struct ArmValidity {
 };
 
 struct ArmPlanningParameters {
-  double clearance = 0.04;      ///< eps of eq 3.30 (m)
-  double duration = 5.0;        ///< s
+  double clearance = 0.04;  ///< eps of eq 3.30 (m)
+  double duration = 5.0;    ///< s
   Index waypoints = 100;
   Smoothness smoothness{0.0, 1.0, 0.0};  ///< squared accelerations, as the seed
   double control_weight = 1e-4;
@@ -86,7 +86,7 @@ template <int Dof>
 using ArmPlan = Plan<Dof>;
 
 template <RobotModel Robot, DistanceField Field, class Violation = UprightViolation<Robot>>
-  requires DynamicsModel<Robot>
+requires DynamicsModel<Robot>
 class ArmPlanner {
  public:
   static constexpr int Dof = Robot::compile_time_dof;
@@ -97,10 +97,13 @@ class ArmPlanner {
   /// `field` is held by reference and must outlive the planner.
   ArmPlanner(const Robot& robot, std::vector<BodySphere> spheres, const Field& field, Violation violation,
              const ArmPlanningParameters& params = {})
-      : robot_((validate_model(robot, where), robot)), params_((params.validate(where), params)),
-        cost_(weight_vector(params.weights), ObstacleCost<Robot, Field>(robot, std::move(spheres), field, params.clearance),
+      : robot_((validate_model(robot, where), robot)),
+        params_((params.validate(where), params)),
+        cost_(weight_vector(params.weights),
+              ObstacleCost<Robot, Field>(robot, std::move(spheres), field, params.clearance),
               TaskConstraintCost<Dof, Violation>(std::move(violation), robot.dof(), params.constraint_deadband),
-              TorqueCost<Robot>(robot, params.gravity), JointLimitCost<Dof>(robot.lower_limits(), robot.upper_limits())),
+              TorqueCost<Robot>(robot, params.gravity),
+              JointLimitCost<Dof>(robot.lower_limits(), robot.upper_limits())),
         workspace_(cost_.make_workspace()) {}
   ArmPlanner(const Robot&, std::vector<BodySphere>, Field&&, Violation, const ArmPlanningParameters& = {}) = delete;
 
@@ -137,7 +140,8 @@ class ArmPlanner {
   bool valid(const Trajectory<Dof>& x, typename Cost::Workspace& ws) const {
     const ArmValidity& v = params_.validity;
     if (v.joint_limits && !cost_.template term<3>().within(x)) return false;
-    if (v.constraint && !(cost_.template term<1>().max_violation(x, std::get<1>(ws.terms)) <= params_.constraint_tolerance))
+    if (v.constraint &&
+        !(cost_.template term<1>().max_violation(x, std::get<1>(ws.terms)) <= params_.constraint_tolerance))
       return false;
     return !v.clearance || cost_.template term<0>().clear(x, std::get<0>(ws.terms));
   }
@@ -172,7 +176,8 @@ class ArmPlanner {
   ArmPlan<Dof> run(const JointVector<Dof>& start, const JointVector<Dof>& goal, const Optimiser& optimiser,
                    const Trajectory<Dof>* initial, Executor& executor) const {
     const JointVector<Dof> lo = robot_.lower_limits(), hi = robot_.upper_limits();
-    for (const auto& [name, q] : {std::pair<std::string_view, const JointVector<Dof>*>{"start", &start}, {"goal", &goal}}) {
+    for (const auto& [name, q] :
+         {std::pair<std::string_view, const JointVector<Dof>*>{"start", &start}, {"goal", &goal}}) {
       detail::require_size(where, name, q->size(), robot_.dof());
       detail::require_finite(where, name, *q);
       if ((q->array() < lo.array()).any() || (q->array() > hi.array()).any())

@@ -40,25 +40,29 @@ struct ChompPlanner {
 template <int Dof>
 struct Plan {
   Status status = Status::NotRun;  ///< of the optimiser run (Converged once valid), or Infeasible
-  bool valid = false;                     ///< a valid plan was found (by the caller's test)
-  Trajectory<Dof> trajectory;             ///< the lowest-cost valid plan, else the final one
-  int iterations = 0;                     ///< iterations run
-  int iterations_to_valid = -1;           ///< first valid iteration (-1: none)
-  double seconds_to_valid = 0.0;          ///< wall time to it
-  double seconds = 0.0;                   ///< wall time of the whole run
+  bool valid = false;              ///< a valid plan was found (by the caller's test)
+  Trajectory<Dof> trajectory;      ///< the lowest-cost valid plan, else the final one
+  int iterations = 0;              ///< iterations run
+  int iterations_to_valid = -1;    ///< first valid iteration (-1: none)
+  double seconds_to_valid = 0.0;   ///< wall time to it
+  double seconds = 0.0;            ///< wall time of the whole run
   std::vector<double> cost_history;
-  std::size_t nonfinite_rollouts = 0;     ///< STOMP rollouts whose cost was not finite
+  std::size_t nonfinite_rollouts = 0;  ///< STOMP rollouts whose cost was not finite
 };
 
 template <int Dof, class Cost, class Optimiser, class Validity, class Executor = SequentialExecutor>
-  requires(std::is_same_v<Optimiser, StompPlanner> || std::is_same_v<Optimiser, ChompPlanner>)
-Plan<Dof> plan(const Problem<Dof>& problem, const Cost& cost, const Optimiser& optimiser, Validity&& validity,
-               const Trajectory<Dof>& initial, Executor&& executor = {}) {
+requires(std::is_same_v<Optimiser, StompPlanner> ||
+         std::is_same_v<Optimiser, ChompPlanner>) Plan<Dof> plan(const Problem<Dof>& problem, const Cost& cost,
+                                                                 const Optimiser& optimiser, Validity&& validity,
+                                                                 const Trajectory<Dof>& initial,
+                                                                 Executor&& executor = {}) {
   constexpr std::string_view where = "motif::plan";
   detail::require_at_least(where, "optimiser.extra_iterations", optimiser.extra_iterations, 0);
   auto test = [&validity](const IterationInfo<Dof>& info) -> bool {
-    if constexpr (requires { validity(info); }) return validity(info);
-    else return validity(info.trajectory);
+    if constexpr (requires { validity(info); })
+      return validity(info);
+    else
+      return validity(info.trajectory);
   };
   StopAfterValid<Dof, decltype(test)> callback(test, optimiser.extra_iterations);
   const auto t0 = std::chrono::steady_clock::now();

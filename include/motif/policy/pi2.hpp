@@ -40,8 +40,9 @@ namespace motif {
 /// theta (D x B) and writes N + 1 costs: q_0 .. q_{N-1}, then the terminal cost. It may be
 /// stochastic, drawing only from `rng`; it must be const and safe to call concurrently.
 template <class T>
-concept Episode = requires(const T& task, const Eigen::MatrixXd& theta, Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> c) {
-  { task.run(theta, rng, c) };
+concept Episode = requires(const T& task, const Eigen::MatrixXd& theta, Xoshiro256& rng,
+                           Eigen::Ref<Eigen::VectorXd> c) {
+  {task.run(theta, rng, c)};
 };
 
 enum class CostToGo {
@@ -56,9 +57,9 @@ enum class Pi2Noise {
 };
 
 struct Pi2Parameters {
-  int rollouts = 10;             ///< K: new rollouts per iteration
-  int reused_rollouts = 0;       ///< best earlier rollouts kept ...
-  bool reevaluate_reused = true; ///< ... and run again every iteration (sec 3.5.1)
+  int rollouts = 10;              ///< K: new rollouts per iteration
+  int reused_rollouts = 0;        ///< best earlier rollouts kept ...
+  bool reevaluate_reused = true;  ///< ... and run again every iteration (sec 3.5.1)
   double sigma0 = 1.0;
   Pi2Noise noise = Pi2Noise::Constant;
   double adaptation_inertia = 0.5;  ///< weight of the new fit in the noise update
@@ -83,11 +84,11 @@ namespace detail {
 
 /// Scratch of the PI2 update, sized once (no allocation per iteration).
 struct Pi2Workspace {
-  Eigen::MatrixXd u;        // B x N: R^-1 g_t
-  Eigen::VectorXd s;        // N: g_t' R^-1 g_t
-  Eigen::MatrixXd theta_g;  // D x N: theta_d' g_t
-  Eigen::MatrixXd j, p;     // N x K: cost-to-go, probabilities
-  Eigen::VectorXd r_theta;  // B: R theta_d
+  Eigen::MatrixXd u;                   // B x N: R^-1 g_t
+  Eigen::VectorXd s;                   // N: g_t' R^-1 g_t
+  Eigen::MatrixXd theta_g;             // D x N: theta_d' g_t
+  Eigen::MatrixXd j, p;                // N x K: cost-to-go, probabilities
+  Eigen::VectorXd r_theta;             // B: R theta_d
   std::vector<Eigen::MatrixXd> g_eps;  // per rollout, D x N: g_t' eps_d
 
   void prepare(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r_inverse, Index dims, std::size_t rollouts) {
@@ -105,9 +106,9 @@ struct Pi2Workspace {
 
 // The update of eqs 3.18-3.21 for the first `count` rollouts; the workspace must be prepared.
 template <class Noise, class Costs>
-void pi2_update_into(Pi2Workspace& w, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r, const Eigen::MatrixXd& theta,
-                     const Noise& noise, std::size_t count, const Eigen::MatrixBase<Costs>& costs,
-                     const Pi2Parameters& params, Eigen::MatrixXd& update) {
+void pi2_update_into(Pi2Workspace& w, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r,
+                     const Eigen::MatrixXd& theta, const Noise& noise, std::size_t count,
+                     const Eigen::MatrixBase<Costs>& costs, const Pi2Parameters& params, Eigen::MatrixXd& update) {
   const Index n = basis.rows(), d = theta.rows();
   const auto k_count = static_cast<Index>(count);
   // M_t eps = u_t (g_t' eps) / s_t, and (theta + M_t eps)' R (theta + M_t eps) =
@@ -123,7 +124,8 @@ void pi2_update_into(Pi2Workspace& w, const Eigen::MatrixXd& basis, const Eigen:
     g_eps.noalias() = noise[static_cast<std::size_t>(k)] * basis.transpose();
     for (Index t = 0; t < n; ++t) {
       double control = theta_r_theta;
-      for (Index i = 0; i < d; ++i) control += (2.0 * w.theta_g(i, t) * g_eps(i, t) + g_eps(i, t) * g_eps(i, t)) / w.s(t);
+      for (Index i = 0; i < d; ++i)
+        control += (2.0 * w.theta_g(i, t) * g_eps(i, t) + g_eps(i, t) * g_eps(i, t)) / w.s(t);
       w.j(t, k) = costs(t, k) + 0.5 * params.control_weight * control;
     }
     if (params.cost_to_go == CostToGo::Cumulative) {
@@ -134,7 +136,8 @@ void pi2_update_into(Pi2Workspace& w, const Eigen::MatrixXd& basis, const Eigen:
   for (Index t = 0; t < n; ++t) {
     const double lo = w.j.row(t).head(k_count).minCoeff(), range = w.j.row(t).head(k_count).maxCoeff() - lo;
     double sum = 0.0;
-    for (Index k = 0; k < k_count; ++k) sum += w.p(t, k) = range > 0.0 ? std::exp(-params.h * (w.j(t, k) - lo) / range) : 1.0;
+    for (Index k = 0; k < k_count; ++k)
+      sum += w.p(t, k) = range > 0.0 ? std::exp(-params.h * (w.j(t, k) - lo) / range) : 1.0;
     w.p.row(t).head(k_count) /= sum;
   }
   // dtheta = (1/N) sum_t u_t sum_k P_{k,t} (g_t' eps_k) / s_t, one rank-one term per t.
@@ -156,8 +159,9 @@ void pi2_update_into(Pi2Workspace& w, const Eigen::MatrixXd& basis, const Eigen:
 /// last row terminal; PerTimestep ignores it), written into `update` (D x B). Also returns
 /// the per-timestep probabilities in `prob` (N x K) if given. r is R, r_inverse its inverse.
 inline void pi2_update(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& r, const Eigen::MatrixXd& r_inverse,
-                       const Eigen::MatrixXd& theta, const std::vector<Eigen::MatrixXd>& noise, const Eigen::MatrixXd& costs,
-                       const Pi2Parameters& params, Eigen::MatrixXd& update, Eigen::MatrixXd* prob = nullptr) {
+                       const Eigen::MatrixXd& theta, const std::vector<Eigen::MatrixXd>& noise,
+                       const Eigen::MatrixXd& costs, const Pi2Parameters& params, Eigen::MatrixXd& update,
+                       Eigen::MatrixXd* prob = nullptr) {
   constexpr std::string_view where = "motif::pi2_update";
   params.validate(where);
   const Index n = basis.rows(), b = basis.cols();
@@ -221,7 +225,8 @@ class Pi2 {
     theta_ = theta0;
     seed_ = seed;
     iteration_ = 0;
-    sigma_ = Eigen::MatrixXd::Constant(theta0.rows(), params_.noise == Pi2Noise::Diagonal ? basis_.cols() : 1, params_.sigma0);
+    sigma_ = Eigen::MatrixXd::Constant(theta0.rows(), params_.noise == Pi2Noise::Diagonal ? basis_.cols() : 1,
+                                       params_.sigma0);
     const auto slots = static_cast<std::size_t>(params_.rollouts + params_.reused_rollouts);
     const Index b = basis_.cols();
     noise_.assign(slots, Eigen::MatrixXd::Zero(theta0.rows(), b));
@@ -271,7 +276,8 @@ class Pi2 {
     // the noise fit and the choice of rollouts to keep.
     totals_.head(act) = costs_.leftCols(act).colwise().sum().transpose();
     const double lo = totals_.head(act).minCoeff(), range = totals_.head(act).maxCoeff() - lo;
-    for (Index k = 0; k < act; ++k) traj_prob_(k) = range > 0.0 ? std::exp(-params_.h * (totals_(k) - lo) / range) : 1.0;
+    for (Index k = 0; k < act; ++k)
+      traj_prob_(k) = range > 0.0 ? std::exp(-params_.h * (totals_(k) - lo) / range) : 1.0;
     traj_prob_.head(act) /= traj_prob_.head(act).sum();
     theta_ += update_;
     adapt_noise(active);

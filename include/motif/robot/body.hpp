@@ -14,7 +14,7 @@
 namespace motif {
 
 struct BodySphere {
-  Index link = 0;                                  ///< 0: the base; i: link frame i
+  Index link = 0;                                    ///< 0: the base; i: link frame i
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< in that frame
   double radius = 0.0;
 };
@@ -55,9 +55,8 @@ void sphere_centers(const SerialChain<Dof>& chain, const ChainData<Dof>& data, c
 /// 3s..3s+2), velocities the same layout by central differences over dt (one-sided at the
 /// ends).
 template <int Dof>
-void sphere_trajectory(const SerialChain<Dof>& chain, const std::vector<BodySphere>& spheres,
-                       const Trajectory<Dof>& x, double dt, Eigen::MatrixXd& centers,
-                       Eigen::MatrixXd& velocities) {
+void sphere_trajectory(const SerialChain<Dof>& chain, const std::vector<BodySphere>& spheres, const Trajectory<Dof>& x,
+                       double dt, Eigen::MatrixXd& centers, Eigen::MatrixXd& velocities) {
   detail::require_positive("motif::sphere_trajectory", "dt", dt);
   detail::require_at_least("motif::sphere_trajectory", "x.cols()", x.cols(), 2);
   const auto S = static_cast<Index>(spheres.size());

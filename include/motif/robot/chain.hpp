@@ -70,9 +70,9 @@ enum class JointType { Revolute, Prismatic };
 
 template <class Scalar = double>
 struct BasicJoint {
-  BasicRigidTransform<Scalar> before;                          ///< parent link frame -> joint frame
-  Vector3<Scalar> axis = Vector3<Scalar>::UnitZ();             ///< unit axis in the joint frame
-  BasicRigidTransform<Scalar> after;                           ///< moved joint frame -> link frame
+  BasicRigidTransform<Scalar> before;               ///< parent link frame -> joint frame
+  Vector3<Scalar> axis = Vector3<Scalar>::UnitZ();  ///< unit axis in the joint frame
+  BasicRigidTransform<Scalar> after;                ///< moved joint frame -> link frame
   JointType type = JointType::Revolute;
   template <class T>
   BasicJoint<T> cast() const {
@@ -88,8 +88,8 @@ struct BasicLinkInertia {
   Vector3<Scalar> com = Vector3<Scalar>::Zero();
   Matrix3<Scalar> inertia = Matrix3<Scalar>::Zero();
 
-  static BasicLinkInertia from(Scalar m, const Vector3<Scalar>& c, Scalar ixx, Scalar iyy, Scalar izz,
-                               Scalar ixy, Scalar ixz, Scalar iyz) {
+  static BasicLinkInertia from(Scalar m, const Vector3<Scalar>& c, Scalar ixx, Scalar iyy, Scalar izz, Scalar ixy,
+                               Scalar ixz, Scalar iyz) {
     BasicLinkInertia l;
     l.mass = m;
     l.com = c;
@@ -109,13 +109,17 @@ struct ChainData;
 namespace detail {
 template <class Scalar>
 double value_of(const Scalar& s) {
-  if constexpr (std::is_arithmetic_v<Scalar>) return static_cast<double>(s);
-  else return static_cast<double>(s.value());
+  if constexpr (std::is_arithmetic_v<Scalar>)
+    return static_cast<double>(s);
+  else
+    return static_cast<double>(s.value());
 }
 template <int Dof, class Scalar>
 JointVector<Dof, Scalar> unlimited(Scalar sign) {
-  if constexpr (Dof == Eigen::Dynamic) return {};
-  else return JointVector<Dof, Scalar>::Constant(sign * Scalar(std::numeric_limits<double>::infinity()));
+  if constexpr (Dof == Eigen::Dynamic)
+    return {};
+  else
+    return JointVector<Dof, Scalar>::Constant(sign * Scalar(std::numeric_limits<double>::infinity()));
 }
 }  // namespace detail
 
@@ -171,12 +175,15 @@ struct SerialChain {
       if (!axis.allFinite() || std::abs(axis.norm() - 1.0) > 1e-9)
         detail::fail_argument(where, "chain.joints" + at + ".axis",
                               "must be a finite unit vector, got norm " + detail::describe(axis.norm()));
-      if (!frame_ok(j.before)) detail::fail_argument(where, "chain.joints" + at + ".before", "must be a finite rigid transform");
-      if (!frame_ok(j.after)) detail::fail_argument(where, "chain.joints" + at + ".after", "must be a finite rigid transform");
+      if (!frame_ok(j.before))
+        detail::fail_argument(where, "chain.joints" + at + ".before", "must be a finite rigid transform");
+      if (!frame_ok(j.after))
+        detail::fail_argument(where, "chain.joints" + at + ".after", "must be a finite rigid transform");
       const BasicLinkInertia<Scalar>& l = links[k];
       detail::require_non_negative(where, "chain.links" + at + ".mass", value_of(l.mass));
       for (int a = 0; a < 3; ++a) {
-        if (!std::isfinite(value_of(l.com(a)))) detail::fail_argument(where, "chain.links" + at + ".com", "must be finite");
+        if (!std::isfinite(value_of(l.com(a))))
+          detail::fail_argument(where, "chain.links" + at + ".com", "must be finite");
         for (int b = 0; b < 3; ++b)
           if (!std::isfinite(value_of(l.inertia(a, b))))
             detail::fail_argument(where, "chain.links" + at + ".inertia", "must be finite");
@@ -229,7 +236,7 @@ struct ChainData {
   FixedOrDynamicArray<Vector3<Scalar>, Dof> origin{}, axis{}, joint_point{};
   // Link-frame quantities of the last inverse-dynamics call (workspace).
   FixedOrDynamicArray<Matrix3<Scalar>, Dof> relative_rotation{};
-  FixedOrDynamicArray<Vector3<Scalar>, Dof> force{}, moment{};  ///< per link, about its origin
+  FixedOrDynamicArray<Vector3<Scalar>, Dof> force{}, moment{};             ///< per link, about its origin
   FixedOrDynamicArray<Vector3<Scalar>, Dof> local_axis{}, local_offset{};  ///< axis, joint -> origin in link i
 
   ChainData() = default;
@@ -237,8 +244,7 @@ struct ChainData {
   void resize(Index dof) {
     if constexpr (Dof == Eigen::Dynamic) {
       const auto n = static_cast<std::size_t>(dof);
-      for (auto* v : {&origin, &axis, &joint_point, &force, &moment, &local_axis, &local_offset})
-        v->resize(n);
+      for (auto* v : {&origin, &axis, &joint_point, &force, &moment, &local_axis, &local_offset}) v->resize(n);
       rotation.resize(n);
       relative_rotation.resize(n);
     } else {
@@ -287,10 +293,21 @@ MOTIF_ALWAYS_INLINE void sin_cos(double q, double& s, double& c) noexcept {
   const double sr = r + r * z * sp;
   const double cr = (1.0 - 0.5 * z) + z2 * cp;
   switch (static_cast<long long>(k) & 3) {
-    case 0: s = sr; c = cr; break;
-    case 1: s = cr; c = -sr; break;
-    case 2: s = -sr; c = -cr; break;
-    default: s = -cr; c = sr;
+    case 0:
+      s = sr;
+      c = cr;
+      break;
+    case 1:
+      s = cr;
+      c = -sr;
+      break;
+    case 2:
+      s = -sr;
+      c = -cr;
+      break;
+    default:
+      s = -cr;
+      c = sr;
   }
 }
 
@@ -400,9 +417,9 @@ Vector3<Scalar> link_point(const SerialChain<Dof, Scalar>& chain, const ChainDat
 /// World pose of a frame fixed on `link` (0: the base), e.g. a tool: link frame * `offset`.
 /// Needs forward kinematics.
 template <int Dof, class Scalar>
-Eigen::Transform<Scalar, 3, Eigen::Isometry> link_pose(const SerialChain<Dof, Scalar>& chain,
-                                                       const ChainData<Dof, Scalar>& data, Index link,
-                                                       const std::type_identity_t<BasicRigidTransform<Scalar>>& offset = {}) {
+Eigen::Transform<Scalar, 3, Eigen::Isometry> link_pose(
+    const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
+    const std::type_identity_t<BasicRigidTransform<Scalar>>& offset = {}) {
   detail::require_in_range("motif::link_pose", "link", static_cast<double>(link), 0.0,
                            static_cast<double>(chain.dof()));
   const Matrix3<Scalar>& r = link_rotation(chain, data, link);
@@ -431,8 +448,7 @@ Vector3<typename Derived::Scalar> roll_pitch_yaw(const Eigen::MatrixBase<Derived
 template <int Dof, class Scalar>
 void jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
               const std::type_identity_t<Vector3<Scalar>>& point_in_link, Eigen::Matrix<Scalar, 6, Dof>& jac) {
-  detail::require_in_range("motif::jacobian", "link", static_cast<double>(link), 0.0,
-                           static_cast<double>(chain.dof()));
+  detail::require_in_range("motif::jacobian", "link", static_cast<double>(link), 0.0, static_cast<double>(chain.dof()));
   const Vector3<Scalar> p = link_point(chain, data, link, point_in_link);
   jac.setZero(6, chain.dof());
   for (Index i = 0; i < link; ++i) {
@@ -455,8 +471,9 @@ void point_jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, 
   jac.setZero(3, chain.dof());
   for (Index i = 0; i < link; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    jac.col(i) = chain.joints[k].type == JointType::Prismatic ? data.axis[k]
-                                                                : Vector3<Scalar>(data.axis[k].cross(p - data.joint_point[k]));
+    jac.col(i) = chain.joints[k].type == JointType::Prismatic
+                     ? data.axis[k]
+                     : Vector3<Scalar>(data.axis[k].cross(p - data.joint_point[k]));
   }
 }
 
@@ -487,15 +504,16 @@ void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matrix
     const BasicJoint<Scalar>& j = chain.joints[k];
     detail::relative_rotation(j, Scalar(q(i)), data.relative_rotation[k]);  // frame i-1 -> frame i
     // Axis and joint-to-origin offset in frame i (for a z axis, R_after' e_z is its last row).
-    data.local_axis[k] = j.axis == V3::UnitZ() ? V3(j.after.rotation.row(2).transpose())
-                                               : V3(j.after.rotation.transpose() * j.axis);
+    data.local_axis[k] =
+        j.axis == V3::UnitZ() ? V3(j.after.rotation.row(2).transpose()) : V3(j.after.rotation.transpose() * j.axis);
     data.local_offset[k] = j.after.rotation.transpose() * j.after.translation;
     if (j.type == JointType::Prismatic) data.local_offset[k] += data.local_axis[k] * Scalar(q(i));
   }
   // Outward: velocities and accelerations of every link frame, in that frame; the base frame
   // is at rest in the world, so gravity enters as an upward acceleration of the base.
   const bool rotated_base = !(chain.base.rotation.array() == Matrix3<Scalar>::Identity().array()).all();
-  V3 w = V3::Zero(), wd = V3::Zero(), a = rotated_base ? V3(-detail::transpose_times(chain.base.rotation, gravity)) : V3(-gravity);
+  V3 w = V3::Zero(), wd = V3::Zero(),
+     a = rotated_base ? V3(-detail::transpose_times(chain.base.rotation, gravity)) : V3(-gravity);
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Matrix3<Scalar>& rel = data.relative_rotation[k];
@@ -537,7 +555,7 @@ void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matrix
     f += data.force[k];
     m += data.moment[k];
     tau(i) = chain.joints[k].type == JointType::Prismatic ? data.local_axis[k].dot(f)
-                                                           : data.local_axis[k].dot(m + data.local_offset[k].cross(f));
+                                                          : data.local_axis[k].dot(m + data.local_offset[k].cross(f));
   }
 }
 
@@ -552,8 +570,9 @@ void mass_matrix(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<
   // Columns of the centre-of-mass Jacobians; only the first k + 1 are non-zero for link k.
   Eigen::Matrix<Scalar, 3, Dof> jv(3, n), jw(3, n), iw_jw(3, n);
   for (Index a = 0; a < n; ++a)
-    jw.col(a) = chain.joints[static_cast<std::size_t>(a)].type == JointType::Prismatic ? Vector3<Scalar>::Zero()
-                                                                                      : data.axis[static_cast<std::size_t>(a)];
+    jw.col(a) = chain.joints[static_cast<std::size_t>(a)].type == JointType::Prismatic
+                    ? Vector3<Scalar>::Zero()
+                    : data.axis[static_cast<std::size_t>(a)];
   for (Index k = 0; k < n; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const BasicLinkInertia<Scalar>& L = chain.links[kk];
@@ -562,8 +581,9 @@ void mass_matrix(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<
     const Index m = k + 1;
     for (Index a = 0; a < m; ++a) {
       const auto ka = static_cast<std::size_t>(a);
-      jv.col(a) = chain.joints[ka].type == JointType::Prismatic ? data.axis[ka]
-                                                                 : Vector3<Scalar>(data.axis[ka].cross(c - data.joint_point[ka]));
+      jv.col(a) = chain.joints[ka].type == JointType::Prismatic
+                      ? data.axis[ka]
+                      : Vector3<Scalar>(data.axis[ka].cross(c - data.joint_point[ka]));
     }
     iw_jw.leftCols(m).noalias() = iw * jw.leftCols(m);
     mass.topLeftCorner(m, m).noalias() += L.mass * (jv.leftCols(m).transpose() * jv.leftCols(m));

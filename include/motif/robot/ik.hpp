@@ -4,9 +4,9 @@
 #pragma once
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <optional>
 
 #include "motif/core/check.hpp"
@@ -17,11 +17,11 @@ namespace motif {
 
 struct IkParameters {
   int max_iterations = 200;
-  double damping = 1e-2;           ///< lambda of (J J' + lambda^2 I)
-  double position_tolerance = 1e-6;    ///< metres
-  double orientation_tolerance = 1e-5; ///< radians
-  double max_step = 0.2;           ///< largest joint change per iteration (rad)
-  double null_space_step = 0.1;    ///< alpha of eq 4.8
+  double damping = 1e-2;                ///< lambda of (J J' + lambda^2 I)
+  double position_tolerance = 1e-6;     ///< metres
+  double orientation_tolerance = 1e-5;  ///< radians
+  double max_step = 0.2;                ///< largest joint change per iteration (rad)
+  double null_space_step = 0.1;         ///< alpha of eq 4.8
 };
 
 template <int Dof>
@@ -56,8 +56,8 @@ void ik_error(const ChainData<Dof>& data, const IkTarget& target, Eigen::Matrix<
 }
 
 template <int Dof>
-void check_ik(std::string_view where, const SerialChain<Dof>& chain, const IkTarget& t,
-              const JointVector<Dof>& q0, const IkParameters& p) {
+void check_ik(std::string_view where, const SerialChain<Dof>& chain, const IkTarget& t, const JointVector<Dof>& q0,
+              const IkParameters& p) {
   chain.validate(where);
   check_configuration(where, "q0", chain, q0);
   require_in_range(where, "target.link", static_cast<double>(t.link), 1.0, static_cast<double>(chain.dof()));
@@ -107,7 +107,8 @@ IkResult<Dof> solve_ik(const SerialChain<Dof>& chain, const IkTarget& target, co
     if (r.iterations == params.max_iterations) break;
     jacobian(chain, data, target.link, target.point, jac);
     const Eigen::MatrixXd j = jac.topRows(rows);
-    const Eigen::MatrixXd jjt = j * j.transpose() + params.damping * params.damping * Eigen::MatrixXd::Identity(rows, rows);
+    const Eigen::MatrixXd jjt =
+        j * j.transpose() + params.damping * params.damping * Eigen::MatrixXd::Identity(rows, rows);
     JointVector<Dof> dq = j.transpose() * jjt.ldlt().solve(e.head(rows));
     const double big = dq.cwiseAbs().maxCoeff();
     if (big > params.max_step) dq *= params.max_step / big;

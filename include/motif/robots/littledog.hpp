@@ -25,16 +25,16 @@ inline constexpr std::array<Leg, 4> all_legs = {Leg::LeftFront, Leg::RightFront,
 struct LittleDog {
   static constexpr double body_mass = 1.8;
   static constexpr double hip_mass = 0.0623, upper_leg_mass = 0.1279, lower_leg_mass = 0.0464;
-  static constexpr double hip_x = 0.101, hip_y = 0.03625;  ///< hip-roll joints at (+-x, +-y, 0)
-  static constexpr double roll_to_pitch = 0.0236;          ///< lateral offset, outward
-  static constexpr double thigh = 0.0751;                  ///< pitch -> knee, down
+  static constexpr double hip_x = 0.101, hip_y = 0.03625;    ///< hip-roll joints at (+-x, +-y, 0)
+  static constexpr double roll_to_pitch = 0.0236;            ///< lateral offset, outward
+  static constexpr double thigh = 0.0751;                    ///< pitch -> knee, down
   static constexpr double foot_x = 0.0265, foot_z = 0.0985;  ///< knee -> foot centre
   static constexpr double foot_radius = 0.0103, shin_radius = 0.012, shin_length = 0.09;
   static constexpr double nominal_height = 0.146;
 
   Eigen::Matrix3d body_inertia = Eigen::Vector3d(0.001625, 0.009178, 0.008794).asDiagonal();
-  std::array<SerialChain<3>, 4> legs;     ///< in body coordinates, index by static_cast<int>(Leg)
-  std::array<Eigen::Vector3d, 4> foot;    ///< foot centre in each leg's link-3 frame
+  std::array<SerialChain<3>, 4> legs;   ///< in body coordinates, index by static_cast<int>(Leg)
+  std::array<Eigen::Vector3d, 4> foot;  ///< foot centre in each leg's link-3 frame
 
   static double front(Leg l) noexcept { return l == Leg::LeftFront || l == Leg::RightFront ? 1.0 : -1.0; }
   static double left(Leg l) noexcept { return l == Leg::LeftFront || l == Leg::LeftHind ? 1.0 : -1.0; }
@@ -120,7 +120,8 @@ inline std::vector<Eigen::Vector3d> leg_inverse_kinematics(const LittleDog& dog,
       const double vx = f.x() * std::cos(knee) + f.z() * std::sin(knee);
       const double vz = -a - f.x() * std::sin(knee) + f.z() * std::cos(knee);
       const double pitch = std::atan2(px, pz) - std::atan2(vx, vz);
-      const Eigen::Vector3d base(std::remainder(roll, 2 * std::numbers::pi), std::remainder(pitch, 2 * std::numbers::pi),
+      const Eigen::Vector3d base(std::remainder(roll, 2 * std::numbers::pi),
+                                 std::remainder(pitch, 2 * std::numbers::pi),
                                  std::remainder(knee, 2 * std::numbers::pi));
       // Pitch and knee limits span more than 2 pi in places: try each angle shifted by a turn.
       for (int w = 0; w < 27; ++w) {

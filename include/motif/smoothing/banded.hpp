@@ -37,8 +37,7 @@ class BandedCholesky {
       }
       double d = band(0, i);
       for (Index m = std::max<Index>(0, i - p); m < i; ++m) d -= at(i, m) * at(i, m);
-      if (!(d > 0.0))
-        detail::fail_argument("motif::BandedCholesky", "band", "is not positive definite");
+      if (!(d > 0.0)) detail::fail_argument("motif::BandedCholesky", "band", "is not positive definite");
       l_(0, i) = std::sqrt(d);
       inv_diag_(i) = 1.0 / l_(0, i);
     }
@@ -89,8 +88,8 @@ class BandedCholesky {
   }
 
  private:
-  Eigen::MatrixXd l_;          // l_(k, i) = L(i, i - k)
-  Eigen::VectorXd inv_diag_;   // 1 / L(i, i)
+  Eigen::MatrixXd l_;                            // l_(k, i) = L(i, i - k)
+  Eigen::VectorXd inv_diag_;                     // 1 / L(i, i)
   Eigen::MatrixXd lower_scaled_, upper_scaled_;  // L(i, i-k) / L(i, i) and L(i+k, i) / L(i, i)
 };
 

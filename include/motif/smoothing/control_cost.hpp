@@ -31,13 +31,9 @@ struct Smoothness {
   double acceleration = 1.0;  // the seed's choice: minimise squared accelerations
   double jerk = 0.0;
 
-  double weight(int order) const noexcept {
-    return order == 1 ? velocity : order == 2 ? acceleration : jerk;
-  }
+  double weight(int order) const noexcept { return order == 1 ? velocity : order == 2 ? acceleration : jerk; }
   /// Highest order with a non-zero weight: the half-bandwidth of R.
-  int highest_order() const noexcept {
-    return jerk != 0.0 ? 3 : acceleration != 0.0 ? 2 : velocity != 0.0 ? 1 : 0;
-  }
+  int highest_order() const noexcept { return jerk != 0.0 ? 3 : acceleration != 0.0 ? 2 : velocity != 0.0 ? 1 : 0; }
 };
 
 template <int Dof>
@@ -45,8 +41,8 @@ class ControlCost {
  public:
   ControlCost() = default;
 
-  ControlCost(const JointVector<Dof>& start, const JointVector<Dof>& goal, Index waypoints,
-              double dt, const Smoothness& smoothness)
+  ControlCost(const JointVector<Dof>& start, const JointVector<Dof>& goal, Index waypoints, double dt,
+              const Smoothness& smoothness)
       : start_(start), goal_(goal), n_(waypoints), dt_(dt), w_(smoothness) {
     constexpr std::string_view where = "motif::ControlCost";
     detail::require_at_least(where, "waypoints", waypoints, 1);
@@ -84,8 +80,7 @@ class ControlCost {
       const Eigen::VectorXd s = difference_stencil(d).reverse() / std::pow(dt_, d);
       for (Index dim = 0; dim < start.size(); ++dim) {
         const Eigen::VectorXd b = difference_offset(d, n_, dt_, start(dim), goal(dim));
-        for (Index i = 0; i < n_; ++i)
-          linear_(dim, i) += dt_ * w_.weight(d) * s.dot(b.segment(i, d + 1));
+        for (Index i = 0; i < n_; ++i) linear_(dim, i) += dt_ * w_.weight(d) * s.dot(b.segment(i, d + 1));
       }
     }
 
@@ -206,8 +201,12 @@ class ControlCost {
         double sq = 0.0;
         if (a >= 0 && m + 1 <= n_ + 1) {
           switch (d) {
-            case 1: sq = (x.col(a + 1) - x.col(a)).squaredNorm(); break;
-            case 2: sq = (x.col(a) - 2.0 * x.col(a + 1) + x.col(a + 2)).squaredNorm(); break;
+            case 1:
+              sq = (x.col(a + 1) - x.col(a)).squaredNorm();
+              break;
+            case 2:
+              sq = (x.col(a) - 2.0 * x.col(a + 1) + x.col(a + 2)).squaredNorm();
+              break;
             default:
               sq = (x.col(a + 3) - 3.0 * x.col(a + 2) + 3.0 * x.col(a + 1) - x.col(a)).squaredNorm();
           }

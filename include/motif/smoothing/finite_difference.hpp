@@ -44,16 +44,17 @@ inline Eigen::MatrixXd difference_matrix(int order, Index waypoints, double dt) 
 }
 
 /// b_d: the padding's contribution to the order-d differences of one dimension.
-inline Eigen::VectorXd difference_offset(int order, Index waypoints, double dt, double start,
-                                         double goal) {
+inline Eigen::VectorXd difference_offset(int order, Index waypoints, double dt, double start, double goal) {
   const Eigen::VectorXd s = difference_stencil(order) / std::pow(dt, order);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(waypoints + order);
   // Row m covers padded entries m .. m + d; padded index < d is the start, >= N + d the goal.
   for (Index m = 0; m < waypoints + order; ++m)
     for (int j = 0; j <= order; ++j) {
       const Index q = m + j;
-      if (q < order) b(m) += s(j) * start;
-      else if (q >= waypoints + order) b(m) += s(j) * goal;
+      if (q < order)
+        b(m) += s(j) * start;
+      else if (q >= waypoints + order)
+        b(m) += s(j) * goal;
     }
   return b;
 }

@@ -13,8 +13,8 @@ namespace motif {
 /// Fills eps (Dof x N) with smooth noise; row d has standard deviation scale sigma(d).
 /// Draws in column-major order, so fixed and dynamic Dof see the same numbers.
 template <class Derived, class SigmaDerived, class Generator>
-void sample_smooth_noise(const BandedCholesky& chol, const Eigen::MatrixBase<SigmaDerived>& sigma,
-                         Generator& gen, Eigen::MatrixBase<Derived>& eps) noexcept {
+void sample_smooth_noise(const BandedCholesky& chol, const Eigen::MatrixBase<SigmaDerived>& sigma, Generator& gen,
+                         Eigen::MatrixBase<Derived>& eps) noexcept {
   for (Index t = 0; t < eps.cols(); ++t)
     for (Index d = 0; d < eps.rows(); ++d) eps(d, t) = standard_normal(gen);
   chol.solve_upper_in_place(eps);

@@ -31,7 +31,7 @@ struct ChompParameters {
   double step_size = 0.1;  ///< eta
   int max_iterations = 500;
   GradientSource gradient = GradientSource::Automatic;
-  double fd_step = 1e-6;   ///< step of the central differences
+  double fd_step = 1e-6;  ///< step of the central differences
   double cost_tolerance = 0.0;
   int convergence_window = 10;
 
@@ -101,7 +101,6 @@ class Chomp {
   }
 
  public:
-
   /// Gradient of the state cost with respect to every entry of x (Dof x (N + 2)).
   template <class Executor>
   void state_gradient(const Trajectory<Dof>& x, Executor& executor, Trajectory<Dof>& grad) {
@@ -166,12 +165,10 @@ class Chomp {
   }
 
   template <class Executor = SequentialExecutor, class Callback = NoCallback>
-  Result<Dof> solve(const Trajectory<Dof>& initial, Executor&& executor = {},
-                    Callback&& callback = {}) {
+  Result<Dof> solve(const Trajectory<Dof>& initial, Executor&& executor = {}, Callback&& callback = {}) {
     reset(initial);
     return detail::run_iterations<Dof>(*this, params_.max_iterations, params_.cost_tolerance,
-                                       params_.convergence_window, executor, callback,
-                                       [](Result<Dof>&) {});
+                                       params_.convergence_window, executor, callback, [](Result<Dof>&) {});
   }
 
   IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, nullptr, &cost_vector_}; }

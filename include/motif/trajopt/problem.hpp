@@ -33,8 +33,9 @@ struct Problem {
     detail::require_finite(where, "problem.goal", goal);
     // Far below where waypoints + 2 or an (N + 2)-column trajectory would overflow.
     if (waypoints < 3 || waypoints > max_waypoints)
-      detail::fail_argument(where, "problem.waypoints",
-                            "must lie in [3, " + detail::describe(max_waypoints) + "], got " + detail::describe(waypoints));
+      detail::fail_argument(
+          where, "problem.waypoints",
+          "must lie in [3, " + detail::describe(max_waypoints) + "], got " + detail::describe(waypoints));
     detail::require_positive(where, "problem.duration", duration);
     detail::require_non_negative(where, "problem.control_weight", control_weight);
     detail::require_non_negative(where, "problem.smoothness.velocity", smoothness.velocity);
@@ -44,9 +45,7 @@ struct Problem {
       detail::fail_argument(where, "problem.smoothness", "needs at least one positive weight");
   }
 
-  ControlCost<Dof> control_cost() const {
-    return ControlCost<Dof>(start, goal, waypoints, dt(), smoothness);
-  }
+  ControlCost<Dof> control_cost() const { return ControlCost<Dof>(start, goal, waypoints, dt(), smoothness); }
 
   /// The trajectory of least control cost (N + 2 columns): the straight line from start to
   /// goal, evenly timed for a velocity cost and easing in and out for higher orders. The
@@ -69,15 +68,12 @@ namespace detail {
 /// The initial trajectory must match the problem: Dof x (N + 2), finite, with its endpoint
 /// columns equal to start and goal.
 template <int Dof, class Derived>
-void check_initial(std::string_view where, const Problem<Dof>& problem,
-                   const Eigen::MatrixBase<Derived>& x) {
+void check_initial(std::string_view where, const Problem<Dof>& problem, const Eigen::MatrixBase<Derived>& x) {
   require_size(where, "initial", x.rows(), problem.start.size(), "rows");
   require_size(where, "initial", x.cols(), problem.waypoints + 2, "columns (waypoints + 2)");
   require_finite(where, "initial", x);
-  if (x.col(0) != problem.start)
-    fail_argument(where, "initial", "first column must equal problem.start");
-  if (x.col(x.cols() - 1) != problem.goal)
-    fail_argument(where, "initial", "last column must equal problem.goal");
+  if (x.col(0) != problem.start) fail_argument(where, "initial", "first column must equal problem.start");
+  if (x.col(x.cols() - 1) != problem.goal) fail_argument(where, "initial", "last column must equal problem.goal");
 }
 
 }  // namespace detail

@@ -17,21 +17,21 @@ namespace motif {
 template <int Dof>
 struct Result {
   Status status = Status::NotRun;
-  int iterations = 0;                         ///< iterations carried out
-  Trajectory<Dof> trajectory;                 ///< final mean trajectory, endpoints included
-  double cost = 0.0;                          ///< its total cost (state + weighted control)
-  std::vector<double> cost_history;           ///< [0] initial, [i] after iteration i
+  int iterations = 0;                           ///< iterations carried out
+  Trajectory<Dof> trajectory;                   ///< final mean trajectory, endpoints included
+  double cost = 0.0;                            ///< its total cost (state + weighted control)
+  std::vector<double> cost_history;             ///< [0] initial, [i] after iteration i
   std::vector<JointVector<Dof>> sigma_history;  ///< STOMP: noise used in iteration i (i >= 1)
-  std::size_t nonfinite_rollouts = 0;         ///< STOMP: rollouts whose cost was not finite
+  std::size_t nonfinite_rollouts = 0;           ///< STOMP: rollouts whose cost was not finite
 };
 
 /// Handed to an iteration callback after every iteration.
 template <int Dof>
 struct IterationInfo {
-  int iteration;                      ///< 1-based
-  double cost;                        ///< total cost of the current mean trajectory
-  const Trajectory<Dof>& trajectory;  ///< current mean trajectory
-  const JointVector<Dof>* sigma;      ///< STOMP's noise for the next iteration; null for CHOMP
+  int iteration;                       ///< 1-based
+  double cost;                         ///< total cost of the current mean trajectory
+  const Trajectory<Dof>& trajectory;   ///< current mean trajectory
+  const JointVector<Dof>* sigma;       ///< STOMP's noise for the next iteration; null for CHOMP
   const Eigen::VectorXd* state_costs;  ///< the mean's state cost per column (N + 2)
 };
 
@@ -68,11 +68,15 @@ void callback_begin(C& c, const Info& info) {
 template <class C, class Info>
 Control callback_iteration(C& c, const Info& info) {
   if constexpr (requires { c.iteration(info); }) {
-    if constexpr (std::is_void_v<decltype(c.iteration(info))>) return c.iteration(info), Control::Continue;
-    else return c.iteration(info);
+    if constexpr (std::is_void_v<decltype(c.iteration(info))>)
+      return c.iteration(info), Control::Continue;
+    else
+      return c.iteration(info);
   } else if constexpr (requires { c(info); }) {
-    if constexpr (std::is_void_v<decltype(c(info))>) return c(info), Control::Continue;
-    else return c(info);
+    if constexpr (std::is_void_v<decltype(c(info))>)
+      return c(info), Control::Continue;
+    else
+      return c(info);
   } else {
     return Control::Continue;
   }
@@ -112,8 +116,8 @@ inline bool stalled(const std::vector<double>& history, double tol, int window) 
 /// stops the run, the cost stalls, or a cost is not finite. `opt` provides step(executor),
 /// iteration(), cost(), trajectory() and iteration_info(); `before` runs ahead of each step.
 template <int Dof, class Optimiser, class Executor, class Callback, class Before>
-Result<Dof> run_iterations(Optimiser& opt, int max_iterations, double tol, int window,
-                           Executor& executor, Callback& callback, Before&& before) {
+Result<Dof> run_iterations(Optimiser& opt, int max_iterations, double tol, int window, Executor& executor,
+                           Callback& callback, Before&& before) {
   Result<Dof> result;
   result.cost_history.reserve(std::min(static_cast<std::size_t>(max_iterations), history_reserve_limit) + 1);
   result.cost_history.push_back(opt.cost());
@@ -126,8 +130,10 @@ Result<Dof> run_iterations(Optimiser& opt, int max_iterations, double tol, int w
       break;
     }
     result.cost_history.push_back(opt.cost());
-    if (callback_iteration(callback, opt.iteration_info()) == Control::Stop) result.status = Status::Cancelled;
-    else if (stalled(result.cost_history, tol, window)) result.status = Status::Converged;
+    if (callback_iteration(callback, opt.iteration_info()) == Control::Stop)
+      result.status = Status::Cancelled;
+    else if (stalled(result.cost_history, tol, window))
+      result.status = Status::Converged;
   }
   result.iterations = opt.iteration();
   result.trajectory = opt.trajectory();

@@ -54,12 +54,12 @@ enum class ProbabilityScaling {
 };
 
 struct StompParameters {
-  int rollouts = 20;                ///< K: new noisy rollouts per iteration
-  int reused_rollouts = 0;          ///< best earlier rollouts kept for the next iterations
+  int rollouts = 20;        ///< K: new noisy rollouts per iteration
+  int reused_rollouts = 0;  ///< best earlier rollouts kept for the next iterations
   /// Evaluate kept rollouts again in every iteration (sec 3.5.1: on a stochastic cost a lucky
   /// rollout must not dominate). A deterministic cost may skip it and reuse their costs.
   bool reevaluate_reused = true;
-  double sigma0 = 1.0;              ///< initial noise standard deviation (all dimensions)
+  double sigma0 = 1.0;  ///< initial noise standard deviation (all dimensions)
   NoiseUpdate noise_update = NoiseUpdate::Adaptive;
   double adaptation_inertia = 0.2;  ///< gamma of eq 3.27
   double min_sigma = 1e-3;          ///< sigma_min of eq 3.27
@@ -72,8 +72,8 @@ struct StompParameters {
   bool weight_by_cost_spread = true;
   ProbabilityScaling scaling = ProbabilityScaling::Global;  // measured best: docs/stomp.md
   int max_iterations = 500;
-  double cost_tolerance = 0.0;      ///< stop when the cost improved by <= this fraction ...
-  int convergence_window = 10;      ///< ... over this many iterations (0 tolerance: never)
+  double cost_tolerance = 0.0;  ///< stop when the cost improved by <= this fraction ...
+  int convergence_window = 10;  ///< ... over this many iterations (0 tolerance: never)
 
   void validate(std::string_view where) const {
     detail::require_at_least(where, "params.rollouts", rollouts, 1);
@@ -258,7 +258,9 @@ class Stomp {
       spread_(t) = range;
       double sum = 0.0;
       for (Index k = 0; k < act; ++k) {
-        const double p = !usable(k) ? 0.0 : range > 0.0 ? std::exp(-params_.h * (timestep_cost(t, k) - lo) / range) : 1.0;
+        const double p = !usable(k)    ? 0.0
+                         : range > 0.0 ? std::exp(-params_.h * (timestep_cost(t, k) - lo) / range)
+                                       : 1.0;
         prob_(t, k) = p;
         sum += p;
       }
@@ -285,8 +287,8 @@ class Stomp {
       min_max_probabilities(totals_.head(act), traj_prob_.head(act));
       const double g = params_.adaptation_inertia;
       for (Index d = 0; d < sigma_.size(); ++d) {
-        const double fitted = std::sqrt(whitened_.row(d).head(act).dot(traj_prob_.head(act)) /
-                                        control_.inverse_frobenius_squared());
+        const double fitted =
+            std::sqrt(whitened_.row(d).head(act).dot(traj_prob_.head(act)) / control_.inverse_frobenius_squared());
         sigma_(d) = std::max(g * fitted + (1.0 - g) * sigma_(d), params_.min_sigma);
       }
     } else if (params_.noise_update == NoiseUpdate::GeometricDecay) {
@@ -298,8 +300,7 @@ class Stomp {
     if (keep > 0) {
       std::iota(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(active), std::size_t{0});
       std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(keep),
-                        order_.begin() + static_cast<std::ptrdiff_t>(active),
-                        [&](std::size_t a, std::size_t b) {
+                        order_.begin() + static_cast<std::ptrdiff_t>(active), [&](std::size_t a, std::size_t b) {
                           const double inf = std::numeric_limits<double>::infinity();
                           const double ca = finite_[a] ? totals_(static_cast<Index>(a)) : inf;
                           const double cb = finite_[b] ? totals_(static_cast<Index>(b)) : inf;
@@ -334,8 +335,8 @@ class Stomp {
                     Callback&& callback = {}) {
     reset(initial, seed);
     Result<Dof> r = detail::run_iterations<Dof>(
-        *this, params_.max_iterations, params_.cost_tolerance, params_.convergence_window, executor,
-        callback, [this](Result<Dof>& res) {
+        *this, params_.max_iterations, params_.cost_tolerance, params_.convergence_window, executor, callback,
+        [this](Result<Dof>& res) {
           if (res.sigma_history.empty())
             res.sigma_history.reserve(
                 std::min(static_cast<std::size_t>(params_.max_iterations), detail::history_reserve_limit));
@@ -345,7 +346,9 @@ class Stomp {
     return r;
   }
 
-  IterationInfo<Dof> iteration_info() const noexcept { return {iteration_, cost_, theta_, &sigma_, &mean_cost_vector_}; }
+  IterationInfo<Dof> iteration_info() const noexcept {
+    return {iteration_, cost_, theta_, &sigma_, &mean_cost_vector_};
+  }
   const Trajectory<Dof>& trajectory() const noexcept { return theta_; }
   double cost() const noexcept { return cost_; }
   const JointVector<Dof>& sigma() const noexcept { return sigma_; }
@@ -365,7 +368,9 @@ class Stomp {
       if (finite_[static_cast<std::size_t>(k)]) lo = std::min(lo, c(k)), hi = std::max(hi, c(k));
     const double range = hi - lo;
     for (Index k = 0; k < c.size(); ++k)
-      p(k) = !finite_[static_cast<std::size_t>(k)] ? 0.0 : range > 0.0 ? std::exp(-params_.h * (c(k) - lo) / range) : 1.0;
+      p(k) = !finite_[static_cast<std::size_t>(k)] ? 0.0
+             : range > 0.0                         ? std::exp(-params_.h * (c(k) - lo) / range)
+                                                   : 1.0;
     p /= p.sum();
   }
 
@@ -376,8 +381,7 @@ class Stomp {
   }
 
   void ensure_scratch(std::size_t workers) {
-    if (scratch_.size() < workers)
-      scratch_.resize(workers, Matrix::Zero(problem_.start.size(), problem_.waypoints));
+    if (scratch_.size() < workers) scratch_.resize(workers, Matrix::Zero(problem_.start.size(), problem_.waypoints));
     while (workspaces_.size() < workers) workspaces_.push_back(make_workspace_for(*state_cost_));
   }
 
@@ -395,14 +399,14 @@ class Stomp {
   std::vector<Trajectory<Dof>> rollouts_, pool_;
   std::size_t pool_count_ = 0;
   std::vector<Matrix> noise_, scratch_;
-  Eigen::MatrixXd costs_;          // (N + 2) x slots: column k = per-column cost of rollout k
-  Eigen::MatrixXd pool_costs_;     // the same for the kept rollouts
+  Eigen::MatrixXd costs_;       // (N + 2) x slots: column k = per-column cost of rollout k
+  Eigen::MatrixXd pool_costs_;  // the same for the kept rollouts
   Eigen::VectorXd totals_, traj_prob_, mean_cost_vector_, spread_;
-  Matrix whitened_;                // Dof x slots: eps' R^{-1} eps per dimension
-  Eigen::MatrixXd prob_;           // N x slots
+  Matrix whitened_;       // Dof x slots: eps' R^{-1} eps per dimension
+  Eigen::MatrixXd prob_;  // N x slots
   Matrix update_;
   std::vector<std::size_t> order_;
-  std::vector<unsigned char> finite_;  // per slot: its cost was finite this iteration
+  std::vector<unsigned char> finite_;          // per slot: its cost was finite this iteration
   std::vector<workspace_t<Cost>> workspaces_;  // the cost's scratch, one per worker
   std::size_t nonfinite_rollouts_ = 0;
   bool evaluated_ = false;  // the mean's cost is known (reset() or the first step())

@@ -39,7 +39,7 @@ int main() {
   using Upright = motif::UprightViolation<motif::SerialChain<3>>;  // not weighted here
   const motif::ArmPlanner<motif::SerialChain<3>, TwoDiscs> planner(arm, spheres, field, Upright(arm, 3, {}), params);
 
-  const Eigen::Vector3d start(-0.3, 0.4, 0.3), goal(1.4, 0.3, 0.2);
+  const Eigen::Vector3d start(-0.6, 0.4, 0.3), goal(1.2, -0.9, 0.6);  // the straight line between them hits a disc
   motif::StompParameters stomp;
   stomp.rollouts = 10;
   stomp.reused_rollouts = 5;

@@ -91,6 +91,20 @@ inline void check_tree(const std::string& file, const std::string& xml) {
     parent_of[child] = p[1];
     joint_of[child] = name;
   }
+  // urdfdom rejects a NaN or infinite number without saying where: name the element here.
+  static const std::regex element_re(R"(<(link|joint)\b([^>]*?)(/>|>([\s\S]*?)</\1>))");
+  static const std::regex name_re(R"(\bname\s*=\s*["']([^"']*)["'])");
+  static const std::regex attribute_re(R"((\w+)\s*=\s*["']([^"']*)["'])");
+  static const std::regex non_finite_re(R"((^|[\s+-])(nan|inf|infinity)\b)", std::regex::icase);
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), element_re); it != std::sregex_iterator(); ++it) {
+    const std::string head = (*it)[2], body = (*it)[4];
+    std::smatch name;
+    std::regex_search(head, name, name_re);
+    for (auto a = std::sregex_iterator(body.begin(), body.end(), attribute_re); a != std::sregex_iterator(); ++a)
+      if (std::regex_search(std::string((*a)[2]), non_finite_re))
+        fail(file, std::string((*it)[1]) + " '" + std::string(name[1]) + "': attribute " + std::string((*a)[1]) +
+                       " is '" + std::string((*a)[2]) + "' (numbers must be finite)");
+  }
   for (const auto& [start, ignored] : parent_of) {
     std::set<std::string> seen{start};
     for (auto at = parent_of.find(start); at != parent_of.end(); at = parent_of.find(at->second))

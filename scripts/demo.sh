@@ -1,32 +1,65 @@
 #!/usr/bin/env bash
-# Builds the release preset, runs the main examples and writes their tables and figures
-# under out/. Extra arguments go to motif_stomp_2d (e.g. --runs 20 for a quick look).
+# Builds the release preset, runs every reproduction and writes its tables and figures under
+# out/. By default each runs in a quick version (a few minutes in all on 2 cores); with
+# --full they run the seed's protocols (100 runs per 2-D curve, 210 shelf trials per
+# scenario on 1 and 2 threads, 10 stochastic pen runs per variant: about 25 minutes).
+# Other arguments go to motif_stomp_2d (e.g. --runs 20).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
 motif_install_packages
+full=0
+args=()
+for a in "$@"; do
+  if [ "$a" = "--full" ]; then full=1; else args+=("$a"); fi
+done
+jobs=$(nproc)
 cmake --preset release >/dev/null
-cmake --build --preset release -j"$(nproc)" --target motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_wam_shelf motif_pi2_tasks
+targets="motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_wam_shelf motif_pi2_tasks
+         motif_custom_robot motif_chomp_analytic motif_dynamic_dof motif_urdf_robot"
+cmake --build --preset release -j"$jobs" --target $targets
+bin=./build/release/examples
+py=$(motif_python)
 mkdir -p out
-./build/release/examples/motif_quickstart
-./build/release/examples/motif_wam_model --out out
-"$(motif_python)" examples/plot_wam_model.py out
-./build/release/examples/motif_littledog_model --out out
-"$(motif_python)" examples/plot_littledog_model.py out
-./build/release/examples/motif_stomp_2d --out out "$@" | tee out/stomp_2d.txt
-"$(motif_python)" examples/plot_stomp_2d.py out
-# The same experiments with the acceleration-based R of the original code (docs/stomp.md).
-mkdir -p out/acceleration
-./build/release/examples/motif_stomp_2d --out out/acceleration --smoothness acceleration "$@" \
-  | tee out/acceleration/stomp_2d.txt
-"$(motif_python)" examples/plot_stomp_2d.py out/acceleration
-# The shelf experiment (Table 3.3, Fig 3.10), on one thread and then on two (same results).
-./build/release/examples/motif_wam_shelf --out out | tee out/wam_shelf.txt
-"$(motif_python)" examples/plot_wam_shelf.py out
-mkdir -p out/two_threads
-./build/release/examples/motif_wam_shelf --out out/two_threads --threads 2 | tee out/two_threads/wam_shelf.txt
-# PI2 learning force control in MuJoCo: door and pen (Figs 3.14-3.17), 10 stochastic-pen runs
-# per variant (about 10 minutes on 2 threads).
-./build/release/examples/motif_pi2_tasks --out out --threads "$(nproc)" --runs 10 | tee out/pi2_tasks.txt
-"$(motif_python)" examples/plot_pi2_tasks.py out
-echo "Figures: out/fig3_3.png ... out/fig3_6.png (and under out/acceleration/), out/wam_shelf*.png, out/pi2_*.png"
+start=$(date +%s)
+
+# The plug-in examples (docs/concepts.md).
+$bin/motif_quickstart
+$bin/motif_custom_robot
+$bin/motif_chomp_analytic
+$bin/motif_dynamic_dof
+$bin/motif_urdf_robot
+
+# Robot models (pictures).
+$bin/motif_wam_model --out out && "$py" examples/plot_wam_model.py out
+$bin/motif_littledog_model --out out && "$py" examples/plot_littledog_model.py out
+
+# Figs 3.3-3.6: STOMP on the 2-D maps (quick: 10 runs per curve).
+if [ $full = 1 ]; then stomp_runs=(); else stomp_runs=(--runs 10); fi
+$bin/motif_stomp_2d --out out "${stomp_runs[@]}" "${args[@]}" | tee out/stomp_2d.txt
+"$py" examples/plot_stomp_2d.py out
+if [ $full = 1 ]; then  # the same with the acceleration-based R of the original code (docs/stomp.md)
+  mkdir -p out/acceleration
+  $bin/motif_stomp_2d --out out/acceleration --smoothness acceleration "${args[@]}" | tee out/acceleration/stomp_2d.txt
+  "$py" examples/plot_stomp_2d.py out/acceleration
+fi
+
+# Table 3.3 and Fig 3.10: the shelf (quick: 42 trials per scenario instead of 210).
+if [ $full = 1 ]; then
+  $bin/motif_wam_shelf --out out | tee out/wam_shelf.txt
+  mkdir -p out/two_threads
+  $bin/motif_wam_shelf --out out/two_threads --threads 2 | tee out/two_threads/wam_shelf.txt
+else
+  $bin/motif_wam_shelf --out out --repeats 1 --threads "$jobs" | tee out/wam_shelf.txt
+fi
+"$py" examples/plot_wam_shelf.py out
+
+# Figs 3.14-3.17: PI2 learning force control in MuJoCo (quick: short runs).
+if [ -x $bin/motif_pi2_tasks ]; then
+  if [ $full = 1 ]; then pi2=(--runs 10); else pi2=(--quick --iterations 25); fi
+  $bin/motif_pi2_tasks --out out --threads "$jobs" "${pi2[@]}" | tee out/pi2_tasks.txt
+  "$py" examples/plot_pi2_tasks.py out
+fi
+
+echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
+echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/wam_model.png, out/littledog_model.png"

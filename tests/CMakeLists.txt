@@ -21,6 +21,7 @@ motif_test(test_arm_planner test_arm_planner.cpp)
 motif_test(test_robot_models test_robot_models.cpp)
 motif_test(test_bad_input test_bad_input.cpp)
 motif_test(test_conformance test_conformance.cpp)
+motif_test(test_seams test_seams.cpp)
 motif_test(test_pi2 test_pi2.cpp)
 motif_test(test_irl test_irl.cpp)
 # Its own executable: it replaces global operator new to count allocations and turns on
@@ -108,3 +109,10 @@ if(TARGET motif::urdf)
   target_compile_definitions(test_urdf PRIVATE MOTIF_URDF_DIR="${PROJECT_SOURCE_DIR}/robots/urdf")
   gtest_discover_tests(test_urdf DISCOVERY_TIMEOUT 60)
 endif()
+
+# A model missing a member is rejected with a message that names it.
+get_target_property(motif_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME compile_fail_robot_model
+  COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} -DINCLUDE=${PROJECT_SOURCE_DIR}/include
+          "-DEIGEN=${motif_eigen_include}" -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/robot_model_missing_limits.cpp
+          "-DEXPECT=the model needs `lower_limits()` and `upper_limits()`" -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/run.cmake)

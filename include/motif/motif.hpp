@@ -4,6 +4,7 @@
 #include "motif/concepts/distance_field.hpp"
 #include "motif/concepts/robot_model.hpp"
 #include "motif/concepts/trajectory_cost.hpp"
+#include "motif/core/callback.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/config.hpp"
 #include "motif/core/executor.hpp"

@@ -29,8 +29,9 @@
 
 namespace motif {
 
-template <RobotModel Robot, DistanceField Field>
+template <class Robot, DistanceField Field>
 class ObstacleCost {
+  static_assert(detail::explain_robot_model<Robot>());
   static_assert(std::is_same_v<typename Robot::Scalar, double>,
                 "motif::ObstacleCost needs a double-valued robot model");
 

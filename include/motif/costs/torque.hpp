@@ -14,8 +14,10 @@
 
 namespace motif {
 
-template <DynamicsModel Robot>
+template <class Robot>
 class TorqueCost {
+  static_assert(detail::explain_dynamics_model<Robot>());
+
  public:
   static constexpr int Dof = Robot::compile_time_dof;
   static constexpr std::string_view where = "motif::TorqueCost";

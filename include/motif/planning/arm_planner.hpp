@@ -85,9 +85,10 @@ struct ArmPlanningParameters {
 template <int Dof>
 using ArmPlan = Plan<Dof>;
 
-template <RobotModel Robot, DistanceField Field, class Violation = UprightViolation<Robot>>
-requires DynamicsModel<Robot>
+template <class Robot, DistanceField Field, class Violation = UprightViolation<Robot>>
 class ArmPlanner {
+  static_assert(detail::explain_dynamics_model<Robot>(), "motif::ArmPlanner: the robot must be a DynamicsModel");
+
  public:
   static constexpr int Dof = Robot::compile_time_dof;
   using Cost = SignedWeightedSum<Dof, ObstacleCost<Robot, Field>, TaskConstraintCost<Dof, Violation>, TorqueCost<Robot>,

@@ -30,11 +30,13 @@ struct StompPlanner {
   StompParameters params{};
   std::uint64_t seed = 0;
   int extra_iterations = 20;  ///< run on after the first valid plan (original STOMP)
+  bool accept_initial = false;  ///< a valid initial trajectory (a warm start) counts as iteration 0
 };
 /// CHOMP with its parameters.
 struct ChompPlanner {
   ChompParameters params{};
   int extra_iterations = 20;
+  bool accept_initial = false;  ///< a valid initial trajectory (a warm start) counts as iteration 0
 };
 
 template <int Dof>
@@ -64,7 +66,7 @@ requires(std::is_same_v<Optimiser, StompPlanner> ||
     else
       return validity(info.trajectory);
   };
-  StopAfterValid<Dof, decltype(test)> callback(test, optimiser.extra_iterations);
+  StopAfterValid<Dof, decltype(test)> callback(test, optimiser.extra_iterations, optimiser.accept_initial);
   const auto t0 = std::chrono::steady_clock::now();
   Result<Dof> r;
   if constexpr (std::is_same_v<Optimiser, StompPlanner>) {

@@ -23,11 +23,13 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
 
+#include "motif/core/callback.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/executor.hpp"
 #include "motif/core/random.hpp"
@@ -67,6 +69,7 @@ struct Pi2Parameters {
   double h = 10.0;
   double control_weight = 1.0;  ///< factor on the quadratic control term of eq 3.19
   CostToGo cost_to_go = CostToGo::Cumulative;
+  int max_iterations = 100;  ///< for solve()
 
   void validate(std::string_view where) const {
     // Each slot holds a parameter matrix: keep the sum far below int overflow and memory limits.
@@ -77,7 +80,25 @@ struct Pi2Parameters {
     detail::require_non_negative(where, "params.min_sigma", min_sigma);
     detail::require_positive(where, "params.h", h);
     detail::require_non_negative(where, "params.control_weight", control_weight);
+    detail::require_at_least(where, "params.max_iterations", max_iterations, 0);
   }
+};
+
+/// What Pi2::solve returns: the final parameters and, per iteration, the mean total cost of
+/// that iteration's rollouts ([0] is the first iteration's).
+struct Pi2Result {
+  Status status = Status::NotRun;  ///< MaxIterations, Cancelled (by a callback) or NonFinite
+  int iterations = 0;
+  Eigen::MatrixXd theta;
+  std::vector<double> rollout_cost_history;
+};
+
+/// What a PI2 callback sees after each iteration.
+struct Pi2IterationInfo {
+  int iteration;                 ///< 1-based
+  const Eigen::MatrixXd& theta;  ///< the updated parameters
+  const Eigen::MatrixXd& sigma;  ///< noise for the next iteration
+  double rollout_cost;           ///< mean total cost of this iteration's rollouts
 };
 
 namespace detail {
@@ -252,6 +273,7 @@ class Pi2 {
     const auto fresh = static_cast<std::size_t>(params_.rollouts);
     const std::size_t active = fresh + pool_count_;
     const auto act = static_cast<Index>(active);
+    last_active_ = active;
     for (std::size_t j = 0; j < pool_count_; ++j) params_of_[fresh + j] = pool_[j];
     executor.parallel_for(active, [&](std::size_t k, std::size_t) {
       Xoshiro256 gen = rollout_stream(seed_, static_cast<std::uint64_t>(iteration_), k);
@@ -304,6 +326,33 @@ class Pi2 {
     Xoshiro256 rng(episode_seed);
     task_->run(theta_, rng, c);
     return c;
+  }
+
+  /// Runs params.max_iterations iterations from theta0, the same shape as Stomp::solve: the
+  /// callback (see trajopt/result.hpp) gets a Pi2IterationInfo after each and may stop the run.
+  template <class Executor = SequentialExecutor, class Callback = NoCallback>
+  Pi2Result solve(const Eigen::MatrixXd& theta0, std::uint64_t seed, Executor&& executor = {}, Callback&& callback = {}) {
+    reset(theta0, seed);
+    Pi2Result r;
+    r.status = Status::MaxIterations;
+    detail::callback_begin(callback, Pi2IterationInfo{0, theta_, sigma_, std::numeric_limits<double>::quiet_NaN()});
+    r.rollout_cost_history.reserve(std::min<std::size_t>(static_cast<std::size_t>(params_.max_iterations), 4096));
+    while (iteration_ < params_.max_iterations) {
+      if (!step(executor)) {
+        r.status = Status::NonFinite;
+        break;
+      }
+      const double mean = totals_.head(static_cast<Index>(last_active_)).mean();
+      r.rollout_cost_history.push_back(mean);
+      if (detail::callback_iteration(callback, Pi2IterationInfo{iteration_, theta_, sigma_, mean}) == Control::Stop) {
+        r.status = Status::Cancelled;
+        break;
+      }
+    }
+    r.iterations = iteration_;
+    r.theta = theta_;
+    detail::callback_end(callback, r);
+    return r;
   }
 
   const Eigen::MatrixXd& theta() const noexcept { return theta_; }
@@ -374,6 +423,7 @@ class Pi2 {
   std::uint64_t seed_ = 0;
   int iteration_ = 0;
   long evaluations_ = 0;
+  std::size_t last_active_ = 0;  // rollouts of the last step (fresh + reused)
 };
 
 }  // namespace motif

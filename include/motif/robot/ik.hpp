@@ -1,4 +1,4 @@
-// Inverse kinematics for serial chains: damped least squares to a position (and optionally
+// Inverse kinematics for any FrameModel (a SerialChain, or your own robot): damped least squares to a position (and optionally
 // an orientation), and the null-space iteration of seed eq 4.8, which follows a task
 // constraint f(q) = x_des while descending a user cost C(q) in the null space.
 #pragma once
@@ -11,6 +11,7 @@
 
 #include "motif/core/check.hpp"
 #include "motif/core/status.hpp"
+#include "motif/concepts/robot_model.hpp"
 #include "motif/robot/chain.hpp"
 
 namespace motif {
@@ -43,24 +44,25 @@ struct IkTarget {
 
 namespace detail {
 
-template <int Dof>
-void ik_error(const ChainData<Dof>& data, const IkTarget& target, Eigen::Matrix<double, 6, 1>& e) {
-  const auto l = static_cast<std::size_t>(target.link - 1);
-  e.head<3>() = target.position - (data.rotation[l] * target.point + data.origin[l]);
+template <class Robot>
+void ik_error(const Robot& robot, const typename Robot::Data& data, const IkTarget& target, Eigen::Matrix<double, 6, 1>& e) {
+  const Eigen::Isometry3d pose = link_pose(robot, data, target.link);
+  e.head<3>() = target.position - pose * target.point;
   if (target.orientation) {
-    const Eigen::AngleAxisd aa(*target.orientation * data.rotation[l].transpose());
+    const Eigen::AngleAxisd aa(*target.orientation * pose.linear().transpose());
     e.tail<3>() = aa.angle() * aa.axis();
   } else {
     e.tail<3>().setZero();
   }
 }
 
-template <int Dof>
-void check_ik(std::string_view where, const SerialChain<Dof>& chain, const IkTarget& t, const JointVector<Dof>& q0,
-              const IkParameters& p) {
-  chain.validate(where);
-  check_configuration(where, "q0", chain, q0);
-  require_in_range(where, "target.link", static_cast<double>(t.link), 1.0, static_cast<double>(chain.dof()));
+template <class Robot>
+void check_ik(std::string_view where, const Robot& robot, const IkTarget& t,
+              const JointVector<Robot::compile_time_dof>& q0, const IkParameters& p) {
+  validate_model(robot, where);
+  require_size(where, "q0", q0.size(), robot.dof());
+  require_finite(where, "q0", q0);
+  require_in_range(where, "target.link", static_cast<double>(t.link), 1.0, static_cast<double>(robot.link_count()));
   require_finite(where, "target.point", t.point);
   require_finite(where, "target.position", t.position);
   if (t.orientation) {
@@ -80,20 +82,21 @@ void check_ik(std::string_view where, const SerialChain<Dof>& chain, const IkTar
 
 /// Damped least squares from q0, within the chain's joint limits. An unreachable target ends
 /// with MaxIterations and the closest configuration found.
-template <int Dof>
-IkResult<Dof> solve_ik(const SerialChain<Dof>& chain, const IkTarget& target, const JointVector<Dof>& q0,
+template <FrameModel Robot, int Dof = Robot::compile_time_dof>
+IkResult<Dof> solve_ik(const Robot& chain, const IkTarget& target, const std::type_identity_t<JointVector<Dof>>& q0,
                        const IkParameters& params = {}) {
   detail::check_ik("motif::solve_ik", chain, target, q0, params);
   const Index n = chain.dof();
   const int rows = target.orientation ? 6 : 3;
+  const JointVector<Dof> lower = chain.lower_limits(), upper = chain.upper_limits();
   IkResult<Dof> r;
-  r.q = q0.cwiseMax(chain.lower).cwiseMin(chain.upper);
-  ChainData<Dof> data(n);
+  r.q = q0.cwiseMax(lower).cwiseMin(upper);
+  typename Robot::Data data = chain.make_data();
   Eigen::Matrix<double, 6, Dof> jac(6, n);
   Eigen::Matrix<double, 6, 1> e;
   for (r.iterations = 0; r.iterations <= params.max_iterations; ++r.iterations) {
     forward_kinematics(chain, r.q, data);
-    detail::ik_error(data, target, e);
+    detail::ik_error(chain, data, target, e);
     r.position_error = e.head<3>().norm();
     r.orientation_error = e.tail<3>().norm();
     if (!std::isfinite(r.position_error) || !std::isfinite(r.orientation_error)) {
@@ -112,7 +115,7 @@ IkResult<Dof> solve_ik(const SerialChain<Dof>& chain, const IkTarget& target, co
     JointVector<Dof> dq = j.transpose() * jjt.ldlt().solve(e.head(rows));
     const double big = dq.cwiseAbs().maxCoeff();
     if (big > params.max_step) dq *= params.max_step / big;
-    r.q = (r.q + dq).cwiseMax(chain.lower).cwiseMin(chain.upper);
+    r.q = (r.q + dq).cwiseMax(lower).cwiseMin(upper);
   }
   r.status = Status::MaxIterations;
   return r;
@@ -121,8 +124,8 @@ IkResult<Dof> solve_ik(const SerialChain<Dof>& chain, const IkTarget& target, co
 /// Eq 4.8: q <- q + J^+ (x_des - f(q)) - alpha (I - J^+ J) grad C(q), for a position target;
 /// `cost_gradient(q, grad)` writes grad C. Runs params.max_iterations steps (the cost part
 /// has no natural stopping point) and reports the final task error.
-template <int Dof, class CostGradient>
-IkResult<Dof> null_space_ik(const SerialChain<Dof>& chain, const IkTarget& target, const JointVector<Dof>& q0,
+template <FrameModel Robot, class CostGradient, int Dof = Robot::compile_time_dof>
+IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target, const std::type_identity_t<JointVector<Dof>>& q0,
                             CostGradient&& cost_gradient, const IkParameters& params = {}) {
   detail::check_ik("motif::null_space_ik", chain, target, q0, params);
   if (target.orientation)
@@ -130,14 +133,14 @@ IkResult<Dof> null_space_ik(const SerialChain<Dof>& chain, const IkTarget& targe
   const Index n = chain.dof();
   IkResult<Dof> r;
   r.q = q0;
-  ChainData<Dof> data(n);
+  typename Robot::Data data = chain.make_data();
   Eigen::Matrix<double, 6, Dof> jac(6, n);
   Eigen::Matrix<double, 6, 1> e;
   JointVector<Dof> grad(n);
   for (r.iterations = 0; r.iterations < params.max_iterations; ++r.iterations) {
     forward_kinematics(chain, r.q, data);
     jacobian(chain, data, target.link, target.point, jac);
-    detail::ik_error(data, target, e);
+    detail::ik_error(chain, data, target, e);
     const Eigen::MatrixXd j = jac.topRows(3);
     const Eigen::MatrixXd jjt = j * j.transpose() + params.damping * params.damping * Eigen::Matrix3d::Identity();
     const Eigen::MatrixXd pinv = j.transpose() * jjt.inverse();  // damped pseudo-inverse
@@ -150,7 +153,7 @@ IkResult<Dof> null_space_ik(const SerialChain<Dof>& chain, const IkTarget& targe
     }
   }
   forward_kinematics(chain, r.q, data);
-  detail::ik_error(data, target, e);
+  detail::ik_error(chain, data, target, e);
   r.position_error = e.head<3>().norm();
   r.status = r.position_error <= params.position_tolerance ? Status::Converged : Status::MaxIterations;
   return r;

@@ -21,7 +21,10 @@ namespace motif {
 template <int Dof, class Valid>
 class StopAfterValid {
  public:
-  StopAfterValid(Valid valid, int extra_iterations) : valid_(std::move(valid)), extra_(extra_iterations) {
+  /// With `test_initial`, the initial trajectory (iteration 0, seen by begin()) counts too: a
+  /// warm start that is already valid is found at iteration 0.
+  StopAfterValid(Valid valid, int extra_iterations, bool test_initial = false)
+      : valid_(std::move(valid)), extra_(extra_iterations), test_initial_(test_initial) {
     detail::require_at_least("motif::StopAfterValid", "extra_iterations", extra_iterations, 0);
     restart();
   }
@@ -34,29 +37,37 @@ class StopAfterValid {
     start_ = std::chrono::steady_clock::now();
   }
 
-  Control operator()(const IterationInfo<Dof>& info) {
-    if (valid_(info)) {
-      if (first_valid_ < 0) {
-        first_valid_ = info.iteration;
-        seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-      }
-      if (info.cost < best_cost_) {
-        best_cost_ = info.cost;
-        best_ = info.trajectory;
-      }
-    }
+  void begin(const IterationInfo<Dof>& info) {
+    if (test_initial_) record(info);
+  }
+  Control iteration(const IterationInfo<Dof>& info) {
+    record(info);
     return first_valid_ >= 0 && info.iteration >= first_valid_ + extra_ ? Control::Stop : Control::Continue;
   }
+  Control operator()(const IterationInfo<Dof>& info) { return iteration(info); }
 
   bool found() const noexcept { return first_valid_ >= 0; }
   int first_valid_iteration() const noexcept { return first_valid_; }  ///< -1 if none
-  double seconds_to_valid() const noexcept { return seconds_; }        ///< wall time to it
-  const Trajectory<Dof>& best() const noexcept { return best_; }       ///< lowest-cost valid one
+  double seconds_to_valid() const noexcept { return seconds_; }       ///< wall time to it
+  const Trajectory<Dof>& best() const noexcept { return best_; }      ///< lowest-cost valid one
   double best_cost() const noexcept { return best_cost_; }
 
  private:
+  void record(const IterationInfo<Dof>& info) {
+    if (!valid_(info)) return;
+    if (first_valid_ < 0) {
+      first_valid_ = info.iteration;
+      seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    if (info.cost < best_cost_) {
+      best_cost_ = info.cost;
+      best_ = info.trajectory;
+    }
+  }
+
   Valid valid_;
   int extra_;
+  bool test_initial_;
   int first_valid_ = -1;
   double seconds_ = 0.0, best_cost_ = 0.0;
   Trajectory<Dof> best_;

@@ -37,7 +37,9 @@ struct Counting {
 // Keeps the second coordinate at or below 0.3: a projection.
 struct Capped {
   motif::test::QuadraticCost<2> inner;
-  void evaluate(const motif::Trajectory<2>& x, double dt, Eigen::Ref<Eigen::VectorXd> c) const { inner.evaluate(x, dt, c); }
+  void evaluate(const motif::Trajectory<2>& x, double dt, Eigen::Ref<Eigen::VectorXd> c) const {
+    inner.evaluate(x, dt, c);
+  }
   double gradient(const motif::Trajectory<2>& x, double dt, Eigen::Ref<motif::Trajectory<2>> g) const {
     return inner.gradient(x, dt, g);
   }
@@ -184,7 +186,8 @@ TEST(Seams, WeightedSumOfMultiRowTermsWithNamesAndSignedWeights) {
   const motif::Problem<2> p = line_problem();
   const motif::PathCost2D path(motif::CostMap2D::named("SADDLE"));
   using Sum = motif::SignedWeightedSum<2, motif::PathCost2D, ThreeRows, motif::ControlTerm<2>>;
-  Sum sum(Eigen::Vector<double, 5>(1.0, -2.0, 0.5, 3.0, 1e-3), path, ThreeRows{}, motif::ControlTerm<2>(p.control_cost()));
+  Sum sum(Eigen::Vector<double, 5>(1.0, -2.0, 0.5, 3.0, 1e-3), path, ThreeRows{},
+          motif::ControlTerm<2>(p.control_cost()));
   EXPECT_EQ(sum.feature_count(), 5);
   EXPECT_EQ(sum.feature_names(), (std::vector<std::string>{"term0", "poly.x", "poly.y", "poly.xy", "control"}));
   EXPECT_EQ(sum.weight("poly.y"), 0.5);
@@ -231,8 +234,8 @@ TEST(Seams, GenericPlanTakesAnExplicitValidityAndAWarmStart) {
   EXPECT_EQ(warm.iterations, 1);
   // A validity that is never met: no valid plan, the budget used up.
   sp.max_iterations = 20;
-  const motif::Plan<2> never = motif::plan(p, cost, motif::StompPlanner{sp, 4}, [](const motif::Trajectory<2>&) { return false; },
-                                           p.straight_line());
+  const motif::Plan<2> never = motif::plan(
+      p, cost, motif::StompPlanner{sp, 4}, [](const motif::Trajectory<2>&) { return false; }, p.straight_line());
   EXPECT_FALSE(never.valid);
   EXPECT_EQ(never.status, motif::Status::MaxIterations);
   // CHOMP through the same door.
@@ -248,8 +251,10 @@ TEST(Seams, ArmPlannerValidityDoesNotFollowLearnedWeights) {
   motif::ArmPlanningParameters params;
   params.waypoints = 30;
   motif::ArmPlanner<motif::SerialChain<3>, motif::test::BallField> planner(
-      arm, motif::test::planar_arm_spheres(), field, motif::UprightViolation<motif::SerialChain<3>>(arm, 1, {}), params);
-  const auto line = planner.problem(Eigen::Vector3d(-1.0, 0.5, 0.5), Eigen::Vector3d(1.0, -0.5, -0.5)).minimum_control();
+      arm, motif::test::planar_arm_spheres(), field, motif::UprightViolation<motif::SerialChain<3>>(arm, 1, {}),
+      params);
+  const auto line =
+      planner.problem(Eigen::Vector3d(-1.0, 0.5, 0.5), Eigen::Vector3d(1.0, -0.5, -0.5)).minimum_control();
   ASSERT_FALSE(planner.valid(line));
   // A learned vector with a negative obstacle weight changes the cost, not the test.
   planner.set_weights(Eigen::Vector4d(-1.0, 0.0, 0.0, 1.0));

@@ -81,24 +81,42 @@ namespace detail {
 /// for a short message at an algorithm's entry instead of a long substitution failure.
 template <class M>
 constexpr bool explain_robot_model() {
-  static_assert(requires { typename M::Scalar; }, "motif::RobotModel: the model needs `using Scalar = double;`");
-  static_assert(requires { typename M::Data; },
-                "motif::RobotModel: the model needs `using Data = ...;` (what forward_kinematics fills)");
-  static_assert(requires { M::compile_time_dof; },
-                "motif::RobotModel: the model needs `static constexpr int compile_time_dof` (or Eigen::Dynamic)");
-  static_assert(requires(const M& m) { m.dof(); m.link_count(); },
-                "motif::RobotModel: the model needs `Index dof() const` and `Index link_count() const`");
-  static_assert(requires(const M& m) {
-    { m.make_data() } -> std::same_as<typename M::Data>;
-  }, "motif::RobotModel: the model needs `Data make_data() const`");
-  static_assert(requires(const M& m) { m.lower_limits(); m.upper_limits(); },
-                "motif::RobotModel: the model needs `lower_limits()` and `upper_limits()` (joint vectors)");
-  static_assert(requires(const M& m, typename M::Data& d, const JointVector<M::compile_time_dof, typename M::Scalar>& q) {
-    forward_kinematics(m, q, d);
-  }, "motif::RobotModel: needs a free function `forward_kinematics(const Model&, const JointVector& q, Data&)`");
-  static_assert(requires(const M& m, const typename M::Data& d, Index l, const Eigen::Matrix<typename M::Scalar, 3, 1>& p) {
-    link_point(m, d, l, p);
-  }, "motif::RobotModel: needs a free function `Vector3 link_point(const Model&, const Data&, Index link, const Vector3& p)`");
+  static_assert(
+      requires { typename M::Scalar; }, "motif::RobotModel: the model needs `using Scalar = double;`");
+  static_assert(
+      requires { typename M::Data; },
+      "motif::RobotModel: the model needs `using Data = ...;` (what forward_kinematics fills)");
+  static_assert(
+      requires { M::compile_time_dof; },
+      "motif::RobotModel: the model needs `static constexpr int compile_time_dof` (or Eigen::Dynamic)");
+  static_assert(
+      requires(const M& m) {
+        m.dof();
+        m.link_count();
+      },
+      "motif::RobotModel: the model needs `Index dof() const` and `Index link_count() const`");
+  static_assert(
+      requires(const M& m) {
+        { m.make_data() } -> std::same_as<typename M::Data>;
+      },
+      "motif::RobotModel: the model needs `Data make_data() const`");
+  static_assert(
+      requires(const M& m) {
+        m.lower_limits();
+        m.upper_limits();
+      },
+      "motif::RobotModel: the model needs `lower_limits()` and `upper_limits()` (joint vectors)");
+  static_assert(
+      requires(const M& m, typename M::Data& d, const JointVector<M::compile_time_dof, typename M::Scalar>& q) {
+        forward_kinematics(m, q, d);
+      },
+      "motif::RobotModel: needs a free function `forward_kinematics(const Model&, const JointVector& q, Data&)`");
+  static_assert(
+      requires(const M& m, const typename M::Data& d, Index l, const Eigen::Matrix<typename M::Scalar, 3, 1>& p) {
+        link_point(m, d, l, p);
+      },
+      "motif::RobotModel: needs a free function `Vector3 link_point(const Model&, const Data&, Index link, const "
+      "Vector3& p)`");
   static_assert(RobotModel<M>,
                 "motif::RobotModel: needs a free function `point_jacobian(const Model&, const Data&, Index link, const "
                 "Vector3& p_world, Eigen::Matrix<Scalar, 3, Dof>& jac)`");
@@ -107,9 +125,10 @@ constexpr bool explain_robot_model() {
 template <class M>
 constexpr bool explain_dynamics_model() {
   static_assert(explain_robot_model<M>());
-  static_assert(DynamicsModel<M>,
-                "motif::DynamicsModel: needs a free function `inverse_dynamics(const Model&, q, qd, qdd, const Vector3& "
-                "gravity, Data&, JointVector& tau)`");
+  static_assert(
+      DynamicsModel<M>,
+      "motif::DynamicsModel: needs a free function `inverse_dynamics(const Model&, q, qd, qdd, const Vector3& "
+      "gravity, Data&, JointVector& tau)`");
   return true;
 }
 }  // namespace detail

@@ -29,7 +29,7 @@ namespace motif {
 struct StompPlanner {
   StompParameters params{};
   std::uint64_t seed = 0;
-  int extra_iterations = 20;  ///< run on after the first valid plan (original STOMP)
+  int extra_iterations = 20;    ///< run on after the first valid plan (original STOMP)
   bool accept_initial = false;  ///< a valid initial trajectory (a warm start) counts as iteration 0
 };
 /// CHOMP with its parameters.

@@ -331,7 +331,8 @@ class Pi2 {
   /// Runs params.max_iterations iterations from theta0, the same shape as Stomp::solve: the
   /// callback (see trajopt/result.hpp) gets a Pi2IterationInfo after each and may stop the run.
   template <class Executor = SequentialExecutor, class Callback = NoCallback>
-  Pi2Result solve(const Eigen::MatrixXd& theta0, std::uint64_t seed, Executor&& executor = {}, Callback&& callback = {}) {
+  Pi2Result solve(const Eigen::MatrixXd& theta0, std::uint64_t seed, Executor&& executor = {},
+                  Callback&& callback = {}) {
     reset(theta0, seed);
     Pi2Result r;
     r.status = Status::MaxIterations;

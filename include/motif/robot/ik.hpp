@@ -1,6 +1,6 @@
-// Inverse kinematics for any FrameModel (a SerialChain, or your own robot): damped least squares to a position (and optionally
-// an orientation), and the null-space iteration of seed eq 4.8, which follows a task
-// constraint f(q) = x_des while descending a user cost C(q) in the null space.
+// Inverse kinematics for any FrameModel (a SerialChain, or your own robot): damped least squares to a position (and
+// optionally an orientation), and the null-space iteration of seed eq 4.8, which follows a task constraint f(q) = x_des
+// while descending a user cost C(q) in the null space.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -9,9 +9,9 @@
 #include <Eigen/LU>
 #include <optional>
 
+#include "motif/concepts/robot_model.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/status.hpp"
-#include "motif/concepts/robot_model.hpp"
 #include "motif/robot/chain.hpp"
 
 namespace motif {
@@ -45,7 +45,8 @@ struct IkTarget {
 namespace detail {
 
 template <class Robot>
-void ik_error(const Robot& robot, const typename Robot::Data& data, const IkTarget& target, Eigen::Matrix<double, 6, 1>& e) {
+void ik_error(const Robot& robot, const typename Robot::Data& data, const IkTarget& target,
+              Eigen::Matrix<double, 6, 1>& e) {
   const Eigen::Isometry3d pose = link_pose(robot, data, target.link);
   e.head<3>() = target.position - pose * target.point;
   if (target.orientation) {
@@ -125,8 +126,9 @@ IkResult<Dof> solve_ik(const Robot& chain, const IkTarget& target, const std::ty
 /// `cost_gradient(q, grad)` writes grad C. Runs params.max_iterations steps (the cost part
 /// has no natural stopping point) and reports the final task error.
 template <FrameModel Robot, class CostGradient, int Dof = Robot::compile_time_dof>
-IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target, const std::type_identity_t<JointVector<Dof>>& q0,
-                            CostGradient&& cost_gradient, const IkParameters& params = {}) {
+IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target,
+                            const std::type_identity_t<JointVector<Dof>>& q0, CostGradient&& cost_gradient,
+                            const IkParameters& params = {}) {
   detail::check_ik("motif::null_space_ik", chain, target, q0, params);
   if (target.orientation)
     detail::fail_argument("motif::null_space_ik", "target.orientation", "is not supported (position targets only)");

@@ -48,8 +48,8 @@ class StopAfterValid {
 
   bool found() const noexcept { return first_valid_ >= 0; }
   int first_valid_iteration() const noexcept { return first_valid_; }  ///< -1 if none
-  double seconds_to_valid() const noexcept { return seconds_; }       ///< wall time to it
-  const Trajectory<Dof>& best() const noexcept { return best_; }      ///< lowest-cost valid one
+  double seconds_to_valid() const noexcept { return seconds_; }        ///< wall time to it
+  const Trajectory<Dof>& best() const noexcept { return best_; }       ///< lowest-cost valid one
   double best_cost() const noexcept { return best_cost_; }
 
  private:

@@ -5,6 +5,8 @@
 #include <motif/core/random.hpp>
 #include <motif/robots/barrett_wam.hpp>
 
+#include "test_models.hpp"
+
 using motif::Index;
 
 namespace {
@@ -141,4 +143,28 @@ TEST(Collision, RobotCollidesAgreesWithClearance) {
   }
   EXPECT_GT(hits, 20);
   EXPECT_GT(misses, 20);
+}
+
+// The FCL robot checks take any RobotModel: the free-flying body of tests/test_models.hpp
+// (a rod capsule from x = -0.3 to 0.3, radius 0.1) against a unit box at the origin.
+TEST(Collision, AnyRobotModelThroughFcl) {
+  const motif::test::FreeFlyer flyer;
+  const std::vector<motif::LinkCapsule> rod = {{1, Eigen::Vector3d(-0.3, 0, 0), Eigen::Vector3d(0.3, 0, 0), 0.1}};
+  motif::CollisionScene scene;
+  scene.add_box(Eigen::Vector3d(1.0, 1.0, 1.0), Eigen::Isometry3d::Identity());
+  for (double x : {0.75, 0.95, 1.5}) {
+    const Eigen::Vector4d q(x, 0, 0, 0);  // the rod along x: its nearest point is at x - 0.3 - 0.1
+    const double expected = x - 0.4 - 0.5;
+    const double clearance = motif::robot_clearance(flyer, rod, q, scene);
+    if (expected > 0.0)
+      EXPECT_NEAR(clearance, expected, 1e-6);
+    else
+      EXPECT_LE(clearance, 0.0);  // FCL reports no depth for a penetration, only its sign
+    EXPECT_EQ(motif::robot_collides(flyer, rod, q, scene), expected < 0.0);
+  }
+  // Yawed by 90 degrees the rod is across x: clear at x = 0.75 by 0.75 - 0.1 - 0.5.
+  EXPECT_NEAR(motif::robot_clearance(flyer, rod, Eigen::Vector4d(0.75, 0, 0, M_PI / 2), scene), 0.15, 1e-6);
+  motif::Trajectory<4> through(4, 2);
+  through << Eigen::Vector4d(1.5, 0, 0, 0), Eigen::Vector4d(-1.5, 0, 0, 0);
+  EXPECT_FALSE(motif::trajectory_collision_free(flyer, rod, through, scene, 0.01));
 }

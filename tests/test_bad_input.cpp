@@ -8,6 +8,7 @@
 #include <motif/motif.hpp>
 #include <string>
 
+#include "message_of.hpp"
 #include "test_helpers.hpp"
 #include "test_models.hpp"
 
@@ -15,16 +16,7 @@ using motif::Index;
 
 namespace {
 
-// The message of the std::invalid_argument that f throws ("" if none).
-template <class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using motif::test::message_of;
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }

@@ -4,17 +4,9 @@
 #include <motif/core/check.hpp>
 #include <string>
 
-namespace {
-template <class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-}  // namespace
+#include "message_of.hpp"
+
+using motif::test::message_of;
 
 TEST(Checks, MessagesNameTheArgumentAndValue) {
   const auto m = message_of([] { motif::detail::require_positive("f", "sigma0", -2.0); });

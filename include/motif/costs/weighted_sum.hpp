@@ -165,8 +165,7 @@ class BasicWeightedSum {
     for_each_term(
         [&](const auto& term, Index i, auto& term_ws) {
           using T = std::decay_t<decltype(term)>;
-          const Index off = offsets_[static_cast<std::size_t>(i)],
-                      rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
+          const auto [off, rows] = rows_of_term(i);
           if (weights_.segment(off, rows).isZero(0.0)) return;
           if constexpr (multi_row<T>) {
             ws.rows.resize(rows, x.cols());
@@ -192,8 +191,7 @@ class BasicWeightedSum {
     for_each_term(
         [&](const auto& term, Index i, auto& term_ws) {
           using T = std::decay_t<decltype(term)>;
-          const Index off = offsets_[static_cast<std::size_t>(i)],
-                      rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
+          const auto [off, rows] = rows_of_term(i);
           if constexpr (multi_row<T>) {
             cost_features<Dof>(term, x, dt, f.middleRows(off, rows), term_ws);
           } else {
@@ -219,8 +217,7 @@ class BasicWeightedSum {
     for_each_term(
         [&](const auto& term, Index i, auto& term_ws) {
           using T = std::decay_t<decltype(term)>;
-          const Index off = offsets_[static_cast<std::size_t>(i)],
-                      rows = offsets_[static_cast<std::size_t>(i) + 1] - off;
+          const auto [off, rows] = rows_of_term(i);
           if (weights_.segment(off, rows).isZero(0.0)) return;
           if constexpr (multi_row<T>) {
             const Eigen::VectorXd w = weights_.segment(off, rows);
@@ -241,6 +238,11 @@ class BasicWeightedSum {
   }
 
  private:
+  // First feature row and row count of term i.
+  std::pair<Index, Index> rows_of_term(Index i) const noexcept {
+    const auto k = static_cast<std::size_t>(i);
+    return {offsets_[k], offsets_[k + 1] - offsets_[k]};
+  }
   template <class T>
   static Index rows_of(const T& term) {
     if constexpr (multi_row<T>) {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string_view>
@@ -42,7 +43,7 @@ class ObstacleCost {
   /// Scratch of one worker: forward kinematics, sphere centres and penetrations per column.
   struct Workspace {
     typename Robot::Data data;
-    std::vector<typename Robot::Data> column_data;  // per column, for the gradient's chain rule
+    std::array<typename Robot::Data, 3> ring;  // the gradient's last three columns
     Eigen::MatrixXd centers, depth, field_gradient, dcenter;
     Eigen::Matrix<double, 3, Dof> jac;
   };
@@ -63,13 +64,19 @@ class ObstacleCost {
   const Robot& robot() const noexcept { return robot_; }
 
   Workspace make_workspace() const {
-    Workspace ws{robot_.make_data(), {}, {}, {}, {}, {}, Eigen::Matrix<double, 3, Dof>::Zero(3, robot_.dof())};
+    Workspace ws{robot_.make_data(),
+                 {robot_.make_data(), robot_.make_data(), robot_.make_data()},
+                 {},
+                 {},
+                 {},
+                 {},
+                 Eigen::Matrix<double, 3, Dof>::Zero(3, robot_.dof())};
     return ws;
   }
 
   void evaluate(const Trajectory<Dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> cost, Workspace& ws) const {
     detail::require_size(where, "cost", cost.size(), x.cols());
-    fill(x, dt, false, ws);
+    fill(x, dt, ws);
     cost.setZero();
     for (Index t = 0; t < x.cols(); ++t)
       for (Index s = 0; s < S(); ++s) {
@@ -83,19 +90,32 @@ class ObstacleCost {
   }
 
   /// Summed cost; `grad` gets its derivative by every entry of x (endpoint columns too).
+  ///
+  /// One pass of forward kinematics: column t's d cost / d centre is complete once columns
+  /// t - 1 .. t + 1 have been seen (the velocities couple neighbours), so the chain rule for
+  /// column t runs two columns later, with its robot data still in a ring of three.
   double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad, Workspace& ws) const {
     detail::require_size(where, "grad", grad.rows(), x.rows(), "rows");
     detail::require_size(where, "grad", grad.cols(), x.cols(), "columns");
-    fill(x, dt, true, ws);
+    check(x, dt);
     const Index T = x.cols();
-    // d cost / d (sphere centre), 3 x S per column.
+    ws.centers.resize(3 * S(), T);
+    ws.depth.resize(S(), T);
+    ws.field_gradient.resize(3 * S(), T);
     ws.dcenter.setZero(3 * S(), T);
+    grad.setZero();
     double total = 0.0;
-    for (Index t = 0; t < T; ++t)
+    bool undefined = false;
+    auto kinematics = [&](Index t) {
+      typename Robot::Data& data = ws.ring[static_cast<std::size_t>(t % 3)];
+      forward_kinematics(robot_, x.col(t), data);
+      place_spheres(data, t, true, ws);
+    };
+    auto contribute = [&](Index t) {  // column t's cost into d cost / d centre of t - 1 .. t + 1
       for (Index s = 0; s < S(); ++s) {
         const double h = ws.depth(s, t);
-        if (std::isnan(h)) return std::numeric_limits<double>::quiet_NaN();
-        if (h <= 0.0) continue;
+        if (std::isnan(h)) undefined = true;
+        if (!(h > 0.0)) continue;
         const Eigen::Vector3d v = velocity(ws, s, t, dt);
         const double speed = v.norm();
         total += h * speed;
@@ -108,20 +128,32 @@ class ObstacleCost {
         ws.dcenter.template block<3, 1>(3 * s, next) += k * u;
         ws.dcenter.template block<3, 1>(3 * s, prev) -= k * u;
       }
-    // Chain rule through each column's sphere Jacobians (that column's kinematics kept by fill).
-    grad.setZero();
-    for (Index t = 0; t < T; ++t) {
-      if (ws.dcenter.col(t).isZero(0.0)) continue;
-      const auto& data = ws.column_data[static_cast<std::size_t>(t)];
+    };
+    auto chain_rule = [&](Index t) {  // through the sphere Jacobians of column t
+      if (ws.dcenter.col(t).isZero(0.0)) return;
+      const typename Robot::Data& data = ws.ring[static_cast<std::size_t>(t % 3)];
       for (Index s = 0; s < S(); ++s) {
         const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
         const Eigen::Vector3d gc = ws.dcenter.template block<3, 1>(3 * s, t);
         if (b.link == 0 || gc.isZero(0.0)) continue;
-        point_jacobian(robot_, data, b.link, Eigen::Vector3d(ws.centers.template block<3, 1>(3 * s, t)), ws.jac);
-        grad.col(t).noalias() += ws.jac.transpose() * gc;
+        const Eigen::Vector3d c = ws.centers.template block<3, 1>(3 * s, t);
+        if constexpr (requires { add_point_jacobian_transpose(robot_, data, b.link, c, gc, grad.col(t)); }) {
+          add_point_jacobian_transpose(robot_, data, b.link, c, gc, grad.col(t));  // the model's fast path
+        } else {
+          point_jacobian(robot_, data, b.link, c, ws.jac);
+          grad.col(t).noalias() += ws.jac.transpose() * gc;
+        }
       }
+    };
+    for (Index t = 0; t < T; ++t) {
+      kinematics(t);
+      if (t >= 1) contribute(t - 1);
+      if (t >= 2) chain_rule(t - 2);
     }
-    return total;
+    contribute(T - 1);
+    chain_rule(T - 2);
+    chain_rule(T - 1);
+    return undefined ? std::numeric_limits<double>::quiet_NaN() : total;
   }
   double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad) const {
     Workspace ws = make_workspace();
@@ -132,7 +164,7 @@ class ObstacleCost {
   /// (and no distance is NaN or infinite): the planner's own test of a collision-free
   /// trajectory (the exact test is FCL's).
   bool clear(const Trajectory<Dof>& x, Workspace& ws) const {
-    fill(x, 1.0, false, ws);
+    fill(x, 1.0, ws);
     return (ws.depth.array() <= 0.0).all();
   }
   bool clear(const Trajectory<Dof>& x) const {
@@ -143,34 +175,36 @@ class ObstacleCost {
  private:
   Index S() const noexcept { return static_cast<Index>(spheres_.size()); }
 
-  // Sphere centres (3S x T) and penetrations max(clearance + r - d, 0) (S x T; NaN for a
-  // non-finite distance), and with `gradients` the field gradients at the centres and each
-  // column's kinematics.
-  void fill(const Trajectory<Dof>& x, double dt, bool gradients, Workspace& ws) const {
+  void check(const Trajectory<Dof>& x, double dt) const {
     detail::require_size(where, "x", x.rows(), robot_.dof(), "rows");
     detail::require_at_least(where, "x.cols()", x.cols(), 2);
     detail::require_positive(where, "dt", dt);
+  }
+
+  // Column t: sphere centres, penetrations max(clearance + r - d, 0) (NaN for a non-finite
+  // distance) and, with `gradients`, the field gradients there.
+  void place_spheres(const typename Robot::Data& data, Index t, bool gradients, Workspace& ws) const {
+    Eigen::Vector3d g;
+    for (Index s = 0; s < S(); ++s) {
+      const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
+      const Eigen::Vector3d c = link_point(robot_, data, b.link, b.center);
+      ws.centers.template block<3, 1>(3 * s, t) = c;
+      const double d = field_->distance(c, gradients ? &g : nullptr);
+      const double h = std::isfinite(d) ? clearance_ + b.radius - d : std::numeric_limits<double>::quiet_NaN();
+      ws.depth(s, t) = h > 0.0 || std::isnan(h) ? h : 0.0;
+      if (gradients) ws.field_gradient.template block<3, 1>(3 * s, t) = h > 0.0 ? g : Eigen::Vector3d::Zero();
+    }
+  }
+
+  // Sphere centres (3S x T) and penetrations (S x T) of every column.
+  void fill(const Trajectory<Dof>& x, double dt, Workspace& ws) const {
+    check(x, dt);
     const Index T = x.cols();
     ws.centers.resize(3 * S(), T);
     ws.depth.resize(S(), T);
-    if (gradients) {
-      ws.field_gradient.resize(3 * S(), T);
-      if (ws.column_data.size() < static_cast<std::size_t>(T))
-        ws.column_data.resize(static_cast<std::size_t>(T), robot_.make_data());
-    }
-    Eigen::Vector3d g;
     for (Index t = 0; t < T; ++t) {
-      typename Robot::Data& data = gradients ? ws.column_data[static_cast<std::size_t>(t)] : ws.data;
-      forward_kinematics(robot_, x.col(t), data);
-      for (Index s = 0; s < S(); ++s) {
-        const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
-        const Eigen::Vector3d c = link_point(robot_, data, b.link, b.center);
-        ws.centers.template block<3, 1>(3 * s, t) = c;
-        const double d = field_->distance(c, gradients ? &g : nullptr);
-        const double h = std::isfinite(d) ? clearance_ + b.radius - d : std::numeric_limits<double>::quiet_NaN();
-        ws.depth(s, t) = h > 0.0 || std::isnan(h) ? h : 0.0;
-        if (gradients) ws.field_gradient.template block<3, 1>(3 * s, t) = h > 0.0 ? g : Eigen::Vector3d::Zero();
-      }
+      forward_kinematics(robot_, x.col(t), ws.data);
+      place_spheres(ws.data, t, false, ws);
     }
   }
 

@@ -45,7 +45,11 @@ inline void check_spheres(std::string_view where, const std::vector<BodySphere>&
 template <int Dof>
 void sphere_centers(const SerialChain<Dof>& chain, const ChainData<Dof>& data, const std::vector<BodySphere>& spheres,
                     Eigen::Matrix3Xd& centers) {
-  check_spheres("motif::sphere_centers", spheres, chain.dof());
+  // Only the link index can make this read out of bounds; the centres' values are the
+  // caller's (ObstacleCost checks them all once, at construction).
+  for (const BodySphere& b : spheres)
+    if (b.link < 0 || b.link > chain.dof()) [[unlikely]]
+      check_spheres("motif::sphere_centers", spheres, chain.dof());
   centers.resize(3, static_cast<Index>(spheres.size()));
   for (std::size_t s = 0; s < spheres.size(); ++s)
     centers.col(static_cast<Index>(s)) = link_point(chain, data, spheres[s].link, spheres[s].center);

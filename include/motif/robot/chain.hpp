@@ -462,6 +462,19 @@ void jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar
   }
 }
 
+/// out += J' g for the translational Jacobian J of the world point `p` moving with `link`:
+/// the chain rule of a gradient g by p, without forming J (the obstacle gradient's inner loop).
+template <int Dof, class Scalar, class Out>
+void add_point_jacobian_transpose(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
+                                  const std::type_identity_t<Vector3<Scalar>>& p,
+                                  const std::type_identity_t<Vector3<Scalar>>& g, Out&& out) {
+  for (Index i = 0; i < link; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out(i) += chain.joints[k].type == JointType::Prismatic ? g.dot(data.axis[k])
+                                                           : g.dot(data.axis[k].cross(p - data.joint_point[k]));
+  }
+}
+
 /// Translational Jacobian (3 x dof) of the world point `p` moving rigidly with `link`
 /// (0: the base, all zero). What the obstacle cost needs of a RobotModel. Needs forward
 /// kinematics.

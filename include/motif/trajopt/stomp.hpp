@@ -180,6 +180,7 @@ class Stomp {
   /// only lose their weight. The first step after construction evaluates the initial mean.
   template <class Executor>
   bool step(Executor& executor) {
+    constexpr bool has_project_hook = requires(const Cost& c, Trajectory<Dof>& y) { c.project(y); };
     if (!evaluated_) evaluate_initial();
     if (!std::isfinite(cost_)) return false;
     ensure_scratch(executor.workers());
@@ -206,7 +207,9 @@ class Stomp {
         eps = x.middleCols(1, n) - theta_.middleCols(1, n);
       }
       const auto kk = static_cast<Index>(k);
-      if (!x.allFinite()) {  // e.g. from a project hook: never handed to the cost
+      // Fresh rollouts are theta + finite noise and kept ones were finite when kept: only a
+      // project hook can make a rollout non-finite, and then it is never handed to the cost.
+      if (has_project_hook && !x.allFinite()) {
         costs_.col(kk).setConstant(std::numeric_limits<double>::quiet_NaN());
       } else if (k < fresh || params_.reevaluate_reused) {
         evaluate_cost<Dof>(*state_cost_, x, dt, costs_.col(kk), workspaces_[worker]);
@@ -229,7 +232,8 @@ class Stomp {
 
     // 2-3. Per-timestep probabilities (zero for a rollout whose cost is not finite).
     const auto act = static_cast<Index>(active);
-    auto usable = [&](Index k) { return finite_[static_cast<std::size_t>(k)] != 0; };
+    const bool all_finite = finite_count == active;  // the common case: no test per rollout
+    auto usable = [&](Index k) { return all_finite || finite_[static_cast<std::size_t>(k)] != 0; };
     double gmin = 0.0, grange = 0.0;
     if (params_.scaling == ProbabilityScaling::Global) {
       gmin = std::numeric_limits<double>::infinity();

@@ -180,7 +180,9 @@ class Stomp {
   /// only lose their weight. The first step after construction evaluates the initial mean.
   template <class Executor>
   bool step(Executor& executor) {
-    constexpr bool has_project_hook = requires(const Cost& c, Trajectory<Dof>& y) { c.project(y); };
+    constexpr bool has_project_hook = requires(const Cost& c, Trajectory<Dof>& y) {
+      c.project(y);
+    };
     if (!evaluated_) evaluate_initial();
     if (!std::isfinite(cost_)) return false;
     ensure_scratch(executor.workers());

@@ -233,7 +233,12 @@ template <int Dof, class Scalar = double>
 struct ChainData {
   BasicRigidTransform<Scalar> base;  ///< the chain's base frame, copied by forward kinematics
   FixedOrDynamicArray<Matrix3<Scalar>, Dof> rotation{};
-  FixedOrDynamicArray<Vector3<Scalar>, Dof> origin{}, axis{}, joint_point{};
+  FixedOrDynamicArray<Vector3<Scalar>, Dof> origin{};
+  /// Per joint, its unit twist in world coordinates: angular part w (rows 0-2; the axis, zero
+  /// for a prismatic joint) and the velocity v it gives the world origin (rows 3-5; joint
+  /// point x axis, or the axis). A point p moves at w x p + v per unit joint rate, so every
+  /// Jacobian is read from here with no branch on the joint type.
+  Eigen::Matrix<Scalar, 6, Dof> twist = Eigen::Matrix<Scalar, 6, Dof>::Zero(6, Dof == Eigen::Dynamic ? 0 : Dof);
   // Link-frame quantities of the last inverse-dynamics call (workspace).
   FixedOrDynamicArray<Matrix3<Scalar>, Dof> relative_rotation{};
   FixedOrDynamicArray<Vector3<Scalar>, Dof> force{}, moment{};             ///< per link, about its origin
@@ -244,9 +249,10 @@ struct ChainData {
   void resize(Index dof) {
     if constexpr (Dof == Eigen::Dynamic) {
       const auto n = static_cast<std::size_t>(dof);
-      for (auto* v : {&origin, &axis, &joint_point, &force, &moment, &local_axis, &local_offset}) v->resize(n);
+      for (auto* v : {&origin, &force, &moment, &local_axis, &local_offset}) v->resize(n);
       rotation.resize(n);
       relative_rotation.resize(n);
+      twist.setZero(6, dof);
     } else {
       (void)dof;
     }
@@ -376,22 +382,54 @@ void forward_kinematics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matr
   detail::check_configuration("motif::forward_kinematics", "q", chain, q);
   data.resize(chain.dof());
   data.base = chain.base;
-  Matrix3<Scalar> r = chain.base.rotation, rel;
-  Vector3<Scalar> p = chain.base.translation;
+  // Link i is T_before * motion(q_i) * T_after. With rb = r R_before (the joint's frame
+  // before it moves) and rq = rb Rot(axis, q) (after), the world axis is rb axis (a rotation
+  // leaves its own axis alone), the link rotation rq R_after and its origin pj + rq t_after.
+  // Rotations are read through pointers: Eigen copies a 3 x 3 matrix out of line.
+  const Matrix3<Scalar>* r = &data.base.rotation;
+  Matrix3<Scalar> rb_store, rq_store;
+  Vector3<Scalar> p = chain.base.translation, axis;
+  auto times = [](const Matrix3<Scalar>& a, const Matrix3<Scalar>& m, Matrix3<Scalar>& out) {
+    for (int c = 0; c < 3; ++c) out.col(c) = a.col(0) * m(0, c) + a.col(1) * m(1, c) + a.col(2) * m(2, c);
+  };
   for (Index i = 0; i < chain.dof(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const BasicJoint<Scalar>& j = chain.joints[k];
-    detail::relative_rotation(j, Scalar(q(i)), rel);
-    const Vector3<Scalar> pj = p + r * j.before.translation;  // the joint point
-    Matrix3<Scalar> rn;  // r * rel, column by column (Eigen leaves the 3 x 3 product out of line)
-    for (int c = 0; c < 3; ++c) rn.col(c) = r.col(0) * rel(0, c) + r.col(1) * rel(1, c) + r.col(2) * rel(2, c);
-    // The axis and the joint-to-origin offset are fixed in link i: R_after' axis, R_after' t_after.
-    data.axis[k] = rn * (j.after.rotation.transpose() * j.axis);
-    data.joint_point[k] = pj;
-    p = pj + rn * (j.after.rotation.transpose() * j.after.translation);
-    if (j.type == JointType::Prismatic) p += data.axis[k] * Scalar(q(i));
-    r = rn;
-    data.rotation[k] = r;
+    const Vector3<Scalar> pj = p + *r * j.before.translation;  // the joint point
+    const Matrix3<Scalar>* rb = r;
+    if (!(j.before.rotation.array() == Matrix3<Scalar>::Identity().array()).all()) {
+      times(*r, j.before.rotation, rb_store);
+      rb = &rb_store;
+    }
+    const bool z_axis = j.axis == Vector3<Scalar>::UnitZ();
+    if (z_axis)
+      axis = rb->col(2);
+    else
+      axis = *rb * j.axis;
+    const Matrix3<Scalar>* rq = rb;
+    if (j.type != JointType::Prismatic) {
+      if (z_axis) {
+        Scalar c, s;
+        detail::sin_cos(Scalar(q(i)), s, c);
+        rq_store.col(0) = c * rb->col(0) + s * rb->col(1);
+        rq_store.col(1) = c * rb->col(1) - s * rb->col(0);
+        rq_store.col(2) = rb->col(2);
+      } else {
+        times(*rb, detail::axis_rotation(j.axis, Scalar(q(i))), rq_store);
+      }
+      rq = &rq_store;
+    }
+    times(*rq, j.after.rotation, data.rotation[k]);
+    p = pj + *rq * j.after.translation;
+    if (j.type == JointType::Prismatic) {
+      p += axis * Scalar(q(i));
+      data.twist.template block<3, 1>(0, i).setZero();
+      data.twist.template block<3, 1>(3, i) = axis;
+    } else {
+      data.twist.template block<3, 1>(0, i) = axis;
+      data.twist.template block<3, 1>(3, i) = pj.cross(axis);
+    }
+    r = &data.rotation[k];
     data.origin[k] = p;
   }
 }
@@ -443,6 +481,14 @@ Vector3<typename Derived::Scalar> roll_pitch_yaw(const Eigen::MatrixBase<Derived
   return {atan2(r(2, 1), r(2, 2)), pitch, atan2(r(1, 0), r(0, 0))};
 }
 
+namespace detail {
+// Velocity of the world point p per unit rate of joint i: w x p + v.
+template <int Dof, class Scalar>
+Vector3<Scalar> point_velocity(const ChainData<Dof, Scalar>& data, Index i, const Vector3<Scalar>& p) {
+  return data.twist.template block<3, 1>(0, i).cross(p) + data.twist.template block<3, 1>(3, i);
+}
+}  // namespace detail
+
 /// Geometric Jacobian (6 x dof: linear rows 0-2, angular rows 3-5) of a point given in the
 /// frame of `link` (0: the base; joints after it have zero columns). Needs forward kinematics.
 template <int Dof, class Scalar>
@@ -452,13 +498,8 @@ void jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar
   const Vector3<Scalar> p = link_point(chain, data, link, point_in_link);
   jac.setZero(6, chain.dof());
   for (Index i = 0; i < link; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (chain.joints[k].type == JointType::Prismatic) {
-      jac.template block<3, 1>(0, i) = data.axis[k];
-    } else {
-      jac.template block<3, 1>(0, i) = data.axis[k].cross(p - data.joint_point[k]);
-      jac.template block<3, 1>(3, i) = data.axis[k];
-    }
+    jac.template block<3, 1>(0, i) = detail::point_velocity(data, i, p);
+    jac.template block<3, 1>(3, i) = data.twist.template block<3, 1>(0, i);
   }
 }
 
@@ -468,11 +509,11 @@ template <int Dof, class Scalar, class Out>
 void add_point_jacobian_transpose(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
                                   const std::type_identity_t<Vector3<Scalar>>& p,
                                   const std::type_identity_t<Vector3<Scalar>>& g, Out&& out) {
-  for (Index i = 0; i < link; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    out(i) += chain.joints[k].type == JointType::Prismatic ? g.dot(data.axis[k])
-                                                           : g.dot(data.axis[k].cross(p - data.joint_point[k]));
-  }
+  (void)chain;
+  // g . (w x p + v) = w . (p x g) + v . g: one 6-vector per point, one dot product per joint.
+  Eigen::Matrix<Scalar, 6, 1> f;
+  f << p.cross(g), g;
+  for (Index i = 0; i < link; ++i) out(i) += data.twist.col(i).dot(f);
 }
 
 /// Translational Jacobian (3 x dof) of the world point `p` moving rigidly with `link`
@@ -482,12 +523,7 @@ template <int Dof, class Scalar>
 void point_jacobian(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
                     const std::type_identity_t<Vector3<Scalar>>& p, Eigen::Matrix<Scalar, 3, Dof>& jac) {
   jac.setZero(3, chain.dof());
-  for (Index i = 0; i < link; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    jac.col(i) = chain.joints[k].type == JointType::Prismatic
-                     ? data.axis[k]
-                     : Vector3<Scalar>(data.axis[k].cross(p - data.joint_point[k]));
-  }
+  for (Index i = 0; i < link; ++i) jac.col(i) = detail::point_velocity(data, i, p);
 }
 
 /// Joint torques (forces for prismatic joints) tau = M(q) qdd + C(q, qd) qd + g(q) by
@@ -582,22 +618,14 @@ void mass_matrix(const SerialChain<Dof, Scalar>& chain, const Eigen::MatrixBase<
   mass.setZero(n, n);
   // Columns of the centre-of-mass Jacobians; only the first k + 1 are non-zero for link k.
   Eigen::Matrix<Scalar, 3, Dof> jv(3, n), jw(3, n), iw_jw(3, n);
-  for (Index a = 0; a < n; ++a)
-    jw.col(a) = chain.joints[static_cast<std::size_t>(a)].type == JointType::Prismatic
-                    ? Vector3<Scalar>::Zero()
-                    : data.axis[static_cast<std::size_t>(a)];
+  jw = data.twist.topRows(3);
   for (Index k = 0; k < n; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const BasicLinkInertia<Scalar>& L = chain.links[kk];
     const Vector3<Scalar> c = data.rotation[kk] * L.com + data.origin[kk];
     const Matrix3<Scalar> iw = data.rotation[kk] * L.inertia * data.rotation[kk].transpose();
     const Index m = k + 1;
-    for (Index a = 0; a < m; ++a) {
-      const auto ka = static_cast<std::size_t>(a);
-      jv.col(a) = chain.joints[ka].type == JointType::Prismatic
-                      ? data.axis[ka]
-                      : Vector3<Scalar>(data.axis[ka].cross(c - data.joint_point[ka]));
-    }
+    for (Index a = 0; a < m; ++a) jv.col(a) = detail::point_velocity(data, a, c);
     iw_jw.leftCols(m).noalias() = iw * jw.leftCols(m);
     mass.topLeftCorner(m, m).noalias() += L.mass * (jv.leftCols(m).transpose() * jv.leftCols(m));
     mass.topLeftCorner(m, m).noalias() += jw.leftCols(m).transpose() * iw_jw.leftCols(m);

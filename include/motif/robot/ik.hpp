@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <Eigen/QR>
+#include <algorithm>
 #include <optional>
 
 #include "motif/concepts/robot_model.hpp"
@@ -23,6 +25,7 @@ struct IkParameters {
   double orientation_tolerance = 1e-5;  ///< radians
   double max_step = 0.2;                ///< largest joint change per iteration (rad)
   double null_space_step = 0.1;         ///< alpha of eq 4.8
+  double step_tolerance = 1e-9;         ///< null_space_ik stops once a step moves no joint further (rad)
 };
 
 template <int Dof>
@@ -122,42 +125,93 @@ IkResult<Dof> solve_ik(const Robot& chain, const IkTarget& target, const std::ty
   return r;
 }
 
-/// Eq 4.8: q <- q + J^+ (x_des - f(q)) - alpha (I - J^+ J) grad C(q), for a position target;
-/// `cost_gradient(q, grad)` writes grad C. Runs params.max_iterations steps (the cost part
-/// has no natural stopping point) and reports the final task error.
+/// Eq 4.8: q <- q + J^+ (x_des - f(q)) - alpha (I - J^+ J) grad C(q), with the damped
+/// pseudo-inverse for the task step and the exact one in the null-space projector, for a position or (with target.orientation) a full pose target;
+/// `cost_gradient(q, grad)` writes grad C. Each iterate is clamped to the joint limits (the
+/// projector is then recomputed where the next step starts). Stops when a step moves no
+/// joint by more than params.step_tolerance (Converged if the task error is then within the
+/// tolerances, else MaxIterations) or after params.max_iterations steps.
 template <FrameModel Robot, class CostGradient, int Dof = Robot::compile_time_dof>
 IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target,
                             const std::type_identity_t<JointVector<Dof>>& q0, CostGradient&& cost_gradient,
                             const IkParameters& params = {}) {
   detail::check_ik("motif::null_space_ik", chain, target, q0, params);
-  if (target.orientation)
-    detail::fail_argument("motif::null_space_ik", "target.orientation", "is not supported (position targets only)");
+  detail::require_positive("motif::null_space_ik", "params.step_tolerance", params.step_tolerance);
+  detail::require_non_negative("motif::null_space_ik", "params.null_space_step", params.null_space_step);
   const Index n = chain.dof();
+  const int rows = target.orientation ? 6 : 3;
+  const JointVector<Dof> lower = chain.lower_limits(), upper = chain.upper_limits();
   IkResult<Dof> r;
-  r.q = q0;
+  r.q = q0.cwiseMax(lower).cwiseMin(upper);
   typename Robot::Data data = chain.make_data();
   Eigen::Matrix<double, 6, Dof> jac(6, n);
   Eigen::Matrix<double, 6, 1> e;
   JointVector<Dof> grad(n);
-  for (r.iterations = 0; r.iterations < params.max_iterations; ++r.iterations) {
+  auto errors = [&] {
     forward_kinematics(chain, r.q, data);
-    jacobian(chain, data, target.link, target.point, jac);
     detail::ik_error(chain, data, target, e);
-    const Eigen::MatrixXd j = jac.topRows(3);
-    const Eigen::MatrixXd jjt = j * j.transpose() + params.damping * params.damping * Eigen::Matrix3d::Identity();
-    const Eigen::MatrixXd pinv = j.transpose() * jjt.inverse();  // damped pseudo-inverse
+    r.position_error = e.head<3>().norm();
+    r.orientation_error = e.tail<3>().norm();
+  };
+  bool settled = false;
+  // alpha adapts (Rprop-like): it halves whenever the projected gradient turns back on itself
+  // (a kink of the cost, such as a joint-limit ramp's, is otherwise crossed back and forth for
+  // ever) and grows by 1.2 while the direction holds (flat self-motion valleys), up to 10 x.
+  double alpha = params.null_space_step;
+  JointVector<Dof> descent = JointVector<Dof>::Zero(n), previous = JointVector<Dof>::Zero(n);
+  for (r.iterations = 0; r.iterations < params.max_iterations && !settled; ++r.iterations) {
+    errors();
+    jacobian(chain, data, target.link, target.point, jac);
     cost_gradient(static_cast<const JointVector<Dof>&>(r.q), grad);
-    const Eigen::MatrixXd null = Eigen::MatrixXd::Identity(n, n) - pinv * j;
-    r.q += pinv * e.head<3>() - params.null_space_step * (null * grad);
-    if (!r.q.allFinite()) {
+    // Joints that the step would push through a limit are held (their Jacobian columns and
+    // gradient entries dropped) and the step recomputed: without this the clamp and the
+    // null-space term fight and the iteration never settles at a limit.
+    Eigen::MatrixXd j = jac.topRows(rows);
+    JointVector<Dof> g = grad, dq(n);
+    for (Index pass = 0; pass <= n; ++pass) {
+      const Eigen::MatrixXd jjt =
+          j * j.transpose() + params.damping * params.damping * Eigen::MatrixXd::Identity(rows, rows);
+      const Eigen::MatrixXd pinv = j.transpose() * jjt.ldlt().solve(Eigen::MatrixXd::Identity(rows, rows));
+      // The projector from the Moore-Penrose inverse (bounded even at a singularity): the
+      // damped one would leak the cost's gradient into the task and hold its error off zero.
+      const Eigen::MatrixXd null =
+          Eigen::MatrixXd::Identity(n, n) - j.completeOrthogonalDecomposition().pseudoInverse() * j;
+      descent = null * g;
+      dq = pinv * e.head(rows) - alpha * descent;
+      bool held = false;
+      for (Index i = 0; i < n; ++i) {
+        const bool out = (r.q(i) + dq(i) > upper(i) && r.q(i) >= upper(i) - 1e-12) ||
+                         (r.q(i) + dq(i) < lower(i) && r.q(i) <= lower(i) + 1e-12);
+        if (out && !j.col(i).isZero(0.0)) {
+          j.col(i).setZero();
+          g(i) = 0.0;
+          held = true;
+        } else if (out) {
+          dq(i) = 0.0;
+        }
+      }
+      if (!held) break;
+    }
+    const double big = dq.cwiseAbs().maxCoeff();
+    if (big > params.max_step) dq *= params.max_step / big;
+    const JointVector<Dof> next = (r.q + dq).cwiseMax(lower).cwiseMin(upper);
+    if (!next.allFinite()) {
       r.status = Status::NonFinite;
       return r;
     }
+    const double turn = descent.dot(previous);
+    if (turn < 0.0)
+      alpha *= 0.5;
+    else if (turn > 0.0)
+      alpha = std::min(1.2 * alpha, 10.0 * params.null_space_step);
+    previous = descent;
+    settled = (next - r.q).cwiseAbs().maxCoeff() <= params.step_tolerance;
+    r.q = next;
   }
-  forward_kinematics(chain, r.q, data);
-  detail::ik_error(chain, data, target, e);
-  r.position_error = e.head<3>().norm();
-  r.status = r.position_error <= params.position_tolerance ? Status::Converged : Status::MaxIterations;
+  errors();
+  const bool on_task = r.position_error <= params.position_tolerance &&
+                       (!target.orientation || r.orientation_error <= params.orientation_tolerance);
+  r.status = settled && on_task ? Status::Converged : Status::MaxIterations;
   return r;
 }
 

@@ -37,7 +37,8 @@ auto make_features(const motif::robots::BarrettWam& wam) {
   centres << 0.1, -0.5, 0.4, 0.8, 0.2, 1.0, -0.3, 0.0, 0.3, 1.6, 1.9, 2.2;
   return motif::ConfigurationFeatureSet(
       wam.chain, motif::JointLimitRamps(0.3), motif::Manipulability(7, wam.tool.translation),
-      motif::LineDistance("occlusion_wrist", wrist, head, hand), motif::LineDistance("occlusion_elbow", elbow, head, hand),
+      motif::LineDistance("occlusion_wrist", wrist, head, hand),
+      motif::LineDistance("occlusion_elbow", elbow, head, hand),
       motif::PointSigmoids("elbow_x", elbow, 0, {-0.3, 0.0, 0.3}, 20.0),
       motif::PointSigmoids("elbow_z", elbow, 2, {0.2, 0.4}, 20.0), motif::JointGaussians(centres, 0.5));
 }

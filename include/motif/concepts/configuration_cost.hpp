@@ -36,10 +36,10 @@ concept ConfigurationFeatures = requires(const F& f, const JointVector<F::compil
 };
 
 template <class F>
-concept DifferentiableConfigurationFeatures =
-    ConfigurationFeatures<F> && requires(const F& f, const JointVector<F::compile_time_dof>& q,
-                                         Eigen::Ref<Eigen::VectorXd> phi, Eigen::Ref<Eigen::MatrixXd> jacobian) {
-      f.features(q, phi, jacobian);
-    };
+concept DifferentiableConfigurationFeatures = ConfigurationFeatures<F> &&
+    requires(const F& f, const JointVector<F::compile_time_dof>& q, Eigen::Ref<Eigen::VectorXd> phi,
+             Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  f.features(q, phi, jacobian);
+};
 
 }  // namespace motif

@@ -353,9 +353,7 @@ class ConfigurationFeatureSet {
     return all;
   }
 
-  void features(const JointVector<compile_time_dof>& q, Eigen::Ref<Eigen::VectorXd> phi) const {
-    run(q, phi, nullptr);
-  }
+  void features(const JointVector<compile_time_dof>& q, Eigen::Ref<Eigen::VectorXd> phi) const { run(q, phi, nullptr); }
   void features(const JointVector<compile_time_dof>& q, Eigen::Ref<Eigen::VectorXd> phi,
                 Eigen::Ref<Eigen::MatrixXd> jacobian) const {
     detail::require_size(where, "jacobian", jacobian.rows(), feature_count(), "rows");
@@ -420,9 +418,8 @@ class LinearConfigurationCost {
     return weights_.dot(phi);
   }
   /// Returns C(q) and writes grad C (dof entries).
-  double gradient(const JointVector<compile_time_dof>& q, JointVector<compile_time_dof>& grad) const
-    requires DifferentiableConfigurationFeatures<Features>
-  {
+  double gradient(const JointVector<compile_time_dof>& q,
+                  JointVector<compile_time_dof>& grad) const requires DifferentiableConfigurationFeatures<Features> {
     const Index f = features_.feature_count();
     Eigen::VectorXd phi(f);
     Eigen::MatrixXd jac(f, q.size());

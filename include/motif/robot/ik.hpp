@@ -126,11 +126,11 @@ IkResult<Dof> solve_ik(const Robot& chain, const IkTarget& target, const std::ty
 }
 
 /// Eq 4.8: q <- q + J^+ (x_des - f(q)) - alpha (I - J^+ J) grad C(q), with the damped
-/// pseudo-inverse for the task step and the exact one in the null-space projector, for a position or (with target.orientation) a full pose target;
-/// `cost_gradient(q, grad)` writes grad C. Each iterate is clamped to the joint limits (the
-/// projector is then recomputed where the next step starts). Stops when a step moves no
-/// joint by more than params.step_tolerance (Converged if the task error is then within the
-/// tolerances, else MaxIterations) or after params.max_iterations steps.
+/// pseudo-inverse for the task step and the exact one in the null-space projector, for a position or (with
+/// target.orientation) a full pose target; `cost_gradient(q, grad)` writes grad C. Each iterate is clamped to the joint
+/// limits (the projector is then recomputed where the next step starts). Stops when a step moves no joint by more than
+/// params.step_tolerance (Converged if the task error is then within the tolerances, else MaxIterations) or after
+/// params.max_iterations steps.
 template <FrameModel Robot, class CostGradient, int Dof = Robot::compile_time_dof>
 IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target,
                             const std::type_identity_t<JointVector<Dof>>& q0, CostGradient&& cost_gradient,

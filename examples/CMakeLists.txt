@@ -57,3 +57,12 @@ if(TARGET motif::urdf)
     add_test(NAME example_urdf_robot COMMAND motif_urdf_robot)
   endif()
 endif()
+
+# Fig 4.3 (chapter 4): inverse RL on the IK domain (PI LOC so far).
+add_executable(motif_irl_fig4_3 irl_fig4_3.cpp)
+target_link_libraries(motif_irl_fig4_3 PRIVATE motif::motif motif_warnings)
+if(MOTIF_BUILD_TESTS)
+  add_test(NAME example_irl_fig4_3 COMMAND motif_irl_fig4_3 ik --quick --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_irl)
+  add_test(NAME example_irl_fig4_3_bad_flag COMMAND motif_irl_fig4_3 ik --runs 0)
+  set_tests_properties(example_irl_fig4_3_bad_flag PROPERTIES WILL_FAIL TRUE)
+endif()

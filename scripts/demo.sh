@@ -61,5 +61,10 @@ if [ -x $bin/motif_pi2_tasks ]; then
   "$py" examples/plot_pi2_tasks.py out
 fi
 
+# Fig 4.3(a): inverse RL on the IK domain, PI LOC (quick: 3 runs; full: the seed's 20).
+if [ $full = 1 ]; then irl=(); else irl=(--runs 3); fi
+$bin/motif_irl_fig4_3 ik --out out "${irl[@]}" | tee out/fig4_3_ik.txt
+"$py" examples/plot_irl_fig4_3.py out
+
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
-echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/wam_model.png, out/littledog_model.png"
+echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/wam_model.png, out/littledog_model.png"

@@ -25,6 +25,9 @@ motif_test(test_conformance test_conformance.cpp)
 motif_test(test_seams test_seams.cpp)
 motif_test(test_pi2 test_pi2.cpp)
 motif_test(test_irl test_irl.cpp)
+# The IK domain of Fig 4.3 (examples/irl_ik_setup.hpp).
+motif_test(test_irl_ik test_irl_ik.cpp)
+target_include_directories(test_irl_ik PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 # Its own executable: it replaces global operator new to count allocations and turns on
 # Eigen's malloc guard.
 motif_test(test_no_allocation test_no_allocation.cpp)

@@ -1,0 +1,70 @@
+// The IK domain of Fig 4.3(a) (examples/irl_ik_setup.hpp): the protocol's invariants.
+#include <gtest/gtest.h>
+
+#include "irl_ik_setup.hpp"
+
+namespace {
+
+struct Domain {
+  motif::robots::BarrettWam wam = motif::robots::barrett_wam();
+  std::vector<std::string> unreachable;
+  std::vector<irl_ik::Instance> instances = irl_ik::make_instances(wam, unreachable);
+  irl_ik::Features features = irl_ik::make_features(wam, irl_ik::gaussian_centres(wam, instances));
+};
+const Domain& domain() {
+  static const Domain d;
+  return d;
+}
+
+}  // namespace
+
+TEST(IrlIkDomain, FeaturesAndInstances) {
+  const Domain& d = domain();
+  EXPECT_EQ(d.instances.size() + d.unreachable.size(), 58u);
+  EXPECT_LE(d.unreachable.size(), 1u);  // side_x50_y0: see docs/irl.md
+  EXPECT_EQ(d.features.feature_count(), 14 + 1 + 2 + 20 + static_cast<motif::Index>(d.instances.size()));
+  const Eigen::VectorXd w = irl_ik::true_weights(d.features.feature_count());
+  EXPECT_EQ((w.array() != 0.0).count(), 19);
+}
+
+// The learner re-solves from the expert's start with the expert's solver: w~ = w* must give a
+// cost difference of exactly zero, so any difference the figure shows is the learning's.
+TEST(IrlIkDomain, TrueWeightsReproduceTheDemonstrationsExactly) {
+  const Domain& d = domain();
+  const Eigen::VectorXd w = irl_ik::true_weights(d.features.feature_count());
+  Eigen::VectorXd a(d.features.feature_count()), b(d.features.feature_count());
+  for (std::size_t i = 0; i < d.instances.size(); i += 7) {
+    const auto demo = irl_ik::solve(d.features, w, d.instances[i]);
+    const Eigen::VectorXd copy = w;  // a different object with the same values
+    const auto again = irl_ik::solve(d.features, copy, d.instances[i]);
+    d.features.features(demo.q, a);
+    d.features.features(again.q, b);
+    EXPECT_EQ(w.dot(b - a), 0.0) << d.instances[i].name;
+    EXPECT_LT(demo.position_error, 1e-6) << d.instances[i].name;
+  }
+}
+
+// Samples lie on the pose (projected) and within the limits, and most differ from the
+// demonstration (this one sits where its self-motion meets a joint limit, so samples clipped
+// there project back close to it: 8 of 20 end within 3e-5 rad).
+TEST(IrlIkDomain, SamplesAreProjectedOntoThePose) {
+  const Domain& d = domain();
+  const Eigen::VectorXd w = irl_ik::true_weights(d.features.feature_count());
+  const auto& in = d.instances[3];
+  const auto demo = irl_ik::solve(d.features, w, in);
+  motif::Xoshiro256 rng(4);
+  int failures = 0;
+  const auto qs = irl_ik::samples(d.wam, in, demo.q, 20, rng, failures);
+  ASSERT_EQ(qs.size(), 20u);
+  motif::ChainData<7> data;
+  int distinct = 0;
+  for (const auto& q : qs) {
+    motif::forward_kinematics(d.wam.chain, q, data);
+    const Eigen::Vector3d p = data.rotation[6] * in.target.point + data.origin[6];
+    EXPECT_LT((p - in.target.position).norm(), 1e-6);
+    EXPECT_LT((data.rotation[6] - *in.target.orientation).norm(), 1e-4);
+    EXPECT_TRUE((q.array() >= d.wam.chain.lower.array()).all() && (q.array() <= d.wam.chain.upper.array()).all());
+    distinct += (q - demo.q).norm() > 1e-3;
+  }
+  EXPECT_GE(distinct, 10);
+}

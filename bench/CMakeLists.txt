@@ -1,11 +1,12 @@
 # One benchmark binary; the robot benchmarks join it when Orocos KDL (their baseline) exists.
-set(motif_bench_sources bench_stomp.cpp bench_geometry.cpp bench_pi2.cpp bench_owlqn.cpp)
+set(motif_bench_sources bench_stomp.cpp bench_geometry.cpp bench_pi2.cpp bench_owlqn.cpp bench_irl.cpp)
 find_package(orocos_kdl QUIET)
 if(orocos_kdl_FOUND)
   list(APPEND motif_bench_sources bench_robot.cpp)
 endif()
 add_executable(motif_bench ${motif_bench_sources})
 target_link_libraries(motif_bench PRIVATE motif::motif benchmark::benchmark)
+target_include_directories(motif_bench PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # the experiments' set-ups
 if(orocos_kdl_FOUND)
   target_include_directories(motif_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(motif_bench PRIVATE ${orocos_kdl_LIBRARIES})
@@ -14,7 +15,6 @@ endif()
 # The arm-planning benchmarks need FCL (to voxelise the shelf).
 if(TARGET motif::fcl)
   target_sources(motif_bench PRIVATE bench_arm.cpp)
-  target_include_directories(motif_bench PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(motif_bench PRIVATE motif::fcl)
 endif()
 

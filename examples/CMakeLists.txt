@@ -62,7 +62,9 @@ endif()
 add_executable(motif_irl_fig4_3 irl_fig4_3.cpp)
 target_link_libraries(motif_irl_fig4_3 PRIVATE motif::motif motif_warnings)
 if(MOTIF_BUILD_TESTS)
-  add_test(NAME example_irl_fig4_3 COMMAND motif_irl_fig4_3 ik --quick --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_irl)
+  add_test(NAME example_irl_fig4_3
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_irl_fig4_3> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_irl
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_irl_fig4_3.cmake)
   add_test(NAME example_irl_fig4_3_bad_flag COMMAND motif_irl_fig4_3 ik --runs 0)
   set_tests_properties(example_irl_fig4_3_bad_flag PROPERTIES WILL_FAIL TRUE)
 endif()

@@ -4,7 +4,7 @@
 // the baselines PI OPT, RelEnt and CIOC are not built yet and are refused with exit code 2.
 //
 //   motif_irl_fig4_3 ik [--runs 20] [--samples 1,2,5,10,20,50,100] [--methods pi_loc]
-//                       [--seed 1] [--out DIR] [--quick]
+//                       [--seed 1] [--threads 1] [--out DIR] [--quick]
 //
 // The protocol: a known sparse w* (irl_ik_setup.hpp) solves every instance by eq 4.8 from its
 // start (the demonstration); per run, 100 samples per demonstration are drawn and projected
@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <motif/core/executor.hpp>
 #include <numeric>
 #include <sstream>
 
@@ -32,14 +33,16 @@ struct Options {
   int runs = 20;
   std::vector<int> samples{1, 2, 5, 10, 20, 50, 100};
   std::uint64_t seed = 1;
+  int threads = 1;
   std::filesystem::path out = "out";
   bool quick = false;
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "motif_irl_fig4_3: " << why
-            << "\nusage: motif_irl_fig4_3 ik [--runs N] [--samples K1,K2,...] [--methods pi_loc] [--seed S] [--out DIR]"
-               " [--quick]\n";
+  std::cerr
+      << "motif_irl_fig4_3: " << why
+      << "\nusage: motif_irl_fig4_3 ik [--runs N] [--samples K1,K2,...] [--methods pi_loc] [--seed S] [--threads T]"
+         " [--out DIR] [--quick]\n";
   std::exit(2);
 }
 
@@ -76,6 +79,8 @@ Options parse(int argc, char** argv) {
     } else if (a == "--methods") {
       const std::string m = value();
       if (m != "pi_loc") usage("only pi_loc is built yet (pi_opt, relent, cioc: issue 11), not '" + m + "'");
+    } else if (a == "--threads") {
+      o.threads = positive_int(a, value());
     } else if (a == "--seed") {
       o.seed = static_cast<std::uint64_t>(positive_int(a, value()));
     } else if (a == "--out") {
@@ -160,9 +165,15 @@ int main(int argc, char** argv) {
   }
 
   const int k_max = o.samples.back();
-  std::vector<std::vector<RunResult>> results(o.samples.size());
-  int projection_failures = 0;
-  for (int run = 0; run < o.runs; ++run) {
+  // Runs are independent (each has its own random stream), so they run in parallel and the
+  // output does not depend on the thread count.
+  std::vector<std::vector<RunResult>> results(o.samples.size(),
+                                              std::vector<RunResult>(static_cast<std::size_t>(o.runs)));
+  std::vector<int> run_failures(static_cast<std::size_t>(o.runs), 0);
+  motif::ThreadPool pool(static_cast<std::size_t>(o.threads));
+  pool.parallel_for(static_cast<std::size_t>(o.runs), [&](std::size_t run_index, std::size_t) {
+    const int run = static_cast<int>(run_index);
+    int& projection_failures = run_failures[run_index];
     motif::Xoshiro256 rng(o.seed * 1000003ULL + static_cast<std::uint64_t>(run));
     // 100 (k_max) samples per demonstration; the first K are the K-sample set.
     std::vector<Eigen::MatrixXd> sample_phi;
@@ -205,15 +216,20 @@ int main(int argc, char** argv) {
       }
       rr.cost_difference = diff / static_cast<double>(instances.size());
       rr.normalised = diff / true_total;
-      results[ki].push_back(rr);
-      std::cout << "run " << run << " K " << k << ": cost difference " << rr.cost_difference << " (lambda " << rr.lambda
-                << ", " << rr.non_zero << " non-zero, cosine " << rr.cosine << ")\n";
+      results[ki][run_index] = rr;
     }
-  }
+  });
+  const int projection_failures = std::accumulate(run_failures.begin(), run_failures.end(), 0);
+  for (std::size_t ki = 0; ki < o.samples.size(); ++ki)
+    for (int run = 0; run < o.runs; ++run) {
+      const RunResult& rr = results[ki][static_cast<std::size_t>(run)];
+      std::cout << "run " << run << " K " << o.samples[ki] << ": cost difference " << rr.cost_difference << " (lambda "
+                << rr.lambda << ", " << rr.non_zero << " non-zero, cosine " << rr.cosine << ")\n";
+    }
 
   std::ofstream json(o.out / "fig4_3_ik.json");
   json.precision(8);
-  json << "{\n  \"domain\": \"ik\", \"runs\": " << o.runs << ", \"seed\": " << o.seed
+  json << "{\n  \"domain\": \"ik\", \"threads\": " << o.threads << ", \"runs\": " << o.runs << ", \"seed\": " << o.seed
        << ", \"quick\": " << (o.quick ? "true" : "false") << ",\n  \"sample_counts\": ";
   write_array(json, o.samples);
   json << ",\n  \"setup\": {\"instances\": " << instances.size() << ", \"unreachable\": " << unreachable.size()

@@ -11,22 +11,13 @@
 #include <motif/robots/barrett_wam.hpp>
 
 #include "message_of.hpp"
+#include "test_models.hpp"
 
 using motif::test::message_of;
 
 namespace {
 
 using Vec7 = Eigen::Matrix<double, 7, 1>;
-using Chain = motif::SerialChain<7>;
-
-Vec7 random_q(motif::Xoshiro256& g, const Chain& c, double shrink) {
-  Vec7 q;
-  for (int i = 0; i < 7; ++i) {
-    const double mid = 0.5 * (c.lower(i) + c.upper(i)), half = 0.5 * (c.upper(i) - c.lower(i));
-    q(i) = mid + shrink * half * (2 * g.uniform() - 1);
-  }
-  return q;
-}
 
 const Eigen::Vector3d head(-0.2, 0.0, 0.5);
 
@@ -72,7 +63,7 @@ TEST(ConfigurationFeatures, JacobianMatchesCentralDifferences) {
   const double h = 1e-6;
   int checked = 0;
   for (int n = 0; n < 50; ++n) {
-    const Vec7 q = random_q(g, wam.chain, 0.98);
+    const Vec7 q = motif::test::random_configuration(g, wam.chain, 0.98);
     f.features(q, phi, jac);
     for (int k = 0; k < 7; ++k) {
       Vec7 a = q, b = q;
@@ -99,7 +90,7 @@ TEST(ConfigurationFeatures, ManipulabilityIsTheProductOfSingularValues) {
   motif::ChainData<7> data;
   Eigen::Matrix<double, 6, 7> j;
   for (int n = 0; n < 100; ++n) {
-    const Vec7 q = random_q(g, wam.chain, 0.9);
+    const Vec7 q = motif::test::random_configuration(g, wam.chain, 0.9);
     f.features(q, phi);
     motif::forward_kinematics(wam.chain, q, data);
     motif::jacobian(wam.chain, data, 7, wam.tool.translation, j);
@@ -116,7 +107,7 @@ TEST(ConfigurationFeatures, OcclusionDistanceAgreesWithTheCrossProductFormula) {
   Eigen::VectorXd phi(f.feature_count());
   motif::ChainData<7> data;
   for (int n = 0; n < 100; ++n) {
-    const Vec7 q = random_q(g, wam.chain, 0.9);
+    const Vec7 q = motif::test::random_configuration(g, wam.chain, 0.9);
     f.features(q, phi);
     motif::forward_kinematics(wam.chain, q, data);
     const Eigen::Vector3d hand = data.rotation[6] * wam.tool.translation + data.origin[6];
@@ -152,7 +143,7 @@ TEST(ConfigurationFeatures, LinearCostIsTheWeightedFeatures) {
   Eigen::VectorXd phi(f.feature_count());
   Eigen::MatrixXd jac(f.feature_count(), 7);
   for (int n = 0; n < 20; ++n) {
-    const Vec7 q = random_q(g, wam.chain, 0.9);
+    const Vec7 q = motif::test::random_configuration(g, wam.chain, 0.9);
     f.features(q, phi, jac);
     Vec7 grad;
     EXPECT_NEAR(cost.gradient(q, grad), w.dot(phi), 1e-12);
@@ -204,7 +195,7 @@ TEST(NullSpaceIk, PoseSolutionIsLocallyOptimalAlongTheSelfMotion) {
   motif::ChainData<7> data;
   int solved = 0;
   for (int n = 0; n < 6; ++n) {
-    const Vec7 q_goal = random_q(g, wam.chain, 0.6);
+    const Vec7 q_goal = motif::test::random_configuration(g, wam.chain, 0.6);
     motif::forward_kinematics(wam.chain, q_goal, data);
     motif::IkTarget t;
     t.link = 7;

@@ -4,14 +4,11 @@
 #include <motif/robot/ik.hpp>
 #include <motif/robots/barrett_wam.hpp>
 
+#include "test_models.hpp"
+
 namespace {
 Eigen::Matrix<double, 7, 1> random_q(motif::Xoshiro256& g, const motif::robots::BarrettWam& w, double shrink = 0.8) {
-  Eigen::Matrix<double, 7, 1> q;
-  for (int i = 0; i < 7; ++i) {
-    const double mid = 0.5 * (w.chain.lower(i) + w.chain.upper(i)), half = 0.5 * (w.chain.upper(i) - w.chain.lower(i));
-    q(i) = mid + shrink * half * (2 * g.uniform() - 1);
-  }
-  return q;
+  return motif::test::random_configuration(g, w.chain, shrink);
 }
 }  // namespace
 

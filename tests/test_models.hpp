@@ -8,12 +8,24 @@
 #include <cmath>
 #include <motif/concepts/robot_model.hpp>
 #include <motif/core/check.hpp>
+#include <motif/core/random.hpp>
 #include <motif/robot/body.hpp>
 #include <motif/robot/chain.hpp>
 #include <string_view>
 #include <vector>
 
 namespace motif::test {
+
+/// A configuration drawn uniformly from the middle `shrink` fraction of every joint's range.
+template <int Dof>
+JointVector<Dof> random_configuration(Xoshiro256& g, const SerialChain<Dof>& c, double shrink) {
+  JointVector<Dof> q(c.dof());
+  for (Index i = 0; i < c.dof(); ++i) {
+    const double mid = 0.5 * (c.lower(i) + c.upper(i)), half = 0.5 * (c.upper(i) - c.lower(i));
+    q(i) = mid + shrink * half * (2 * g.uniform() - 1);
+  }
+  return q;
+}
 
 /// Three revolute joints about z, links of 0.5 m along x, limits +-2.5 rad; a sphere of
 /// radius 0.05 at the middle and end of every link.

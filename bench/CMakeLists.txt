@@ -14,7 +14,7 @@ endif()
 
 # The arm-planning benchmarks need FCL (to voxelise the shelf).
 if(TARGET motif::fcl)
-  target_sources(motif_bench PRIVATE bench_arm.cpp)
+  target_sources(motif_bench PRIVATE bench_arm.cpp bench_irl_trajectory.cpp)
   target_link_libraries(motif_bench PRIVATE motif::fcl)
 endif()
 

@@ -58,13 +58,20 @@ if(TARGET motif::urdf)
   endif()
 endif()
 
-# Fig 4.3 (chapter 4): inverse RL on the IK domain (PI LOC so far).
-add_executable(motif_irl_fig4_3 irl_fig4_3.cpp)
-target_link_libraries(motif_irl_fig4_3 PRIVATE motif::motif motif_warnings)
-if(MOTIF_BUILD_TESTS)
-  add_test(NAME example_irl_fig4_3
-    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_irl_fig4_3> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_irl
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_irl_fig4_3.cmake)
-  add_test(NAME example_irl_fig4_3_bad_flag COMMAND motif_irl_fig4_3 ik --runs 0)
-  set_tests_properties(example_irl_fig4_3_bad_flag PROPERTIES WILL_FAIL TRUE)
+# Fig 4.3 (chapter 4): inverse RL on the IK and trajectory domains (PI LOC so far); the
+# trajectory domain's collision flag needs FCL.
+if(TARGET motif::fcl)
+  add_executable(motif_irl_fig4_3 irl_fig4_3.cpp)
+  target_link_libraries(motif_irl_fig4_3 PRIVATE motif::fcl motif_warnings)
+  if(MOTIF_BUILD_TESTS)
+    add_test(NAME example_irl_fig4_3
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_irl_fig4_3> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_irl
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_irl_fig4_3.cmake)
+    add_test(NAME example_irl_fig4_3_bad_flag COMMAND motif_irl_fig4_3 ik --runs 0)
+    set_tests_properties(example_irl_fig4_3_bad_flag PROPERTIES WILL_FAIL TRUE)
+    add_test(NAME example_irl_fig4_3_unbuilt_method COMMAND motif_irl_fig4_3 trajectory --methods relent)
+    set_tests_properties(example_irl_fig4_3_unbuilt_method PROPERTIES WILL_FAIL TRUE)
+  endif()
+else()
+  message(STATUS "motif: FCL not found; motif_irl_fig4_3 (Fig 4.3) is skipped")
 endif()

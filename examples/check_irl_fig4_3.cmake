@@ -1,5 +1,6 @@
 # ctest: motif_irl_fig4_3 ik on one and two threads (two runs, K 1 and 5) must print the same
-# per-run results, and the JSON must carry the fields the plotting script reads.
+# per-run results, and the JSON must carry the fields the plotting script reads; then a
+# reduced trajectory run.
 foreach(t 1 2)
   execute_process(COMMAND ${EXE} ik --runs 2 --samples 1,5 --threads ${t} --out ${OUT}/t${t}
                   OUTPUT_VARIABLE out_${t} RESULT_VARIABLE rc)
@@ -21,4 +22,24 @@ foreach(path "sample_counts" "w_star" "feature_names" "setup;instances" "methods
     message(FATAL_ERROR "fig4_3_ik.json lacks ${path}: ${err}")
   endif()
 endforeach()
+# The trajectory domain, reduced: one run, K = 2, the sign-constrained method.
+execute_process(COMMAND ${EXE} trajectory --quick --samples 2 --methods pi_loc --out ${OUT}/traj
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "motif_irl_fig4_3 trajectory exited with ${rc}")
+endif()
+file(READ ${OUT}/traj/fig4_3_trajectory.json json)
+foreach(path "sample_counts" "w_star" "feature_names" "setup;problems" "methods;pi_loc;2;cost_difference_mean"
+        "methods;pi_loc;2;weights_last_run")
+  string(REPLACE ";" " " keys "${path}")
+  separate_arguments(keys)
+  string(JSON value ERROR_VARIABLE err GET "${json}" ${keys})
+  if(err)
+    message(FATAL_ERROR "fig4_3_trajectory.json lacks ${path}: ${err}")
+  endif()
+endforeach()
+string(JSON n LENGTH "${json}" feature_names)
+if(NOT n EQUAL 36)
+  message(FATAL_ERROR "fig4_3_trajectory.json has ${n} feature names, not 36")
+endif()
 message(STATUS "motif_irl_fig4_3: one and two threads agree; JSON fields present")

@@ -1,17 +1,22 @@
 // Fig 4.3 (seed sec 4.5): the cost difference w* . (phi~ - phi*) after learning a cost from
-// demonstrations with K local samples each, against K. This program builds panel (a), the IK
-// domain, with PI LOC (path-integral IRL on local samples, eq 4.6); the trajectory panel and
-// the baselines PI OPT, RelEnt and CIOC are not built yet and are refused with exit code 2.
+// demonstrations with K local samples each, against K. Panel (a) is the IK domain
+// (irl_ik_setup.hpp), panel (b) the trajectory domain (irl_trajectory_setup.hpp), both with
+// PI LOC (path-integral IRL on local samples, eq 4.6); the baselines PI OPT, RelEnt and CIOC
+// are not built yet and are refused with exit code 2.
 //
-//   motif_irl_fig4_3 ik [--runs 20] [--samples 1,2,5,10,20,50,100] [--methods pi_loc]
-//                       [--seed 1] [--threads 1] [--out DIR] [--quick]
+//   motif_irl_fig4_3 ik|trajectory|all [--runs 20|10] [--samples 1,2,5,10,20,50,100]
+//                    [--methods pi_loc[,pi_loc_unsigned]] [--seed 1] [--threads 1] [--out DIR] [--quick]
 //
-// The protocol: a known sparse w* (irl_ik_setup.hpp) solves every instance by eq 4.8 from its
-// start (the demonstration); per run, 100 samples per demonstration are drawn and projected
-// onto the pose (the first K of that stream are the K-sample set, so the curves are nested);
-// lambda by 5-fold cross-validation; the learned w~ re-solves every instance from the same
-// start; the run's value is the mean over instances of w* . (phi(q~) - phi(q*)). Writes
-// DIR/fig4_3_ik.json (plot with examples/plot_irl_fig4_3.py).
+// The protocol: a known sparse w* solves every instance (the demonstration: eq 4.8 from the
+// instance's start, or STOMP from the straight line with the problem's seed); per run, 100
+// samples per demonstration are drawn (IK: Gaussian, projected onto the pose; trajectories:
+// eps ~ N(0, sigma^2 R^-1), the STOMP sampler), the first K of that stream being the K-sample
+// set, so the curves are nested; lambda by cross-validation (5 folds; 6 on trajectories, one
+// per problem); the learned w~ re-solves every instance the same way; the run's value is the
+// mean over instances of w* . (phi~ - phi*). On trajectories the features are scaled by their
+// spread before learning and the squared rates held non-negative (pi_loc), or not
+// (pi_loc_unsigned, the ablation). Writes DIR/fig4_3_ik.json and DIR/fig4_3_trajectory.json
+// (plot with examples/plot_irl_fig4_3.py).
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -23,6 +28,7 @@
 #include <sstream>
 
 #include "irl_ik_setup.hpp"
+#include "irl_trajectory_setup.hpp"
 
 namespace {
 
@@ -30,8 +36,10 @@ using irl_ik::Vec7;
 using motif::Index;
 
 struct Options {
-  int runs = 20;
+  bool ik = false, trajectory = false;
+  int runs = 0;  // 0: the domain's default (20 IK, 10 trajectories, as the seed)
   std::vector<int> samples{1, 2, 5, 10, 20, 50, 100};
+  std::vector<std::string> methods;  // empty: the domain's default
   std::uint64_t seed = 1;
   int threads = 1;
   std::filesystem::path out = "out";
@@ -39,10 +47,9 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr
-      << "motif_irl_fig4_3: " << why
-      << "\nusage: motif_irl_fig4_3 ik [--runs N] [--samples K1,K2,...] [--methods pi_loc] [--seed S] [--threads T]"
-         " [--out DIR] [--quick]\n";
+  std::cerr << "motif_irl_fig4_3: " << why
+            << "\nusage: motif_irl_fig4_3 ik|trajectory|all [--runs N] [--samples K1,K2,...]"
+               " [--methods pi_loc,pi_loc_unsigned] [--seed S] [--threads T] [--out DIR] [--quick]\n";
   std::exit(2);
 }
 
@@ -58,9 +65,10 @@ Options parse(int argc, char** argv) {
   Options o;
   if (argc < 2) usage("name a domain");
   const std::string domain = argv[1];
-  if (domain == "trajectory" || domain == "all") usage("the trajectory domain is not built yet (issue 11)");
-  if (domain != "ik") usage("unknown domain '" + domain + "'");
-  bool samples_given = false, runs_given = false;
+  o.ik = domain == "ik" || domain == "all";
+  o.trajectory = domain == "trajectory" || domain == "all";
+  if (!o.ik && !o.trajectory) usage("unknown domain '" + domain + "'");
+  bool samples_given = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -69,7 +77,6 @@ Options parse(int argc, char** argv) {
     };
     if (a == "--runs") {
       o.runs = positive_int(a, value());
-      runs_given = true;
     } else if (a == "--samples") {
       o.samples.clear();
       std::stringstream ss(value());
@@ -77,8 +84,12 @@ Options parse(int argc, char** argv) {
       std::sort(o.samples.begin(), o.samples.end());
       samples_given = true;
     } else if (a == "--methods") {
-      const std::string m = value();
-      if (m != "pi_loc") usage("only pi_loc is built yet (pi_opt, relent, cioc: issue 11), not '" + m + "'");
+      std::stringstream ss(value());
+      for (std::string m; std::getline(ss, m, ',');) {
+        if (m == "pi_opt" || m == "relent" || m == "cioc") usage("method '" + m + "' is not built yet (issue 11)");
+        if (m != "pi_loc" && m != "pi_loc_unsigned") usage("unknown method '" + m + "'");
+        o.methods.push_back(m);
+      }
     } else if (a == "--threads") {
       o.threads = positive_int(a, value());
     } else if (a == "--seed") {
@@ -92,7 +103,7 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.quick) {  // for ctest: one run, two sample counts
-    if (!runs_given) o.runs = 1;
+    if (o.runs == 0) o.runs = 1;
     if (!samples_given) o.samples = {1, 10};
   }
   return o;
@@ -133,11 +144,73 @@ struct RunResult {  // one run at one sample count
   Eigen::VectorXd weights;
 };
 
-}  // namespace
+// One method's block of the JSON: per sample count, the run statistics.
+void write_method(std::ostream& json, const std::string& name, const std::vector<int>& samples,
+                  const std::vector<std::vector<RunResult>>& results, bool last) {
+  json << "    \"" << name << "\": {\n";
+  for (std::size_t ki = 0; ki < samples.size(); ++ki) {
+    std::vector<double> d, n, lam, cos, prec, rec, secs, nz, unset;
+    for (const auto& r : results[ki]) {
+      d.push_back(r.cost_difference);
+      n.push_back(r.normalised);
+      lam.push_back(r.lambda);
+      cos.push_back(r.cosine);
+      prec.push_back(r.precision);
+      rec.push_back(r.recall);
+      secs.push_back(r.fit_seconds);
+      nz.push_back(r.non_zero);
+      unset.push_back(r.resolve_unsettled);
+    }
+    json << "      \"" << samples[ki] << "\": {\"cost_difference_mean\": " << mean(d)
+         << ", \"cost_difference_sd\": " << sd(d) << ", \"cost_difference_median\": " << median(d)
+         << ",\n        \"cost_difference\": ";
+    write_array(json, d);
+    json << ", \"normalised\": ";
+    write_array(json, n);
+    json << ", \"lambda\": ";
+    write_array(json, lam);
+    json << ", \"non_zero\": ";
+    write_array(json, nz);
+    json << ", \"cosine\": ";
+    write_array(json, cos);
+    json << ", \"support_precision\": ";
+    write_array(json, prec);
+    json << ", \"support_recall\": ";
+    write_array(json, rec);
+    json << ", \"fit_seconds\": ";
+    write_array(json, secs);
+    json << ", \"resolve_unsettled\": ";
+    write_array(json, unset);
+    json << ",\n        \"weights_last_run\": ";
+    write_vector(json, results[ki].back().weights);
+    json << "}" << (ki + 1 < samples.size() ? "," : "") << "\n";
+  }
+  json << "    }" << (last ? "" : ",") << "\n";
+}
 
-int main(int argc, char** argv) {
-  const Options o = parse(argc, argv);
-  std::filesystem::create_directories(o.out);
+// Cosine to w*, support precision and recall of a learned weight vector.
+void compare_weights(const Eigen::VectorXd& w_star, RunResult& rr) {
+  rr.non_zero = static_cast<int>((rr.weights.array() != 0.0).count());
+  const double norms = rr.weights.norm() * w_star.norm();
+  rr.cosine = norms > 0.0 ? rr.weights.dot(w_star) / norms : 0.0;
+  int tp = 0;
+  const int support = static_cast<int>((w_star.array() != 0.0).count());
+  for (Index j = 0; j < w_star.size(); ++j) tp += (rr.weights(j) != 0.0 && w_star(j) != 0.0);
+  rr.precision = rr.non_zero ? static_cast<double>(tp) / rr.non_zero : 0.0;
+  rr.recall = static_cast<double>(tp) / support;
+}
+
+void write_names(std::ostream& json, const std::vector<std::string>& names) {
+  json << "[";
+  for (std::size_t i = 0; i < names.size(); ++i) json << (i ? ", " : "") << "\"" << names[i] << "\"";
+  json << "]";
+}
+
+// Panel (a).
+int run_ik(Options o) {
+  if (o.runs == 0) o.runs = 20;
+  for (const auto& m : o.methods)
+    if (m != "pi_loc") usage("the IK domain has only pi_loc, not '" + m + "'");
   const auto t0 = std::chrono::steady_clock::now();
   const auto wam = motif::robots::barrett_wam();
   std::vector<std::string> unreachable;
@@ -199,13 +272,7 @@ int main(int argc, char** argv) {
       rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
       rr.weights = cv.fit.weights;
       rr.lambda = cv.lambda;
-      rr.non_zero = static_cast<int>((rr.weights.array() != 0.0).count());
-      const double norms = rr.weights.norm() * w_star.norm();
-      rr.cosine = norms > 0.0 ? rr.weights.dot(w_star) / norms : 0.0;
-      int tp = 0, support = static_cast<int>((w_star.array() != 0.0).count());
-      for (Index j = 0; j < F; ++j) tp += (rr.weights(j) != 0.0 && w_star(j) != 0.0);
-      rr.precision = rr.non_zero ? static_cast<double>(tp) / rr.non_zero : 0.0;
-      rr.recall = static_cast<double>(tp) / support;
+      compare_weights(w_star, rr);
       double diff = 0.0;
       Eigen::VectorXd phi(F);
       for (std::size_t i = 0; i < instances.size(); ++i) {
@@ -241,49 +308,157 @@ int main(int argc, char** argv) {
        << ", \"expert_unsettled\": " << expert_unsettled << ", \"projection_failures\": " << projection_failures
        << ", \"true_total_cost\": " << true_total << "},\n  \"w_star\": ";
   write_vector(json, w_star);
-  json << ",\n  \"feature_names\": [";
-  const auto names = f.feature_names();
-  for (std::size_t i = 0; i < names.size(); ++i) json << (i ? ", " : "") << "\"" << names[i] << "\"";
-  json << "],\n  \"methods\": {\"pi_loc\": {\n";
-  for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
-    std::vector<double> d, n, lam, cos, prec, rec, secs, nz, unset;
-    for (const auto& r : results[ki]) {
-      d.push_back(r.cost_difference);
-      n.push_back(r.normalised);
-      lam.push_back(r.lambda);
-      cos.push_back(r.cosine);
-      prec.push_back(r.precision);
-      rec.push_back(r.recall);
-      secs.push_back(r.fit_seconds);
-      nz.push_back(r.non_zero);
-      unset.push_back(r.resolve_unsettled);
-    }
-    json << "    \"" << o.samples[ki] << "\": {\"cost_difference_mean\": " << mean(d)
-         << ", \"cost_difference_sd\": " << sd(d) << ", \"cost_difference_median\": " << median(d)
-         << ",\n      \"cost_difference\": ";
-    write_array(json, d);
-    json << ", \"normalised\": ";
-    write_array(json, n);
-    json << ", \"lambda\": ";
-    write_array(json, lam);
-    json << ", \"non_zero\": ";
-    write_array(json, nz);
-    json << ", \"cosine\": ";
-    write_array(json, cos);
-    json << ", \"support_precision\": ";
-    write_array(json, prec);
-    json << ", \"support_recall\": ";
-    write_array(json, rec);
-    json << ", \"fit_seconds\": ";
-    write_array(json, secs);
-    json << ", \"resolve_unsettled\": ";
-    write_array(json, unset);
-    json << ",\n      \"weights_last_run\": ";
-    write_vector(json, results[ki].back().weights);
-    json << "}" << (ki + 1 < o.samples.size() ? "," : "") << "\n";
-  }
-  json << "  }},\n  \"seconds\": " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+  json << ",\n  \"feature_names\": ";
+  write_names(json, f.feature_names());
+  json << ",\n  \"methods\": {\n";
+  write_method(json, "pi_loc", o.samples, results, true);
+  json << "  },\n  \"seconds\": " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
        << "\n}\n";
   std::cout << "wrote " << (o.out / "fig4_3_ik.json").string() << "\n";
   return 0;
+}
+
+// Panel (b).
+int run_trajectory(Options o) {
+  if (o.runs == 0) o.runs = 10;
+  if (o.methods.empty()) o.methods = {"pi_loc", "pi_loc_unsigned"};
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::unique_ptr<irl_traj::Domain> domain = irl_traj::make_domain();
+  const irl_traj::Domain& d = *domain;
+  const irl_traj::Features& f = d.features;
+  const Index F = f.feature_count();
+  const std::size_t P = d.problems.size();
+  const Eigen::VectorXd w_star = irl_traj::true_weights(f);
+  std::cout << "trajectory domain: " << P << " shelf problems, " << F << " features, "
+            << (w_star.array() != 0.0).count() << " non-zero in w*\n";
+  if (P < 2) {
+    std::cerr << "motif_irl_fig4_3: fewer than two shelf problems are reachable\n";
+    return 1;
+  }
+
+  // The expert's demonstrations.
+  std::vector<motif::Trajectory<7>> demo;
+  std::vector<Eigen::VectorXd> phi_star;
+  std::vector<double> dts;
+  double true_total = 0.0;
+  int expert_collision_columns = 0;
+  irl_traj::Features::Workspace ws = f.make_workspace();
+  Eigen::MatrixXd buffer;
+  for (std::size_t i = 0; i < P; ++i) {
+    const double dt = d.problem(d.problems[i]).dt();
+    const motif::Result<7> r = irl_traj::solve(d, i, w_star);
+    demo.push_back(r.trajectory);
+    dts.push_back(dt);
+    phi_star.push_back(irl_traj::summed_features(d, r.trajectory, dt, ws, buffer));
+    true_total += std::abs(w_star.dot(phi_star.back()));
+    expert_collision_columns += static_cast<int>(phi_star.back()(f.collision_row()));
+    std::cout << "  " << d.problems[i].name << ": expert cost " << w_star.dot(phi_star.back()) << ", "
+              << phi_star.back()(f.collision_row()) << " colliding columns\n";
+  }
+
+  const int k_max = o.samples.back();
+  const auto sign_mask = irl_traj::squared_rate_rows(f);
+  // results[method][sample count][run]
+  std::vector<std::vector<std::vector<RunResult>>> results(
+      o.methods.size(),
+      std::vector<std::vector<RunResult>>(o.samples.size(), std::vector<RunResult>(static_cast<std::size_t>(o.runs))));
+  motif::ThreadPool pool(static_cast<std::size_t>(o.threads));
+  pool.parallel_for(static_cast<std::size_t>(o.runs), [&](std::size_t run_index, std::size_t) {
+    motif::Xoshiro256 rng(o.seed * 1000003ULL + 500000ULL + run_index);
+    irl_traj::Features::Workspace w = f.make_workspace();
+    Eigen::MatrixXd buf;
+    std::vector<Eigen::MatrixXd> sample_phi;  // per problem, k_max x F
+    for (std::size_t i = 0; i < P; ++i) {
+      const auto xs = irl_traj::samples(d, i, demo[i], k_max, rng);
+      Eigen::MatrixXd m(k_max, F);
+      for (int s = 0; s < k_max; ++s)
+        m.row(s) = irl_traj::summed_features(d, xs[static_cast<std::size_t>(s)], dts[i], w, buf).transpose();
+      sample_phi.push_back(std::move(m));
+    }
+    for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
+      for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
+        const Index k = o.samples[ki];
+        // Feature scaling: each feature's spread over the demonstrations and samples in use.
+        Eigen::MatrixXd all(static_cast<Index>(P) * (k + 1), F);
+        for (std::size_t i = 0; i < P; ++i) {
+          all.row(static_cast<Index>(i) * (k + 1)) = phi_star[i].transpose();
+          all.middleRows(static_cast<Index>(i) * (k + 1) + 1, k) = sample_phi[i].topRows(k);
+        }
+        const Eigen::RowVectorXd centre = all.colwise().mean();
+        Eigen::VectorXd scale = ((all.rowwise() - centre).array().square().colwise().sum() /
+                                 std::max<double>(1.0, static_cast<double>(all.rows() - 1)))
+                                    .sqrt()
+                                    .transpose();
+        for (Index j = 0; j < F; ++j)
+          if (!(scale(j) > 0.0)) scale(j) = 1.0;  // a feature that never varies (e.g. no collision)
+        std::vector<motif::IrlExample> examples;
+        for (std::size_t i = 0; i < P; ++i)
+          examples.push_back(
+              {phi_star[i].cwiseQuotient(scale), sample_phi[i].topRows(k) * scale.cwiseInverse().asDiagonal()});
+        motif::IrlParameters params;
+        if (o.methods[mi] == "pi_loc") params.non_negative = sign_mask;
+        const auto tf = std::chrono::steady_clock::now();
+        const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, static_cast<int>(P), params);
+        RunResult rr;
+        rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+        rr.weights = cv.fit.weights.cwiseQuotient(scale);  // back to the planner's units
+        rr.lambda = cv.lambda;
+        compare_weights(w_star, rr);
+        double diff = 0.0;
+        for (std::size_t i = 0; i < P; ++i) {
+          const motif::Result<7> r = irl_traj::solve(d, i, rr.weights);
+          if (!std::isfinite(r.cost)) ++rr.resolve_unsettled;
+          diff += w_star.dot(irl_traj::summed_features(d, r.trajectory, dts[i], w, buf) - phi_star[i]);
+        }
+        rr.cost_difference = diff / static_cast<double>(P);
+        rr.normalised = diff / true_total;
+        results[mi][ki][run_index] = rr;
+      }
+  });
+  for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
+    for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
+      std::vector<double> v;
+      for (const auto& r : results[mi][ki]) v.push_back(r.cost_difference);
+      std::cout << o.methods[mi] << " K " << o.samples[ki] << ": cost difference " << mean(v) << " +- " << sd(v)
+                << "\n";
+    }
+
+  std::ofstream json(o.out / "fig4_3_trajectory.json");
+  json.precision(8);
+  json << "{\n  \"domain\": \"trajectory\", \"threads\": " << o.threads << ", \"runs\": " << o.runs
+       << ", \"seed\": " << o.seed << ", \"quick\": " << (o.quick ? "true" : "false") << ",\n  \"sample_counts\": ";
+  write_array(json, o.samples);
+  json << ",\n  \"setup\": {\"problems\": [";
+  for (std::size_t i = 0; i < P; ++i) json << (i ? ", " : "") << "\"" << d.problems[i].name << "\"";
+  const auto& fp = f.parameters();
+  json << "], \"features\": " << F << ", \"waypoints\": 100, \"duration\": 5, \"control_weight\": 0"
+       << ", \"stomp_iterations\": " << irl_traj::stomp_iterations << ", \"stomp_decay\": " << irl_traj::stomp_decay
+       << ", \"stomp_rollouts\": 5, \"stomp_reused_rollouts\": 5, \"stomp_sigma0\": 0.4"
+       << ", \"sample_sigma\": " << irl_traj::sample_sigma << ", \"potential_epsilon\": " << fp.potential_epsilon
+       << ", \"sigmoid_slope\": " << fp.sigmoid_slope << ", \"sigmoid_centres\": ";
+  write_array(json, fp.sigmoid_centres);
+  json << ", \"folds\": " << P << ", \"feature_scaling\": \"sd over demonstrations and samples\""
+       << ", \"expert_collision_columns\": " << expert_collision_columns << ", \"true_total_cost\": " << true_total
+       << "},\n  \"w_star\": ";
+  write_vector(json, w_star);
+  json << ",\n  \"feature_names\": ";
+  write_names(json, f.feature_names());
+  json << ",\n  \"methods\": {\n";
+  for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
+    write_method(json, o.methods[mi], o.samples, results[mi], mi + 1 == o.methods.size());
+  json << "  },\n  \"seconds\": " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+       << "\n}\n";
+  std::cout << "wrote " << (o.out / "fig4_3_trajectory.json").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::filesystem::create_directories(o.out);
+  int rc = 0;
+  if (o.ik) rc = run_ik(o);
+  if (rc == 0 && o.trajectory) rc = run_trajectory(o);
+  return rc;
 }

@@ -57,6 +57,11 @@ if(TARGET motif::fcl)
   target_include_directories(test_wam_shelf PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(test_wam_shelf PRIVATE motif::fcl motif_warnings GTest::gtest GTest::gtest_main)
   gtest_discover_tests(test_wam_shelf DISCOVERY_TIMEOUT 60)
+  # The trajectory domain of Fig 4.3(b) (examples/irl_trajectory_setup.hpp).
+  add_executable(test_irl_trajectory test_irl_trajectory.cpp)
+  target_include_directories(test_irl_trajectory PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+  target_link_libraries(test_irl_trajectory PRIVATE motif::fcl motif_warnings GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(test_irl_trajectory DISCOVERY_TIMEOUT 60)
 endif()
 
 # The MuJoCo contact tasks of motif_pi2_tasks (examples/), when MuJoCo is installed.

@@ -34,6 +34,40 @@ TEST(Owlqn, SeparableQuadraticIsSoftThresholding) {
   }
 }
 
+// Held non-negative: the separable quadratic's minimiser is soft thresholding clipped at 0 on
+// the held coordinates, and the others are untouched; with lambda = 0 too.
+TEST(Owlqn, NonNegativeCoordinatesAreClippedSoftThresholding) {
+  const Eigen::VectorXd a = (Eigen::VectorXd(6) << 1.0, 2.0, 0.5, 4.0, 1.0, 3.0).finished();
+  const Eigen::VectorXd b = (Eigen::VectorXd(6) << 2.0, -0.3, 0.1, -1.5, -2.0, 0.7).finished();
+  Eigen::Array<bool, Eigen::Dynamic, 1> held(6);
+  held << true, true, false, true, false, false;
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g = a.cwiseProduct(x - b);
+    return 0.5 * (x - b).cwiseAbs2().dot(a);
+  };
+  for (const double lambda : {0.0, 0.6}) {
+    const Eigen::VectorXd l1 = Eigen::VectorXd::Constant(6, lambda);
+    motif::OwlqnParameters tight;
+    tight.gradient_tolerance = 1e-13;
+    tight.tolerance = 0.0;
+    const motif::OwlqnResult r = motif::minimize_l1(f, Eigen::VectorXd::Zero(6), l1, held, tight);
+    EXPECT_EQ(r.status, motif::Status::Converged);
+    for (Index i = 0; i < 6; ++i) {
+      double expect = std::copysign(std::max(std::abs(b(i)) - lambda / a(i), 0.0), b(i));
+      if (held(i)) expect = std::max(expect, 0.0);
+      EXPECT_NEAR(r.x(i), expect, 1e-10) << "lambda " << lambda << " coordinate " << i;
+      if (held(i)) {
+        EXPECT_GE(r.x(i), 0.0) << i;
+      }
+    }
+  }
+  // A start outside the constraint and a mask of the wrong size are refused.
+  const Eigen::VectorXd l1 = Eigen::VectorXd::Zero(6);
+  EXPECT_THROW(motif::minimize_l1(f, -Eigen::VectorXd::Ones(6), l1, held), std::invalid_argument);
+  EXPECT_THROW(motif::minimize_l1(f, Eigen::VectorXd::Zero(6), l1, Eigen::Array<bool, Eigen::Dynamic, 1>(3)),
+               std::invalid_argument);
+}
+
 TEST(Owlqn, WithoutL1ItIsLbfgsOnRosenbrock) {
   auto f = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     double v = 0.0;

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "motif/concepts/robot_model.hpp"
@@ -59,6 +60,16 @@ class CollisionScene {
   }
 
   std::size_t size() const noexcept { return objects_.size(); }
+
+  /// False when the axis-aligned box [lo, hi] overlaps no object's bounding box, so that
+  /// nothing inside it can touch the scene: a test that needs no FCL object.
+  bool may_touch(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+    for (const auto& o : objects_) {
+      const fcl::AABBd& b = o->getAABB();
+      if ((lo.array() <= b.max_.array()).all() && (b.min_.array() <= hi.array()).all()) return true;
+    }
+    return false;
+  }
 
   /// True when `geom` at `pose` touches any object. (FCL updates the geometry's cached
   /// bounding box, hence the non-const reference.)
@@ -193,17 +204,49 @@ double robot_clearance(const Robot& chain, const std::vector<LinkCapsule>& capsu
 }
 
 /// Whether any of the robot's capsules touches the scene at configuration q (FCL's boolean
-/// test: several times cheaper than robot_clearance).
+/// test: several times cheaper than robot_clearance). A capsule whose bounding box overlaps no
+/// object's is skipped before any FCL object is made (exact: bounding boxes contain their
+/// shapes), which spares most of the work for an arm that is mostly away from obstacles.
 template <RobotModel Robot>
 bool robot_collides(const Robot& chain, const std::vector<LinkCapsule>& capsules,
                     const JointVector<Robot::compile_time_dof>& q, const CollisionScene& scene) {
-  bool hit = false;
-  detail::for_each_capsule(chain, capsules, q, [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
-    hit = scene.collides(g, pose);
-    return !hit;
-  });
-  return hit;
+  typename Robot::Data data = chain.make_data();
+  forward_kinematics(chain, q, data);
+  for (const auto& c : capsules) {
+    detail::require_in_range("motif::collision", "capsule.link", double(c.link), 0.0, double(chain.link_count()));
+    const Eigen::Vector3d a = link_point(chain, data, c.link, c.p0), b = link_point(chain, data, c.link, c.p1);
+    if (!scene.may_touch(a.cwiseMin(b).array() - c.radius, a.cwiseMax(b).array() + c.radius)) continue;
+    const double length = (b - a).norm();
+    if (length > 0.0) {
+      fcl::Capsuled cap(c.radius, length);
+      if (scene.collides(cap, capsule_pose(a, b))) return true;
+    } else {
+      fcl::Sphered sphere(c.radius);
+      if (scene.collides(sphere, capsule_pose(a, b))) return true;
+    }
+  }
+  return false;
 }
+
+/// robot_collides as a predicate object: the exact collision flag of a configuration, for
+/// feature sets that take one (costs/arm_trajectory_features.hpp). Holds the scene by
+/// reference: it must outlive the predicate.
+template <RobotModel Robot>
+class RobotSceneCollision {
+ public:
+  static constexpr int Dof = Robot::compile_time_dof;
+  RobotSceneCollision(const Robot& robot, std::vector<LinkCapsule> capsules, const CollisionScene& scene)
+      : robot_(robot), capsules_(std::move(capsules)), scene_(&scene) {
+    if (capsules_.empty()) detail::fail_argument("motif::RobotSceneCollision", "capsules", "is empty");
+  }
+  RobotSceneCollision(const Robot&, std::vector<LinkCapsule>, CollisionScene&&) = delete;  // would dangle
+  bool collides(const JointVector<Dof>& q) const { return robot_collides(robot_, capsules_, q, *scene_); }
+
+ private:
+  Robot robot_;
+  std::vector<LinkCapsule> capsules_;
+  const CollisionScene* scene_;
+};
 
 /// Whether a joint-space trajectory (Dof x T) stays collision-free, checking every segment at
 /// joint steps of at most `max_joint_step` radians (a 0.01 rad step moves a point 1 m from

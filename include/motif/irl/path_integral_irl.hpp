@@ -37,6 +37,9 @@ struct IrlExample {
 struct IrlParameters {
   bool include_demonstration = true;  ///< count the demonstration in its own normaliser
   OwlqnParameters solver{};
+  /// Empty, or one entry per feature: true holds that weight at w_f >= 0 (a feature whose
+  /// negative weight would make the planner's objective unbounded, such as a squared rate).
+  Eigen::Array<bool, Eigen::Dynamic, 1> non_negative;
 };
 
 struct IrlFit {
@@ -107,7 +110,9 @@ IrlFit fit_irl_subset(const std::vector<IrlExample>& examples, double lambda, co
   auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) {
     return irl_loss(examples, w, &g, params.include_demonstration, use);
   };
-  const OwlqnResult r = minimize_l1(f, w0, lambda, params.solver);
+  const Eigen::VectorXd l1 = Eigen::VectorXd::Constant(w0.size(), lambda);
+  const OwlqnResult r = params.non_negative.size() == 0 ? minimize_l1(f, w0, l1, params.solver)
+                                                        : minimize_l1(f, w0, l1, params.non_negative, params.solver);
   IrlFit fit;
   fit.weights = r.x;
   fit.objective = r.value;
@@ -130,6 +135,8 @@ inline IrlFit fit_irl(const std::vector<IrlExample>& examples, double lambda, co
   const Eigen::VectorXd start = w0.size() == 0 ? Eigen::VectorXd::Zero(f) : w0;
   detail::require_size(where, "w0", start.size(), f);
   detail::require_finite(where, "w0", start);
+  if (params.non_negative.size() != 0)
+    detail::require_size(where, "params.non_negative", params.non_negative.size(), f);
   return detail::fit_irl_subset(examples, lambda, params, start, [](std::size_t) { return true; });
 }
 
@@ -158,6 +165,8 @@ inline IrlCrossValidation cross_validate_irl(const std::vector<IrlExample>& exam
   detail::require_positive(where, "smallest", smallest);
   if (smallest > largest) detail::fail_argument(where, "smallest", "exceeds largest");
   const Index f = examples.front().demonstration.size();
+  if (params.non_negative.size() != 0)
+    detail::require_size(where, "params.non_negative", params.non_negative.size(), f);
   IrlCrossValidation cv;
   std::vector<Eigen::VectorXd> warm(static_cast<std::size_t>(folds), Eigen::VectorXd::Zero(f));
   double best = std::numeric_limits<double>::infinity();

@@ -8,6 +8,10 @@
 // orthant of the current point, and a backtracking line search that projects each trial
 // point back onto that orthant. Coordinates with c_i = 0 are left unconstrained, so with
 // c = 0 it is plain L-BFGS (with a backtracking Armijo line search).
+//
+// Optionally some coordinates are held non-negative (x_i >= 0): their orthant is fixed to the
+// positive one, which the same projection then keeps (inverse RL's sign constraints on
+// weights that would make a planner's objective unbounded).
 #pragma once
 
 #include <Eigen/Core>
@@ -54,11 +58,16 @@ struct OwlqnResult {
 
 namespace detail {
 
-// Pseudo-gradient of F = f + sum c_i |x_i| (the minimum-norm subgradient).
+using SignMask = Eigen::Array<bool, Eigen::Dynamic, 1>;
+
+// Pseudo-gradient of F = f + sum c_i |x_i| (the minimum-norm subgradient); on a coordinate
+// held non-negative and at zero, only a descent into x_i > 0 counts.
 inline void pseudo_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& c,
-                            Eigen::VectorXd& pg) {
+                            const SignMask* non_negative, Eigen::VectorXd& pg) {
   for (Index i = 0; i < x.size(); ++i) {
-    if (x(i) > 0.0) {
+    if (non_negative && (*non_negative)(i) && x(i) <= 0.0) {
+      pg(i) = g(i) + c(i) < 0.0 ? g(i) + c(i) : 0.0;
+    } else if (x(i) > 0.0) {
       pg(i) = g(i) + c(i);
     } else if (x(i) < 0.0) {
       pg(i) = g(i) - c(i);
@@ -78,12 +87,11 @@ inline double l1_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& c) {
 
 }  // namespace detail
 
-/// Minimises f(x) + sum_i l1(i) |x_i| from x0. f is called as `double f(const
-/// Eigen::VectorXd& x, Eigen::VectorXd& gradient)` and returns the smooth part's value, writing
-/// its gradient. l1 holds the non-negative weight of each coordinate (0: unregularised).
+namespace detail {
+
 template <class Objective>
 OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& l1,
-                        const OwlqnParameters& params = {}) {
+                        const SignMask* non_negative, const OwlqnParameters& params) {
   constexpr std::string_view where = "motif::minimize_l1";
   params.validate(where);
   if (x0.size() < 1) detail::fail_argument(where, "x0", "is empty");
@@ -91,6 +99,12 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
   detail::require_size(where, "l1", l1.size(), x0.size());
   detail::require_finite(where, "l1", l1);
   if ((l1.array() < 0.0).any()) detail::fail_argument(where, "l1", "must be non-negative");
+  if (non_negative) {
+    detail::require_size(where, "non_negative", non_negative->size(), x0.size());
+    if ((non_negative->select(x0.array(), 0.0) < 0.0).any())
+      detail::fail_argument(where, "x0", "is negative on a coordinate held non-negative");
+  }
+  auto held = [&](Index i) { return non_negative && (*non_negative)(i); };
 
   const Index n = x0.size();
   const int m = params.history;
@@ -121,7 +135,7 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
   }
   double value = fx + detail::l1_norm(x, l1);
   history_values(0) = value;
-  detail::pseudo_gradient(x, g, l1, pg);
+  detail::pseudo_gradient(x, g, l1, non_negative, pg);
   out.status = Status::MaxIterations;
 
   for (int it = 0; it < params.max_iterations; ++it) {
@@ -148,12 +162,16 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
     // On regularised coordinates keep only the components that descend along -pg, and
     // choose the orthant of the step; unregularised ones move as in L-BFGS.
     for (Index i = 0; i < n; ++i) {
-      if (l1(i) == 0.0) {
+      if (l1(i) == 0.0 && !held(i)) {
         orthant(i) = 0.0;
         continue;
       }
       if (d(i) * pg(i) >= 0.0) d(i) = 0.0;
-      orthant(i) = x(i) != 0.0 ? (x(i) > 0.0 ? 1.0 : -1.0) : (pg(i) < 0.0 ? 1.0 : pg(i) > 0.0 ? -1.0 : 0.0);
+      orthant(i) = held(i)     ? 1.0
+                   : x(i) != 0 ? (x(i) > 0.0 ? 1.0 : -1.0)
+                               : (pg(i) < 0.0   ? 1.0
+                                  : pg(i) > 0.0 ? -1.0
+                                                : 0.0);
     }
     if (d.squaredNorm() == 0.0) {
       out.status = Status::Converged;
@@ -167,7 +185,7 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
     for (int ls = 0; ls < params.max_line_search; ++ls) {
       x_new = x + step * d;
       for (Index i = 0; i < n; ++i)
-        if (l1(i) != 0.0 && x_new(i) * orthant(i) <= 0.0) x_new(i) = 0.0;
+        if ((l1(i) != 0.0 || held(i)) && x_new(i) * orthant(i) <= 0.0) x_new(i) = 0.0;
       fx_new = call(x_new, g_new);
       ++out.evaluations;
       if (std::isfinite(fx_new) && g_new.allFinite()) {
@@ -199,7 +217,7 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
     fx = fx_new;
     const double previous = value;
     value = value_new;
-    detail::pseudo_gradient(x, g, l1, pg);
+    detail::pseudo_gradient(x, g, l1, non_negative, pg);
 
     // Relative decrease over the last `past` iterations (a ring of past + 1 values).
     const int k = it + 1;
@@ -213,6 +231,25 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
   out.x = x;
   out.value = value;
   return out;
+}
+
+}  // namespace detail
+
+/// Minimises f(x) + sum_i l1(i) |x_i| from x0. f is called as `double f(const
+/// Eigen::VectorXd& x, Eigen::VectorXd& gradient)` and returns the smooth part's value, writing
+/// its gradient. l1 holds the non-negative weight of each coordinate (0: unregularised).
+template <class Objective>
+OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& l1,
+                        const OwlqnParameters& params = {}) {
+  return detail::minimize_l1(std::forward<Objective>(f), x0, l1, nullptr, params);
+}
+
+/// The same with the coordinates where `non_negative` is true held at x_i >= 0 (x0 must
+/// satisfy it).
+template <class Objective>
+OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& l1,
+                        const Eigen::Array<bool, Eigen::Dynamic, 1>& non_negative, const OwlqnParameters& params = {}) {
+  return detail::minimize_l1(std::forward<Objective>(f), x0, l1, &non_negative, params);
 }
 
 /// The same with one weight lambda >= 0 on every coordinate.

@@ -350,6 +350,13 @@ MOTIF_ALWAYS_INLINE Vector3<Scalar> transpose_times(const Matrix3<Scalar>& r, co
   return {r.col(0).dot(v), r.col(1).dot(v), r.col(2).dot(v)};
 }
 
+// R v written out, for the same reason.
+template <class Scalar>
+MOTIF_ALWAYS_INLINE Vector3<Scalar> times(const Matrix3<Scalar>& r, const Vector3<Scalar>& v) {
+  return {r(0, 0) * v(0) + r(0, 1) * v(1) + r(0, 2) * v(2), r(1, 0) * v(0) + r(1, 1) * v(1) + r(1, 2) * v(2),
+          r(2, 0) * v(0) + r(2, 1) * v(1) + r(2, 2) * v(2)};
+}
+
 // Values must be finite; for scalar types that are not floating point (autodiff) the check
 // runs on their values.
 template <class Derived>
@@ -560,9 +567,7 @@ void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matrix
   }
   // Outward: velocities and accelerations of every link frame, in that frame; the base frame
   // is at rest in the world, so gravity enters as an upward acceleration of the base.
-  const bool rotated_base = !(chain.base.rotation.array() == Matrix3<Scalar>::Identity().array()).all();
-  V3 w = V3::Zero(), wd = V3::Zero(),
-     a = rotated_base ? V3(-detail::transpose_times(chain.base.rotation, gravity)) : V3(-gravity);
+  V3 w = V3::Zero(), wd = V3::Zero(), a = -detail::transpose_times(chain.base.rotation, gravity);
   for (Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Matrix3<Scalar>& rel = data.relative_rotation[k];
@@ -596,9 +601,9 @@ void inverse_dynamics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matrix
       const auto c = static_cast<std::size_t>(i + 1);
       const Matrix3<Scalar>& rc = data.relative_rotation[c];
       // Origin of frame i+1 in frame i: before.t + R_before R_q after.t = before.t + rel s.
-      const V3 tc = chain.joints[c].before.translation + rc * data.local_offset[c];
-      const V3 fc = rc * f;
-      m = rc * m + tc.cross(fc);
+      const V3 tc = chain.joints[c].before.translation + detail::times(rc, data.local_offset[c]);
+      const V3 fc = detail::times(rc, f);
+      m = detail::times(rc, m) + tc.cross(fc);
       f = fc;
     }
     f += data.force[k];

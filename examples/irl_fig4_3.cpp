@@ -19,11 +19,14 @@
 // (plot with examples/plot_irl_fig4_3.py).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <motif/core/executor.hpp>
+#include <motif/irl/pi_opt.hpp>
+#include <motif/irl/relative_entropy_irl.hpp>
 #include <numeric>
 #include <sstream>
 
@@ -44,12 +47,17 @@ struct Options {
   int threads = 1;
   std::filesystem::path out = "out";
   bool quick = false;
+  double sample_sigma = irl_traj::sample_sigma;  // trajectories: of eps ~ N(0, sigma^2 R^-1)
+  int opt_runs = 0;    // trajectories: PI OPT's runs (0: all; each costs 100 x 6 STOMP solves)
+  int cost_to_go = 1;  // trajectories: examples per demonstration, features from evenly spaced columns on (eq 4.5)
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_irl_fig4_3: " << why
             << "\nusage: motif_irl_fig4_3 ik|trajectory|all [--runs N] [--samples K1,K2,...]"
-               " [--methods pi_loc,pi_loc_unsigned] [--seed S] [--threads T] [--out DIR] [--quick]\n";
+               " [--methods pi_loc,pi_loc_unsigned,pi_opt,relent] [--opt-runs N] [--sample-sigma S] [--cost-to-go N]"
+               " [--seed S] [--threads T] [--out DIR]"
+               " [--quick]\n";
   std::exit(2);
 }
 
@@ -86,8 +94,9 @@ Options parse(int argc, char** argv) {
     } else if (a == "--methods") {
       std::stringstream ss(value());
       for (std::string m; std::getline(ss, m, ',');) {
-        if (m == "pi_opt" || m == "relent" || m == "cioc") usage("method '" + m + "' is not built yet (issue 11)");
-        if (m != "pi_loc" && m != "pi_loc_unsigned") usage("unknown method '" + m + "'");
+        if (m == "cioc") usage("method 'cioc' is not built yet (issue 11)");
+        if (m != "pi_loc" && m != "pi_loc_unsigned" && m != "pi_opt" && m != "relent")
+          usage("unknown method '" + m + "'");
         o.methods.push_back(m);
       }
     } else if (a == "--threads") {
@@ -96,6 +105,16 @@ Options parse(int argc, char** argv) {
       o.seed = static_cast<std::uint64_t>(positive_int(a, value()));
     } else if (a == "--out") {
       o.out = value();
+    } else if (a == "--sample-sigma") {
+      const std::string v = value();
+      char* end = nullptr;
+      o.sample_sigma = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(o.sample_sigma > 0.0) || !std::isfinite(o.sample_sigma))
+        usage("--sample-sigma needs a positive number, not '" + v + "'");
+    } else if (a == "--opt-runs") {
+      o.opt_runs = positive_int(a, value());
+    } else if (a == "--cost-to-go") {
+      o.cost_to_go = positive_int(a, value());
     } else if (a == "--quick") {
       o.quick = true;
     } else {
@@ -141,6 +160,8 @@ struct RunResult {  // one run at one sample count
   double cost_difference = 0.0, normalised = 0.0, lambda = 0.0, cosine = 0.0, precision = 0.0, recall = 0.0;
   double fit_seconds = 0.0;
   int non_zero = 0, resolve_unsettled = 0;
+  double ess = 0.0, largest_weight = 0.0;  // RelEnt: median effective sample size, mean largest weight
+  bool done = false;                       // false for runs a method skipped (--opt-runs)
   Eigen::VectorXd weights;
 };
 
@@ -149,8 +170,11 @@ void write_method(std::ostream& json, const std::string& name, const std::vector
                   const std::vector<std::vector<RunResult>>& results, bool last) {
   json << "    \"" << name << "\": {\n";
   for (std::size_t ki = 0; ki < samples.size(); ++ki) {
+    std::vector<RunResult> done;
+    for (const auto& r : results[ki])
+      if (r.done) done.push_back(r);
     std::vector<double> d, n, lam, cos, prec, rec, secs, nz, unset;
-    for (const auto& r : results[ki]) {
+    for (const auto& r : done) {
       d.push_back(r.cost_difference);
       n.push_back(r.normalised);
       lam.push_back(r.lambda);
@@ -181,8 +205,18 @@ void write_method(std::ostream& json, const std::string& name, const std::vector
     write_array(json, secs);
     json << ", \"resolve_unsettled\": ";
     write_array(json, unset);
+    if (name == "relent") {
+      std::vector<double> ess, top;
+      for (const auto& r : done) {
+        ess.push_back(r.ess);
+        top.push_back(r.largest_weight);
+      }
+      json << ",\n        \"ess_mean\": " << mean(ess) << ", \"ess_median\": " << median(ess) << ", \"ess\": ";
+      write_array(json, ess);
+      json << ", \"largest_weight_mean\": " << mean(top);
+    }
     json << ",\n        \"weights_last_run\": ";
-    write_vector(json, results[ki].back().weights);
+    write_vector(json, done.back().weights);
     json << "}" << (ki + 1 < samples.size() ? "," : "") << "\n";
   }
   json << "    }" << (last ? "" : ",") << "\n";
@@ -209,8 +243,9 @@ void write_names(std::ostream& json, const std::vector<std::string>& names) {
 // Panel (a).
 int run_ik(Options o) {
   if (o.runs == 0) o.runs = 20;
+  if (o.methods.empty()) o.methods = {"pi_loc", "pi_opt", "relent"};
   for (const auto& m : o.methods)
-    if (m != "pi_loc") usage("the IK domain has only pi_loc, not '" + m + "'");
+    if (m == "pi_loc_unsigned") usage("pi_loc_unsigned is a trajectory-domain ablation");
   const auto t0 = std::chrono::steady_clock::now();
   const auto wam = motif::robots::barrett_wam();
   std::vector<std::string> unreachable;
@@ -238,40 +273,20 @@ int run_ik(Options o) {
   }
 
   const int k_max = o.samples.back();
+  const std::size_t M = o.methods.size();
   // Runs are independent (each has its own random stream), so they run in parallel and the
-  // output does not depend on the thread count.
-  std::vector<std::vector<RunResult>> results(o.samples.size(),
-                                              std::vector<RunResult>(static_cast<std::size_t>(o.runs)));
+  // output does not depend on the thread count. results[method][sample count][run].
+  std::vector<std::vector<std::vector<RunResult>>> results(
+      M,
+      std::vector<std::vector<RunResult>>(o.samples.size(), std::vector<RunResult>(static_cast<std::size_t>(o.runs))));
   std::vector<int> run_failures(static_cast<std::size_t>(o.runs), 0);
   motif::ThreadPool pool(static_cast<std::size_t>(o.threads));
   pool.parallel_for(static_cast<std::size_t>(o.runs), [&](std::size_t run_index, std::size_t) {
     const int run = static_cast<int>(run_index);
     int& projection_failures = run_failures[run_index];
-    motif::Xoshiro256 rng(o.seed * 1000003ULL + static_cast<std::uint64_t>(run));
-    // 100 (k_max) samples per demonstration; the first K are the K-sample set.
-    std::vector<Eigen::MatrixXd> sample_phi;
-    for (std::size_t i = 0; i < instances.size(); ++i) {
-      const auto qs = irl_ik::samples(wam, instances[i], demo[i], k_max, rng, projection_failures);
-      Eigen::MatrixXd m(static_cast<Index>(qs.size()), F);
-      Eigen::VectorXd phi(F);
-      for (std::size_t s = 0; s < qs.size(); ++s) {
-        f.features(qs[s], phi);
-        m.row(static_cast<Index>(s)) = phi.transpose();
-      }
-      sample_phi.push_back(m);
-    }
-    for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
-      const int k = o.samples[ki];
-      std::vector<motif::IrlExample> examples;
-      for (std::size_t i = 0; i < instances.size(); ++i)
-        if (sample_phi[i].rows() > 0)
-          examples.push_back({phi_star[i], sample_phi[i].topRows(std::min<Index>(k, sample_phi[i].rows()))});
-      const auto tf = std::chrono::steady_clock::now();
-      const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 5);
-      RunResult rr;
-      rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
-      rr.weights = cv.fit.weights;
-      rr.lambda = cv.lambda;
+    // Re-solves every instance under w from its start: the run's cost difference.
+    auto evaluate = [&](RunResult& rr) {
+      rr.done = true;
       compare_weights(w_star, rr);
       double diff = 0.0;
       Eigen::VectorXd phi(F);
@@ -283,16 +298,116 @@ int run_ik(Options o) {
       }
       rr.cost_difference = diff / static_cast<double>(instances.size());
       rr.normalised = diff / true_total;
-      results[ki][run_index] = rr;
+    };
+    motif::Xoshiro256 rng(o.seed * 1000003ULL + static_cast<std::uint64_t>(run));
+    // 100 (k_max) samples per demonstration; the first K are the K-sample set. Each sample's
+    // log importance for RelEnt: the Gaussian proposal's 1/2 |q - demo|^2 / sigma^2 at the
+    // projected sample (the density after projection has no closed form).
+    std::vector<Eigen::MatrixXd> sample_phi;
+    std::vector<Eigen::VectorXd> sample_log_iw;
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+      const auto qs = irl_ik::samples(wam, instances[i], demo[i], k_max, rng, projection_failures);
+      Eigen::MatrixXd m(static_cast<Index>(qs.size()), F);
+      Eigen::VectorXd phi(F), liw(static_cast<Index>(qs.size()));
+      for (std::size_t s = 0; s < qs.size(); ++s) {
+        f.features(qs[s], phi);
+        m.row(static_cast<Index>(s)) = phi.transpose();
+        liw(static_cast<Index>(s)) =
+            0.5 * (qs[s] - demo[i]).squaredNorm() / (irl_ik::sample_sigma * irl_ik::sample_sigma);
+      }
+      sample_phi.push_back(m);
+      sample_log_iw.push_back(liw);
+    }
+    for (std::size_t mi = 0; mi < M; ++mi) {
+      const std::string& method = o.methods[mi];
+      if (method == "pi_opt") {
+        // Sequential: iteration k adds each instance's optimum under w_{k-1}, found by eq 4.8
+        // from the instance's start moved by N(0, 0.1^2) per joint (a stream per run, instance
+        // and iteration: where PI OPT's variance comes from). lambda is cross-validated at the
+        // reported sample counts and held in between.
+        motif::PiOptParameters pp;
+        pp.iterations = 1;
+        pp.folds = 5;
+        pp.initial_weights = Eigen::VectorXd::Ones(F);
+        std::vector<motif::IrlExample> sets;
+        for (const auto& p : phi_star) sets.push_back({p, Eigen::MatrixXd(0, F)});
+        Eigen::VectorXd w = pp.initial_weights;
+        double lambda = 1.0;
+        std::size_t next = 0;
+        const auto tf = std::chrono::steady_clock::now();
+        for (int k = 1; k <= k_max && next < o.samples.size(); ++k) {
+          for (std::size_t i = 0; i < instances.size(); ++i) {
+            motif::Xoshiro256 g = motif::rollout_stream(o.seed * 7919ULL + run_index, static_cast<std::uint64_t>(k), i);
+            irl_ik::Instance in = instances[i];
+            for (int j = 0; j < 7; ++j) in.start(j) += 0.1 * motif::standard_normal(g);
+            in.start = in.start.cwiseMax(wam.chain.lower).cwiseMin(wam.chain.upper);
+            const auto r = irl_ik::solve(f, w, in);
+            Eigen::VectorXd phi(F);
+            f.features(r.q, phi);
+            Eigen::MatrixXd& m = sets[i].samples;
+            m.conservativeResize(m.rows() + 1, Eigen::NoChange);
+            m.row(m.rows() - 1) = phi.transpose();
+          }
+          const bool report = k == o.samples[next];
+          if (report || k == 1) {
+            const motif::IrlCrossValidation cv = motif::cross_validate_irl(sets, 5);
+            lambda = cv.lambda;
+            w = cv.fit.weights;
+          } else {
+            w = motif::fit_irl(sets, lambda * 5.0 / 4.0, {}, w).weights;
+          }
+          if (report) {
+            RunResult rr;
+            rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+            rr.weights = w;
+            rr.lambda = lambda;
+            evaluate(rr);
+            results[mi][next][run_index] = rr;
+            ++next;
+          }
+        }
+        continue;
+      }
+      for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
+        const int k = o.samples[ki];
+        RunResult rr;
+        const auto tf = std::chrono::steady_clock::now();
+        if (method == "pi_loc") {
+          std::vector<motif::IrlExample> examples;
+          for (std::size_t i = 0; i < instances.size(); ++i)
+            if (sample_phi[i].rows() > 0)
+              examples.push_back({phi_star[i], sample_phi[i].topRows(std::min<Index>(k, sample_phi[i].rows()))});
+          const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 5);
+          rr.weights = cv.fit.weights;
+          rr.lambda = cv.lambda;
+        } else {  // relent
+          std::vector<motif::RelEntExample> examples;
+          for (std::size_t i = 0; i < instances.size(); ++i) {
+            const Index kk = std::min<Index>(k, sample_phi[i].rows());
+            if (kk > 0) examples.push_back({phi_star[i], sample_phi[i].topRows(kk), sample_log_iw[i].head(kk)});
+          }
+          const Eigen::VectorXd slack = motif::hoeffding_slack(examples, 0.05);
+          const motif::RelEntFit fit = motif::fit_relent(examples, slack);
+          rr.weights = fit.weights;
+          const auto diag = motif::relent_effective_sample_size(examples, fit.weights);
+          rr.ess = median(diag.effective_sample_size);
+          rr.largest_weight = mean(diag.largest_weight);
+        }
+        rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+        evaluate(rr);
+        results[mi][ki][run_index] = rr;
+      }
     }
   });
   const int projection_failures = std::accumulate(run_failures.begin(), run_failures.end(), 0);
-  for (std::size_t ki = 0; ki < o.samples.size(); ++ki)
-    for (int run = 0; run < o.runs; ++run) {
-      const RunResult& rr = results[ki][static_cast<std::size_t>(run)];
-      std::cout << "run " << run << " K " << o.samples[ki] << ": cost difference " << rr.cost_difference << " (lambda "
-                << rr.lambda << ", " << rr.non_zero << " non-zero, cosine " << rr.cosine << ")\n";
-    }
+  for (std::size_t mi = 0; mi < M; ++mi)
+    for (std::size_t ki = 0; ki < o.samples.size(); ++ki)
+      for (int run = 0; run < o.runs; ++run) {
+        const RunResult& rr = results[mi][ki][static_cast<std::size_t>(run)];
+        std::cout << o.methods[mi] << " run " << run << " K " << o.samples[ki] << ": cost difference "
+                  << rr.cost_difference << " (lambda " << rr.lambda << ", " << rr.non_zero << " non-zero, cosine "
+                  << rr.cosine << ")\n";
+      }
 
   std::ofstream json(o.out / "fig4_3_ik.json");
   json.precision(8);
@@ -311,7 +426,7 @@ int run_ik(Options o) {
   json << ",\n  \"feature_names\": ";
   write_names(json, f.feature_names());
   json << ",\n  \"methods\": {\n";
-  write_method(json, "pi_loc", o.samples, results, true);
+  for (std::size_t mi = 0; mi < M; ++mi) write_method(json, o.methods[mi], o.samples, results[mi], mi + 1 == M);
   json << "  },\n  \"seconds\": " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
        << "\n}\n";
   std::cout << "wrote " << (o.out / "fig4_3_ik.json").string() << "\n";
@@ -321,7 +436,7 @@ int run_ik(Options o) {
 // Panel (b).
 int run_trajectory(Options o) {
   if (o.runs == 0) o.runs = 10;
-  if (o.methods.empty()) o.methods = {"pi_loc", "pi_loc_unsigned"};
+  if (o.methods.empty()) o.methods = {"pi_loc", "pi_loc_unsigned", "pi_opt", "relent"};
   const auto t0 = std::chrono::steady_clock::now();
   const std::unique_ptr<irl_traj::Domain> domain = irl_traj::make_domain();
   const irl_traj::Domain& d = *domain;
@@ -339,9 +454,22 @@ int run_trajectory(Options o) {
   // The expert's demonstrations.
   std::vector<motif::Trajectory<7>> demo;
   std::vector<Eigen::VectorXd> phi_star;
+  std::vector<Eigen::MatrixXd> demo_ctg;  // per problem, F x starts: features from column c_s on
   std::vector<double> dts;
   double true_total = 0.0;
   int expert_collision_columns = 0;
+  // Eq 4.5's per-timestep examples: the features summed from each of `starts` evenly spaced
+  // columns to the end (starts = 1: the whole trajectory, eq 4.6 as for IK).
+  const int starts = o.cost_to_go;
+  auto cost_to_go = [starts](const Eigen::MatrixXd& per_column) {
+    const Index T = per_column.cols();
+    Eigen::MatrixXd out(per_column.rows(), starts);
+    for (int s = 0; s < starts; ++s) {
+      const Index c = (static_cast<Index>(s) * (T - 1)) / starts;
+      out.col(s) = per_column.rightCols(T - c).rowwise().sum();
+    }
+    return out;
+  };
   irl_traj::Features::Workspace ws = f.make_workspace();
   Eigen::MatrixXd buffer;
   for (std::size_t i = 0; i < P; ++i) {
@@ -350,6 +478,7 @@ int run_trajectory(Options o) {
     demo.push_back(r.trajectory);
     dts.push_back(dt);
     phi_star.push_back(irl_traj::summed_features(d, r.trajectory, dt, ws, buffer));
+    demo_ctg.push_back(cost_to_go(buffer));
     true_total += std::abs(w_star.dot(phi_star.back()));
     expert_collision_columns += static_cast<int>(phi_star.back()(f.collision_row()));
     std::cout << "  " << d.problems[i].name << ": expert cost " << w_star.dot(phi_star.back()) << ", "
@@ -358,70 +487,206 @@ int run_trajectory(Options o) {
 
   const int k_max = o.samples.back();
   const auto sign_mask = irl_traj::squared_rate_rows(f);
+  std::vector<Eigen::MatrixXd> dense_r;  // per problem, R for RelEnt's importance weights
+  for (std::size_t i = 0; i < P; ++i) dense_r.push_back(d.problem(d.problems[i]).control_cost().dense());
   // results[method][sample count][run]
   std::vector<std::vector<std::vector<RunResult>>> results(
       o.methods.size(),
       std::vector<std::vector<RunResult>>(o.samples.size(), std::vector<RunResult>(static_cast<std::size_t>(o.runs))));
+  std::vector<int> better(static_cast<std::size_t>(o.runs), 0);
   motif::ThreadPool pool(static_cast<std::size_t>(o.threads));
   pool.parallel_for(static_cast<std::size_t>(o.runs), [&](std::size_t run_index, std::size_t) {
     motif::Xoshiro256 rng(o.seed * 1000003ULL + 500000ULL + run_index);
     irl_traj::Features::Workspace w = f.make_workspace();
     Eigen::MatrixXd buf;
-    std::vector<Eigen::MatrixXd> sample_phi;  // per problem, k_max x F
+    std::vector<Eigen::MatrixXd> sample_phi;               // per problem, k_max x F
+    std::vector<std::vector<Eigen::MatrixXd>> sample_ctg;  // per problem and start, k_max x F
+    std::vector<Eigen::VectorXd> sample_liw;               // per problem, RelEnt's log importance
     for (std::size_t i = 0; i < P; ++i) {
-      const auto xs = irl_traj::samples(d, i, demo[i], k_max, rng);
+      const auto xs = irl_traj::samples(d, i, demo[i], k_max, rng, o.sample_sigma);
       Eigen::MatrixXd m(k_max, F);
-      for (int s = 0; s < k_max; ++s)
+      std::vector<Eigen::MatrixXd> ctg(static_cast<std::size_t>(starts), Eigen::MatrixXd(k_max, F));
+      for (int s = 0; s < k_max; ++s) {
         m.row(s) = irl_traj::summed_features(d, xs[static_cast<std::size_t>(s)], dts[i], w, buf).transpose();
+        const Eigen::MatrixXd c = cost_to_go(buf);
+        for (int b = 0; b < starts; ++b) ctg[static_cast<std::size_t>(b)].row(s) = c.col(b).transpose();
+      }
+      sample_ctg.push_back(std::move(ctg));
+      Eigen::VectorXd liw(k_max);
+      for (int s = 0; s < k_max; ++s)
+        liw(s) = irl_traj::log_importance(d, i, demo[i], xs[static_cast<std::size_t>(s)], o.sample_sigma, dense_r[i]);
+      sample_liw.push_back(std::move(liw));
+      // How locally optimal the demonstration is: samples that the expert's own cost prefers.
+      better[run_index] += static_cast<int>(((m * w_star).array() < w_star.dot(phi_star[i])).count());
       sample_phi.push_back(std::move(m));
     }
-    for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
+    // Each feature's spread over the rows in use (demonstrations and samples): the scale the
+    // learner sees; features that never vary (no collision anywhere) keep scale 1.
+    auto spread = [&](const Eigen::MatrixXd& all) {
+      const Eigen::RowVectorXd centre = all.colwise().mean();
+      Eigen::VectorXd scale = ((all.rowwise() - centre).array().square().colwise().sum() /
+                               std::max<double>(1.0, static_cast<double>(all.rows() - 1)))
+                                  .sqrt()
+                                  .transpose();
+      for (Index j = 0; j < F; ++j)
+        if (!(scale(j) > 0.0)) scale(j) = 1.0;
+      return scale;
+    };
+    // Re-solves every problem under w with the demonstration's seed: the cost difference.
+    auto evaluate = [&](RunResult& rr) {
+      rr.done = true;
+      compare_weights(w_star, rr);
+      double diff = 0.0;
+      for (std::size_t i = 0; i < P; ++i) {
+        const motif::Result<7> r = irl_traj::solve(d, i, rr.weights);
+        if (!std::isfinite(r.cost)) ++rr.resolve_unsettled;
+        diff += w_star.dot(irl_traj::summed_features(d, r.trajectory, dts[i], w, buf) - phi_star[i]);
+      }
+      rr.cost_difference = diff / static_cast<double>(P);
+      rr.normalised = diff / true_total;
+    };
+    for (std::size_t mi = 0; mi < o.methods.size(); ++mi) {
+      const std::string& method = o.methods[mi];
+      if (method == "pi_opt") {
+        if (o.opt_runs > 0 && static_cast<int>(run_index) >= o.opt_runs) continue;
+        // Iteration k adds each problem's STOMP optimum under w_{k-1} (a seed per run,
+        // iteration and problem) and refits in scaled features with the squared rates held
+        // non-negative, as PI LOC; lambda cross-validated at the reported counts, held between.
+        std::vector<Eigen::MatrixXd> sets(P, Eigen::MatrixXd(0, F));
+        Eigen::VectorXd w_planner = Eigen::VectorXd::Ones(F), w_scaled;
+        double lambda = 1.0;
+        std::size_t next = 0;
+        const auto tf = std::chrono::steady_clock::now();
+        for (int k = 1; k <= k_max && next < o.samples.size(); ++k) {
+          for (std::size_t i = 0; i < P; ++i) {
+            const std::uint64_t seed = 9000000ULL + 100000ULL * run_index + 100ULL * static_cast<std::uint64_t>(k) + i;
+            const motif::Result<7> r = irl_traj::solve(d, i, w_planner, seed);
+            Eigen::VectorXd phi = irl_traj::summed_features(d, r.trajectory, dts[i], w, buf);
+            if (!phi.allFinite()) phi = phi_star[i];  // a diverged solve teaches nothing
+            sets[i].conservativeResize(k, Eigen::NoChange);
+            sets[i].row(k - 1) = phi.transpose();
+          }
+          Eigen::MatrixXd all(static_cast<Index>(P) * (k + 1), F);
+          for (std::size_t i = 0; i < P; ++i) {
+            all.row(static_cast<Index>(i) * (k + 1)) = phi_star[i].transpose();
+            all.middleRows(static_cast<Index>(i) * (k + 1) + 1, k) = sets[i];
+          }
+          const Eigen::VectorXd scale = spread(all);
+          std::vector<motif::IrlExample> examples;
+          for (std::size_t i = 0; i < P; ++i)
+            examples.push_back({phi_star[i].cwiseQuotient(scale), sets[i] * scale.cwiseInverse().asDiagonal()});
+          motif::IrlParameters params;
+          params.non_negative = sign_mask;
+          const bool report = k == o.samples[next];
+          if (report || k == 1) {
+            const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, static_cast<int>(P), params);
+            lambda = cv.lambda;
+            w_scaled = cv.fit.weights;
+          } else {
+            w_scaled = motif::fit_irl(examples, lambda * static_cast<double>(P) / static_cast<double>(P - 1), params,
+                                      w_planner.cwiseProduct(scale))  // warm: the current weights, rescaled
+                           .weights;
+          }
+          w_planner = w_scaled.cwiseQuotient(scale);
+          if (report) {
+            RunResult rr;
+            rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+            rr.weights = w_planner;
+            rr.lambda = lambda;
+            evaluate(rr);
+            results[mi][next][run_index] = rr;
+            ++next;
+          }
+        }
+        continue;
+      }
       for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
         const Index k = o.samples[ki];
-        // Feature scaling: each feature's spread over the demonstrations and samples in use.
         Eigen::MatrixXd all(static_cast<Index>(P) * (k + 1), F);
         for (std::size_t i = 0; i < P; ++i) {
           all.row(static_cast<Index>(i) * (k + 1)) = phi_star[i].transpose();
           all.middleRows(static_cast<Index>(i) * (k + 1) + 1, k) = sample_phi[i].topRows(k);
         }
-        const Eigen::RowVectorXd centre = all.colwise().mean();
-        Eigen::VectorXd scale = ((all.rowwise() - centre).array().square().colwise().sum() /
-                                 std::max<double>(1.0, static_cast<double>(all.rows() - 1)))
-                                    .sqrt()
-                                    .transpose();
-        for (Index j = 0; j < F; ++j)
-          if (!(scale(j) > 0.0)) scale(j) = 1.0;  // a feature that never varies (e.g. no collision)
-        std::vector<motif::IrlExample> examples;
-        for (std::size_t i = 0; i < P; ++i)
-          examples.push_back(
-              {phi_star[i].cwiseQuotient(scale), sample_phi[i].topRows(k) * scale.cwiseInverse().asDiagonal()});
-        motif::IrlParameters params;
-        if (o.methods[mi] == "pi_loc") params.non_negative = sign_mask;
-        const auto tf = std::chrono::steady_clock::now();
-        const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, static_cast<int>(P), params);
+        const Eigen::VectorXd scale = spread(all);
         RunResult rr;
-        rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
-        rr.weights = cv.fit.weights.cwiseQuotient(scale);  // back to the planner's units
-        rr.lambda = cv.lambda;
-        compare_weights(w_star, rr);
-        double diff = 0.0;
-        for (std::size_t i = 0; i < P; ++i) {
-          const motif::Result<7> r = irl_traj::solve(d, i, rr.weights);
-          if (!std::isfinite(r.cost)) ++rr.resolve_unsettled;
-          diff += w_star.dot(irl_traj::summed_features(d, r.trajectory, dts[i], w, buf) - phi_star[i]);
+        const auto tf = std::chrono::steady_clock::now();
+        if (method == "relent") {
+          std::vector<motif::RelEntExample> examples;
+          for (std::size_t i = 0; i < P; ++i)
+            examples.push_back({phi_star[i].cwiseQuotient(scale),
+                                sample_phi[i].topRows(k) * scale.cwiseInverse().asDiagonal(), sample_liw[i].head(k)});
+          const Eigen::VectorXd slack = motif::hoeffding_slack(examples, 0.05);
+          const motif::RelEntFit fit = motif::fit_relent(examples, slack);
+          rr.weights = fit.weights.cwiseQuotient(scale);
+          const auto diag = motif::relent_effective_sample_size(examples, fit.weights);
+          rr.ess = median(diag.effective_sample_size);
+          rr.largest_weight = mean(diag.largest_weight);
+        } else {
+          // Start-major, so that example j belongs to problem j mod P: the folds are the problems.
+          std::vector<motif::IrlExample> examples;
+          for (int b = 0; b < starts; ++b)
+            for (std::size_t i = 0; i < P; ++i)
+              examples.push_back(
+                  {demo_ctg[i].col(b).cwiseQuotient(scale),
+                   sample_ctg[i][static_cast<std::size_t>(b)].topRows(k) * scale.cwiseInverse().asDiagonal()});
+          motif::IrlParameters params;
+          if (method == "pi_loc") params.non_negative = sign_mask;
+          const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, static_cast<int>(P), params);
+          rr.weights = cv.fit.weights.cwiseQuotient(scale);  // back to the planner's units
+          rr.lambda = cv.lambda;
         }
-        rr.cost_difference = diff / static_cast<double>(P);
-        rr.normalised = diff / true_total;
+        rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+        evaluate(rr);
         results[mi][ki][run_index] = rr;
       }
+    }
   });
   for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
     for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
       std::vector<double> v;
-      for (const auto& r : results[mi][ki]) v.push_back(r.cost_difference);
+      for (const auto& r : results[mi][ki])
+        if (r.done) v.push_back(r.cost_difference);
       std::cout << o.methods[mi] << " K " << o.samples[ki] << ": cost difference " << mean(v) << " +- " << sd(v)
                 << "\n";
     }
+
+  const double better_fraction = std::accumulate(better.begin(), better.end(), 0.0) /
+                                 (static_cast<double>(o.runs) * static_cast<double>(P) * k_max);
+  std::cout << "samples cheaper than their demonstration under w*: " << 100.0 * better_fraction << "%\n";
+  // Learned costs plan again: the 42 ordered cabinet pairs of the shelf experiment planned
+  // under PI LOC's weights (last run, largest K) and under w*, each FCL-checked, with the
+  // true cost of both plans.
+  struct Replan {
+    int pairs = 0, learned_free = 0, true_free = 0;
+    double gap_mean = 0.0, gap_median = 0.0;
+  } replan;
+  const auto pi_loc = std::find(o.methods.begin(), o.methods.end(), "pi_loc");
+  if (!o.quick && pi_loc != o.methods.end()) {
+    const Eigen::VectorXd learned =
+        results[static_cast<std::size_t>(pi_loc - o.methods.begin())].back().back().weights;
+    const auto pairs = irl_traj::all_pairs(d);
+    std::vector<double> gaps(pairs.size());
+    std::vector<int> free_learned(pairs.size()), free_true(pairs.size());
+    pool.parallel_for(pairs.size(), [&](std::size_t j, std::size_t) {
+      irl_traj::Features::Workspace w = f.make_workspace();
+      Eigen::MatrixXd buf;
+      const double dt = d.problem(pairs[j]).dt();
+      const motif::Result<7> a = irl_traj::solve(d, pairs[j], learned, 8000 + j);
+      const motif::Result<7> b = irl_traj::solve(d, pairs[j], w_star, 8000 + j);
+      free_learned[j] = motif::trajectory_collision_free(d.wam.chain, d.wam.capsules, a.trajectory, d.scene);
+      free_true[j] = motif::trajectory_collision_free(d.wam.chain, d.wam.capsules, b.trajectory, d.scene);
+      gaps[j] = w_star.dot(irl_traj::summed_features(d, a.trajectory, dt, w, buf) -
+                           irl_traj::summed_features(d, b.trajectory, dt, w, buf));
+    });
+    replan.pairs = static_cast<int>(pairs.size());
+    replan.learned_free = std::accumulate(free_learned.begin(), free_learned.end(), 0);
+    replan.true_free = std::accumulate(free_true.begin(), free_true.end(), 0);
+    replan.gap_mean = mean(gaps);
+    replan.gap_median = median(gaps);
+    std::cout << "re-planned " << replan.pairs << " cabinet pairs: collision-free (FCL) " << replan.learned_free
+              << " with the learned cost, " << replan.true_free << " with w*; true-cost gap mean " << replan.gap_mean
+              << ", median " << replan.gap_median << "\n";
+  }
 
   std::ofstream json(o.out / "fig4_3_trajectory.json");
   json.precision(8);
@@ -434,15 +699,19 @@ int run_trajectory(Options o) {
   json << "], \"features\": " << F << ", \"waypoints\": 100, \"duration\": 5, \"control_weight\": 0"
        << ", \"stomp_iterations\": " << irl_traj::stomp_iterations << ", \"stomp_decay\": " << irl_traj::stomp_decay
        << ", \"stomp_rollouts\": 5, \"stomp_reused_rollouts\": 5, \"stomp_sigma0\": 0.4"
-       << ", \"sample_sigma\": " << irl_traj::sample_sigma << ", \"potential_epsilon\": " << fp.potential_epsilon
+       << ", \"sample_sigma\": " << o.sample_sigma << ", \"potential_epsilon\": " << fp.potential_epsilon
        << ", \"sigmoid_slope\": " << fp.sigmoid_slope << ", \"sigmoid_centres\": ";
   write_array(json, fp.sigmoid_centres);
   json << ", \"folds\": " << P << ", \"feature_scaling\": \"sd over demonstrations and samples\""
-       << ", \"expert_collision_columns\": " << expert_collision_columns << ", \"true_total_cost\": " << true_total
-       << "},\n  \"w_star\": ";
+       << ", \"expert_collision_columns\": " << expert_collision_columns
+       << ", \"samples_cheaper_than_demonstration\": " << better_fraction << ", \"cost_to_go_starts\": " << starts
+       << ", \"true_total_cost\": " << true_total << "},\n  \"w_star\": ";
   write_vector(json, w_star);
   json << ",\n  \"feature_names\": ";
   write_names(json, f.feature_names());
+  json << ",\n  \"replan\": {\"pairs\": " << replan.pairs << ", \"learned_collision_free\": " << replan.learned_free
+       << ", \"true_collision_free\": " << replan.true_free << ", \"true_cost_gap_mean\": " << replan.gap_mean
+       << ", \"true_cost_gap_median\": " << replan.gap_median << ", \"weights\": \"pi_loc, last run, largest K\"}";
   json << ",\n  \"methods\": {\n";
   for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
     write_method(json, o.methods[mi], o.samples, results[mi], mi + 1 == o.methods.size());

@@ -19,6 +19,8 @@
 
 #include <memory>
 #include <motif/collision/scene.hpp>
+#include <string>
+#include <utility>
 #include <motif/costs/arm_trajectory_features.hpp>
 #include <motif/costs/weighted_sum.hpp>
 #include <motif/smoothing/sampler.hpp>
@@ -40,7 +42,7 @@ using Cost = motif::SignedWeightedSum<7, Features>;
 
 inline constexpr int stomp_iterations = 300;
 inline constexpr double stomp_decay = 0.99;
-inline constexpr double sample_sigma = 0.1;  ///< of the local samples eps ~ N(0, sigma^2 R^-1)
+inline constexpr double sample_sigma = 0.01;  ///< default of the local samples eps ~ N(0, sigma^2 R^-1)
 
 inline Posture make_posture(const motif::robots::BarrettWam& wam) {
   irl_ik::Features f = irl_ik::make_features(wam, Eigen::MatrixXd::Zero(4, 1));
@@ -75,6 +77,7 @@ struct Domain {
                     make_posture(wam),
                     Collision(wam.chain, wam.capsules, scene)};
   std::vector<ShelfProblem> problems;
+  std::vector<std::pair<std::string, Vec7>> goals;  ///< every reachable cabinet's goal
 
   Domain() = default;
   Domain(const Domain&) = delete;
@@ -102,6 +105,7 @@ inline std::unique_ptr<Domain> make_domain() {
   std::vector<std::size_t> reachable;
   for (std::size_t c = 0; c < goals.size(); ++c)
     if (goals[c]) reachable.push_back(c);
+  for (const std::size_t c : reachable) d->goals.emplace_back(d->world.cabinets[c].name(), goals[c]->q);
   const std::size_t r = reachable.size();
   for (std::size_t i = 0; i < 6 && r >= 2; ++i) {
     const std::size_t a = reachable[i % r], b = reachable[(i + 3) % r];
@@ -153,21 +157,56 @@ inline Eigen::VectorXd summed_features(const Domain& d, const motif::Trajectory<
   return buffer.rowwise().sum();
 }
 
-/// STOMP under weights w from the straight line, with the problem's fixed seed.
-inline motif::Result<7> solve(const Domain& d, std::size_t problem, const Eigen::VectorXd& w) {
+/// The shelf experiment's 42 problems: every ordered pair of reachable cabinets.
+inline std::vector<ShelfProblem> all_pairs(const Domain& d) {
+  std::vector<ShelfProblem> out;
+  for (const auto& [a, qa] : d.goals)
+    for (const auto& [b, qb] : d.goals)
+      if (a != b) out.push_back({a + "->" + b, qa, qb});
+  return out;
+}
+
+/// STOMP under weights w from the straight line on any shelf problem.
+inline motif::Result<7> solve(const Domain& d, const ShelfProblem& problem, const Eigen::VectorXd& w,
+                              std::uint64_t seed) {
+  const Cost cost(w, d.features);
+  const motif::Problem<7> p = d.problem(problem);
+  motif::Stomp<7, Cost> stomp(p, cost, stomp_parameters());
+  return stomp.solve(p.minimum_control(), seed);
+}
+
+/// STOMP under weights w from the straight line, with the problem's fixed seed (the
+/// demonstration's and every re-solve's) or a given one.
+inline motif::Result<7> solve(const Domain& d, std::size_t problem, const Eigen::VectorXd& w, std::uint64_t seed) {
   const Cost cost(w, d.features);
   const motif::Problem<7> p = d.problem(d.problems[problem]);
   motif::Stomp<7, Cost> stomp(p, cost, stomp_parameters());
-  return stomp.solve(p.minimum_control(), 7000 + problem);
+  return stomp.solve(p.minimum_control(), seed);
+}
+inline motif::Result<7> solve(const Domain& d, std::size_t problem, const Eigen::VectorXd& w) {
+  return solve(d, problem, w, 7000 + problem);
+}
+
+/// log(1 / pi) of a sample x around demo under eps ~ N(0, sigma^2 R^-1): 1/2 eps' R eps /
+/// sigma^2 summed over the joints (up to a constant), for RelEnt's importance weights.
+inline double log_importance(const Domain& d, std::size_t problem, const motif::Trajectory<7>& demo,
+                             const motif::Trajectory<7>& x, double sigma, const Eigen::MatrixXd& dense_r) {
+  const Index n = d.problem(d.problems[problem]).waypoints;
+  double q = 0.0;
+  for (Index j = 0; j < 7; ++j) {
+    const Eigen::VectorXd e = (x.row(j).segment(1, n) - demo.row(j).segment(1, n)).transpose();
+    q += e.dot(dense_r * e);
+  }
+  return 0.5 * q / (sigma * sigma);
 }
 
 /// K local samples around a demonstration: x + eps, eps ~ N(0, sample_sigma^2 R^-1) on the
 /// free waypoints (the STOMP sampler), endpoints fixed.
 inline std::vector<motif::Trajectory<7>> samples(const Domain& d, std::size_t problem, const motif::Trajectory<7>& demo,
-                                                 int k, motif::Xoshiro256& rng) {
+                                                 int k, motif::Xoshiro256& rng, double sigma_scale = sample_sigma) {
   const motif::Problem<7> p = d.problem(d.problems[problem]);
   const motif::ControlCost<7> control = p.control_cost();
-  const Vec7 sigma = Vec7::Constant(sample_sigma);
+  const Vec7 sigma = Vec7::Constant(sigma_scale);
   Eigen::Matrix<double, 7, Eigen::Dynamic> eps(7, p.waypoints);
   std::vector<motif::Trajectory<7>> out;
   for (int s = 0; s < k; ++s) {

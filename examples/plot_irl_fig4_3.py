@@ -1,8 +1,12 @@
 #!/usr/bin/env python3
-"""Fig 4.3 from DIR/fig4_3_ik.json (motif_irl_fig4_3 ik --out DIR): fig4_3a.png, the mean
-cost difference w* . (phi~ - phi*) against the number of samples per demonstration (semilog
-x, +-1 sd bars, the seed's axes), and irl_ik_weights.png, learned against true weights at the
-largest sample count (last run)."""
+"""Fig 4.3 from DIR/fig4_3_ik.json and DIR/fig4_3_trajectory.json (motif_irl_fig4_3 ... --out
+DIR), whichever exist:
+  fig4_3a.png / fig4_3b.png   mean cost difference w* . (phi~ - phi*) against the number of
+                              samples per demonstration (semilog x 1-100, +-1 sd bars);
+  irl_relent_ess.png          RelEnt's median effective sample size against K, both domains;
+  irl_ik_weights.png,         learned (PI LOC, last run, largest K) against true weights.
+  irl_trajectory_weights.png
+"""
 import json
 import sys
 from pathlib import Path
@@ -14,39 +18,77 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
-data = json.loads((out / "fig4_3_ik.json").read_text())
-ks = data["sample_counts"]
-labels = {"pi_loc": "PI LOC", "pi_opt": "PI OPT", "relent": "RELENT", "cioc": "CIOC"}
+labels = {"pi_loc": "PI LOC", "pi_loc_unsigned": "PI LOC, no sign constraint", "pi_opt": "PI OPT",
+          "relent": "RELENT", "cioc": "CIOC"}
+panels = {"ik": ("a", "inverse kinematics", "instances"), "trajectory": ("b", "trajectories", "problems")}
 
-fig, ax = plt.subplots(figsize=(6, 4))
-for name, per_k in data["methods"].items():
-    mean = [per_k[str(k)]["cost_difference_mean"] for k in ks]
-    sd = [per_k[str(k)]["cost_difference_sd"] for k in ks]
-    ax.errorbar(ks, mean, yerr=sd, marker="o", capsize=3, label=labels.get(name, name))
-ax.set_xscale("log")
-ax.set_xlim(0.8, 125)
-ax.set_xlabel("number of samples per demonstration")
-ax.set_ylabel("cost difference  w* . (phi~ - phi*)")
-ax.set_title(f"(a) inverse kinematics: {data['setup']['instances']} instances, {data['runs']} runs")
-ax.axhline(0.0, color="0.6", lw=0.8)
-ax.legend()
-fig.tight_layout()
-fig.savefig(out / "fig4_3a.png", dpi=130)
 
-w_star = np.array(data["w_star"])
-k_last = str(ks[-1])
-w_learned = np.array(data["methods"]["pi_loc"][k_last]["weights_last_run"])
-fig, ax = plt.subplots(figsize=(11, 3.5))
-x = np.arange(len(w_star))
-ax.bar(x - 0.2, w_star / max(np.abs(w_star).max(), 1e-12), width=0.4, label="w* (scaled to max 1)")
-ax.bar(x + 0.2, w_learned / max(np.abs(w_learned).max(), 1e-12), width=0.4, label=f"PI LOC, K = {k_last}")
-groups = [(0, "joint limits"), (14, "manip."), (15, "occl."), (17, "elbow x"), (27, "elbow z"), (37, "joint gaussians")]
-for start, name in groups:
-    ax.axvline(start - 0.5, color="0.8", lw=0.8)
-    ax.text(start, ax.get_ylim()[1] * 0.9, name, fontsize=8)
-ax.set_xlabel("feature")
-ax.set_ylabel("weight / max |weight|")
-ax.legend(loc="lower right")
-fig.tight_layout()
-fig.savefig(out / "irl_ik_weights.png", dpi=130)
-print("wrote", out / "fig4_3a.png", "and", out / "irl_ik_weights.png")
+def runs_of(per_k, k):
+    return len(per_k[str(k)]["cost_difference"])
+
+
+ess_curves = []
+for domain, (letter, title, unit) in panels.items():
+    path = out / f"fig4_3_{domain}.json"
+    if not path.exists():
+        continue
+    data = json.loads(path.read_text())
+    ks = data["sample_counts"]
+    count = data["setup"][unit] if isinstance(data["setup"][unit], int) else len(data["setup"][unit])
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for name, per_k in data["methods"].items():
+        mean = [per_k[str(k)]["cost_difference_mean"] for k in ks]
+        sd = [per_k[str(k)]["cost_difference_sd"] for k in ks]
+        n = runs_of(per_k, ks[0])
+        ax.errorbar(ks, mean, yerr=sd, marker="o", capsize=3, label=f"{labels.get(name, name)} ({n} runs)")
+        if name == "relent":
+            ess_curves.append((title, ks, [per_k[str(k)]["ess_median"] for k in ks]))
+    ax.set_xscale("log")
+    ax.set_xlim(0.8, 125)
+    ax.set_xlabel("number of samples per demonstration")
+    ax.set_ylabel("cost difference  w* . (phi~ - phi*)")
+    ax.set_title(f"({letter}) {title}: {count} {unit}")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / f"fig4_3{letter}.png", dpi=130)
+    print("wrote", out / f"fig4_3{letter}.png")
+
+    w_star = np.array(data["w_star"])
+    k_last = str(ks[-1])
+    if "pi_loc" in data["methods"]:
+        w_learned = np.array(data["methods"]["pi_loc"][k_last]["weights_last_run"])
+        fig, ax = plt.subplots(figsize=(11, 3.5))
+        x = np.arange(len(w_star))
+        ax.bar(x - 0.2, w_star / max(np.abs(w_star).max(), 1e-12), width=0.4, label="w* (scaled to max 1)")
+        ax.bar(x + 0.2, w_learned / max(np.abs(w_learned).max(), 1e-12), width=0.4, label=f"PI LOC, K = {k_last}")
+        if domain == "ik":
+            groups = [(0, "joint limits"), (14, "manip."), (15, "occl."), (17, "elbow x"), (27, "elbow z"),
+                      (37, "joint gaussians")]
+            for start, name in groups:
+                ax.axvline(start - 0.5, color="0.8", lw=0.8)
+                ax.text(start, ax.get_ylim()[1] * 0.9, name, fontsize=8)
+        else:
+            ax.set_xticks(x)
+            ax.set_xticklabels(data["feature_names"], rotation=90, fontsize=7)
+        ax.set_xlabel("feature")
+        ax.set_ylabel("weight / max |weight|")
+        ax.legend(loc="lower right")
+        fig.tight_layout()
+        name = "irl_ik_weights.png" if domain == "ik" else "irl_trajectory_weights.png"
+        fig.savefig(out / name, dpi=130)
+        print("wrote", out / name)
+
+if ess_curves:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for title, ks, ess in ess_curves:
+        ax.plot(ks, ess, marker="o", label=title)
+    ax.plot([1, 100], [1, 100], color="0.7", lw=0.8, ls="--", label="all samples count")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("samples per demonstration K")
+    ax.set_ylabel("RelEnt: median effective sample size")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "irl_relent_ess.png", dpi=130)
+    print("wrote", out / "irl_relent_ess.png")

@@ -61,10 +61,15 @@ if [ -x $bin/motif_pi2_tasks ]; then
   "$py" examples/plot_pi2_tasks.py out
 fi
 
-# Fig 4.3(a): inverse RL on the IK domain, PI LOC (quick: 3 runs; full: the seed's 20).
-if [ $full = 1 ]; then irl=(); else irl=(--runs 3); fi
-$bin/motif_irl_fig4_3 ik --out out "${irl[@]}" | tee out/fig4_3_ik.txt
-"$py" examples/plot_irl_fig4_3.py out
+# Fig 4.3: inverse RL on the IK and trajectory domains, PI LOC against PI OPT and RelEnt
+# (quick: 3 IK runs and 2 trajectory runs at K 1, 10, 100, PI OPT once; full: the seed's 20
+# and 10 runs, PI OPT's trajectory runs limited to 2 for time, and the 42 shelf pairs re-planned).
+if [ -x $bin/motif_irl_fig4_3 ]; then
+  if [ $full = 1 ]; then ik=(); traj=(--opt-runs 2); else ik=(--runs 3); traj=(--runs 2 --opt-runs 1 --samples 1,10,100); fi
+  $bin/motif_irl_fig4_3 ik --out out --threads "$jobs" "${ik[@]}" | tee out/fig4_3_ik.txt
+  $bin/motif_irl_fig4_3 trajectory --out out --threads "$jobs" "${traj[@]}" | tee out/fig4_3_trajectory.txt
+  "$py" examples/plot_irl_fig4_3.py out
+fi
 
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
-echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/wam_model.png, out/littledog_model.png"
+echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/wam_model.png, out/littledog_model.png"

@@ -662,8 +662,7 @@ int run_trajectory(Options o) {
   } replan;
   const auto pi_loc = std::find(o.methods.begin(), o.methods.end(), "pi_loc");
   if (!o.quick && pi_loc != o.methods.end()) {
-    const Eigen::VectorXd learned =
-        results[static_cast<std::size_t>(pi_loc - o.methods.begin())].back().back().weights;
+    const Eigen::VectorXd learned = results[static_cast<std::size_t>(pi_loc - o.methods.begin())].back().back().weights;
     const auto pairs = irl_traj::all_pairs(d);
     std::vector<double> gaps(pairs.size());
     std::vector<int> free_learned(pairs.size()), free_true(pairs.size());

@@ -19,12 +19,12 @@
 
 #include <memory>
 #include <motif/collision/scene.hpp>
-#include <string>
-#include <utility>
 #include <motif/costs/arm_trajectory_features.hpp>
 #include <motif/costs/weighted_sum.hpp>
 #include <motif/smoothing/sampler.hpp>
 #include <motif/trajopt/stomp.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "irl_ik_setup.hpp"

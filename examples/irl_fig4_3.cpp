@@ -321,51 +321,35 @@ int run_ik(Options o) {
     for (std::size_t mi = 0; mi < M; ++mi) {
       const std::string& method = o.methods[mi];
       if (method == "pi_opt") {
-        // Sequential: iteration k adds each instance's optimum under w_{k-1}, found by eq 4.8
-        // from the instance's start moved by N(0, 0.1^2) per joint (a stream per run, instance
-        // and iteration: where PI OPT's variance comes from). lambda is cross-validated at the
+        // Iteration k adds each instance's optimum under w_{k-1}, found by eq 4.8 from the
+        // instance's start moved by N(0, 0.1^2) per joint (a stream per run, instance and
+        // iteration: where PI OPT's variance comes from); lambda cross-validated at the
         // reported sample counts and held in between.
         motif::PiOptParameters pp;
-        pp.iterations = 1;
+        pp.iterations = k_max;
         pp.folds = 5;
         pp.initial_weights = Eigen::VectorXd::Ones(F);
-        std::vector<motif::IrlExample> sets;
-        for (const auto& p : phi_star) sets.push_back({p, Eigen::MatrixXd(0, F)});
-        Eigen::VectorXd w = pp.initial_weights;
-        double lambda = 1.0;
+        pp.cross_validate_at = o.samples;
+        auto optimum = [&](int k, std::size_t i, const Eigen::VectorXd& w) {
+          motif::Xoshiro256 g = motif::rollout_stream(o.seed * 7919ULL + run_index, static_cast<std::uint64_t>(k), i);
+          irl_ik::Instance in = instances[i];
+          for (int j = 0; j < 7; ++j) in.start(j) += 0.1 * motif::standard_normal(g);
+          in.start = in.start.cwiseMax(wam.chain.lower).cwiseMin(wam.chain.upper);
+          Eigen::VectorXd phi(F);
+          f.features(irl_ik::solve(f, w, in).q, phi);
+          return phi;
+        };
         std::size_t next = 0;
         const auto tf = std::chrono::steady_clock::now();
-        for (int k = 1; k <= k_max && next < o.samples.size(); ++k) {
-          for (std::size_t i = 0; i < instances.size(); ++i) {
-            motif::Xoshiro256 g = motif::rollout_stream(o.seed * 7919ULL + run_index, static_cast<std::uint64_t>(k), i);
-            irl_ik::Instance in = instances[i];
-            for (int j = 0; j < 7; ++j) in.start(j) += 0.1 * motif::standard_normal(g);
-            in.start = in.start.cwiseMax(wam.chain.lower).cwiseMin(wam.chain.upper);
-            const auto r = irl_ik::solve(f, w, in);
-            Eigen::VectorXd phi(F);
-            f.features(r.q, phi);
-            Eigen::MatrixXd& m = sets[i].samples;
-            m.conservativeResize(m.rows() + 1, Eigen::NoChange);
-            m.row(m.rows() - 1) = phi.transpose();
-          }
-          const bool report = k == o.samples[next];
-          if (report || k == 1) {
-            const motif::IrlCrossValidation cv = motif::cross_validate_irl(sets, 5);
-            lambda = cv.lambda;
-            w = cv.fit.weights;
-          } else {
-            w = motif::fit_irl(sets, lambda * 5.0 / 4.0, {}, w).weights;
-          }
-          if (report) {
-            RunResult rr;
-            rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
-            rr.weights = w;
-            rr.lambda = lambda;
-            evaluate(rr);
-            results[mi][next][run_index] = rr;
-            ++next;
-          }
-        }
+        motif::pi_opt(phi_star, optimum, pp, [&](int k, const Eigen::VectorXd& w, double lambda) {
+          if (next >= o.samples.size() || k != o.samples[next]) return;
+          RunResult rr;
+          rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+          rr.weights = w;
+          rr.lambda = lambda;
+          evaluate(rr);
+          results[mi][next++][run_index] = rr;
+        });
         continue;
       }
       for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {
@@ -550,54 +534,38 @@ int run_trajectory(Options o) {
       if (method == "pi_opt") {
         if (o.opt_runs > 0 && static_cast<int>(run_index) >= o.opt_runs) continue;
         // Iteration k adds each problem's STOMP optimum under w_{k-1} (a seed per run,
-        // iteration and problem) and refits in scaled features with the squared rates held
-        // non-negative, as PI LOC; lambda cross-validated at the reported counts, held between.
-        std::vector<Eigen::MatrixXd> sets(P, Eigen::MatrixXd(0, F));
-        Eigen::VectorXd w_planner = Eigen::VectorXd::Ones(F), w_scaled;
-        double lambda = 1.0;
+        // iteration and problem). The fit runs in features divided by their spread over the
+        // demonstrations (PI OPT has no local samples to take it from), with the squared rates
+        // held non-negative as PI LOC; w_0 is all ones in the planner's units.
+        Eigen::MatrixXd demos(static_cast<Index>(P), F);
+        for (std::size_t i = 0; i < P; ++i) demos.row(static_cast<Index>(i)) = phi_star[i].transpose();
+        const Eigen::VectorXd scale = spread(demos);
+        std::vector<Eigen::VectorXd> scaled;
+        for (const auto& p : phi_star) scaled.push_back(p.cwiseQuotient(scale));
+        motif::PiOptParameters pp;
+        pp.iterations = k_max;
+        pp.folds = static_cast<int>(P);
+        pp.irl.non_negative = sign_mask;
+        pp.initial_weights = scale;  // ones, in scaled units
+        pp.cross_validate_at = o.samples;
+        auto optimum = [&](int k, std::size_t i, const Eigen::VectorXd& w_scaled) {
+          const std::uint64_t seed = 9000000ULL + 100000ULL * run_index + 100ULL * static_cast<std::uint64_t>(k) + i;
+          const motif::Result<7> r = irl_traj::solve(d, i, w_scaled.cwiseQuotient(scale), seed);
+          const Eigen::VectorXd phi = irl_traj::summed_features(d, r.trajectory, dts[i], w, buf);
+          return Eigen::VectorXd(
+              (phi.allFinite() ? phi : phi_star[i]).cwiseQuotient(scale));  // a diverged solve teaches nothing
+        };
         std::size_t next = 0;
         const auto tf = std::chrono::steady_clock::now();
-        for (int k = 1; k <= k_max && next < o.samples.size(); ++k) {
-          for (std::size_t i = 0; i < P; ++i) {
-            const std::uint64_t seed = 9000000ULL + 100000ULL * run_index + 100ULL * static_cast<std::uint64_t>(k) + i;
-            const motif::Result<7> r = irl_traj::solve(d, i, w_planner, seed);
-            Eigen::VectorXd phi = irl_traj::summed_features(d, r.trajectory, dts[i], w, buf);
-            if (!phi.allFinite()) phi = phi_star[i];  // a diverged solve teaches nothing
-            sets[i].conservativeResize(k, Eigen::NoChange);
-            sets[i].row(k - 1) = phi.transpose();
-          }
-          Eigen::MatrixXd all(static_cast<Index>(P) * (k + 1), F);
-          for (std::size_t i = 0; i < P; ++i) {
-            all.row(static_cast<Index>(i) * (k + 1)) = phi_star[i].transpose();
-            all.middleRows(static_cast<Index>(i) * (k + 1) + 1, k) = sets[i];
-          }
-          const Eigen::VectorXd scale = spread(all);
-          std::vector<motif::IrlExample> examples;
-          for (std::size_t i = 0; i < P; ++i)
-            examples.push_back({phi_star[i].cwiseQuotient(scale), sets[i] * scale.cwiseInverse().asDiagonal()});
-          motif::IrlParameters params;
-          params.non_negative = sign_mask;
-          const bool report = k == o.samples[next];
-          if (report || k == 1) {
-            const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, static_cast<int>(P), params);
-            lambda = cv.lambda;
-            w_scaled = cv.fit.weights;
-          } else {
-            w_scaled = motif::fit_irl(examples, lambda * static_cast<double>(P) / static_cast<double>(P - 1), params,
-                                      w_planner.cwiseProduct(scale))  // warm: the current weights, rescaled
-                           .weights;
-          }
-          w_planner = w_scaled.cwiseQuotient(scale);
-          if (report) {
-            RunResult rr;
-            rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
-            rr.weights = w_planner;
-            rr.lambda = lambda;
-            evaluate(rr);
-            results[mi][next][run_index] = rr;
-            ++next;
-          }
-        }
+        motif::pi_opt(scaled, optimum, pp, [&](int k, const Eigen::VectorXd& w_scaled, double lambda) {
+          if (next >= o.samples.size() || k != o.samples[next]) return;
+          RunResult rr;
+          rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+          rr.weights = w_scaled.cwiseQuotient(scale);
+          rr.lambda = lambda;
+          evaluate(rr);
+          results[mi][next++][run_index] = rr;
+        });
         continue;
       }
       for (std::size_t ki = 0; ki < o.samples.size(); ++ki) {

@@ -32,15 +32,27 @@ TEST(PiOpt, SampleSetsAreTheSuccessiveOptima) {
   std::vector<Eigen::VectorXd> demos;
   for (std::size_t i = 0; i < 6; ++i) demos.push_back(features(optimum_of(w_star, i)));
   // The optimiser sees demonstration i's offset: it is part of problem i, not of w.
-  auto optimum = [](std::size_t i, const Eigen::VectorXd& w) { return features(optimum_of(w, i)); };
+  auto optimum = [](int, std::size_t i, const Eigen::VectorXd& w) { return features(optimum_of(w, i)); };
   motif::PiOptParameters p;
   p.iterations = 6;
   p.folds = 3;
   p.initial_weights = Eigen::VectorXd::Ones(4);
   p.irl.non_negative.resize(4);
   p.irl.non_negative << true, true, false, false;  // a >= 0: the quadratic stays bounded
-  const motif::PiOptResult r = motif::pi_opt(demos, optimum, p);
+  p.cross_validate_at = {3, 6};                    // lambda chosen at iterations 1, 3 and 6, held at the others
+  int reports = 0;
+  const motif::PiOptResult r =
+      motif::pi_opt(demos, optimum, p, [&](int k, const Eigen::VectorXd&, double) { EXPECT_EQ(k, ++reports); });
+  EXPECT_EQ(reports, 6);
   ASSERT_EQ(r.weights.size(), 6u);
+  EXPECT_EQ(r.lambdas[1], r.lambdas[0]);  // held at iteration 2
+  // Iteration 2 is the warm-started refit with the held lambda.
+  {
+    std::vector<motif::IrlExample> two = r.examples;
+    for (auto& e : two) e.samples.conservativeResize(2, Eigen::NoChange);
+    const Eigen::VectorXd w2 = motif::fit_irl(two, r.lambdas[0] * 3.0 / 2.0, p.irl, r.weights[0]).weights;
+    EXPECT_LT((w2 - r.weights[1]).norm(), 1e-12);
+  }
   for (std::size_t i = 0; i < demos.size(); ++i) {
     const Eigen::MatrixXd& s = r.examples[i].samples;
     ASSERT_EQ(s.rows(), 6);
@@ -56,7 +68,7 @@ TEST(PiOpt, SampleSetsAreTheSuccessiveOptima) {
 }
 
 TEST(PiOpt, BadInput) {
-  auto optimum = [](std::size_t, const Eigen::VectorXd& w) { return Eigen::VectorXd(w); };
+  auto optimum = [](int, std::size_t, const Eigen::VectorXd& w) { return Eigen::VectorXd(w); };
   motif::PiOptParameters p;
   p.initial_weights = Eigen::VectorXd::Ones(3);
   EXPECT_THROW(motif::pi_opt({}, optimum, p), std::invalid_argument);
@@ -67,9 +79,11 @@ TEST(PiOpt, BadInput) {
   p.initial_weights = Eigen::VectorXd::Ones(2);
   EXPECT_THROW(motif::pi_opt(demos, optimum, p), std::invalid_argument);
   p.initial_weights = Eigen::VectorXd::Ones(3);
-  auto wrong = [](std::size_t, const Eigen::VectorXd&) { return Eigen::VectorXd(Eigen::VectorXd::Zero(2)); };
+  auto wrong = [](int, std::size_t, const Eigen::VectorXd&) { return Eigen::VectorXd(Eigen::VectorXd::Zero(2)); };
   EXPECT_THROW(motif::pi_opt(demos, wrong, p), std::invalid_argument);
-  auto nan = [](std::size_t, const Eigen::VectorXd&) { return Eigen::VectorXd(Eigen::VectorXd::Constant(3, NAN)); };
+  auto nan = [](int, std::size_t, const Eigen::VectorXd&) {
+    return Eigen::VectorXd(Eigen::VectorXd::Constant(3, NAN));
+  };
   p.folds = 2;
   EXPECT_THROW(motif::pi_opt(demos, nan, p), std::invalid_argument);
 }

@@ -52,7 +52,10 @@ struct IrlFit {
 
 namespace detail {
 
-inline void check_irl_examples(std::string_view where, const std::vector<IrlExample>& examples) {
+// Every example has F features (F >= 1, those of the first), at least one sample, and only
+// finite numbers; `also(name, example)` checks what a kind of example adds.
+template <class Example, class Also>
+void check_examples(std::string_view where, const std::vector<Example>& examples, Also&& also) {
   if (examples.empty()) fail_argument(where, "examples", "is empty");
   const Index f = examples.front().demonstration.size();
   if (f < 1) fail_argument(where, "examples[0].demonstration", "has no features");
@@ -63,7 +66,12 @@ inline void check_irl_examples(std::string_view where, const std::vector<IrlExam
     if (examples[i].samples.rows() < 1) fail_argument(where, name + ".samples", "has no samples");
     require_finite(where, name + ".demonstration", examples[i].demonstration);
     require_finite(where, name + ".samples", examples[i].samples);
+    also(name, examples[i]);
   }
+}
+
+inline void check_irl_examples(std::string_view where, const std::vector<IrlExample>& examples) {
+  check_examples(where, examples, [](const std::string&, const IrlExample&) {});
 }
 
 }  // namespace detail

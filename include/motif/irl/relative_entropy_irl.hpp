@@ -32,6 +32,7 @@
 #include "motif/core/check.hpp"
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
+#include "motif/irl/path_integral_irl.hpp"
 #include "motif/optim/owlqn.hpp"
 
 namespace motif {
@@ -63,20 +64,10 @@ struct RelEntFit {
 namespace detail {
 
 inline void check_relent_examples(std::string_view where, const std::vector<RelEntExample>& examples) {
-  if (examples.empty()) fail_argument(where, "examples", "is empty");
-  const Index f = examples.front().demonstration.size();
-  if (f < 1) fail_argument(where, "examples[0].demonstration", "has no features");
-  for (std::size_t i = 0; i < examples.size(); ++i) {
-    const std::string name = "examples[" + std::to_string(i) + "]";
-    const RelEntExample& e = examples[i];
-    require_size(where, name + ".demonstration", e.demonstration.size(), f);
-    require_size(where, name + ".samples", e.samples.cols(), f, "columns");
-    if (e.samples.rows() < 1) fail_argument(where, name + ".samples", "has no samples");
+  check_examples(where, examples, [&](const std::string& name, const RelEntExample& e) {
     require_size(where, name + ".log_importance", e.log_importance.size(), e.samples.rows());
-    require_finite(where, name + ".demonstration", e.demonstration);
-    require_finite(where, name + ".samples", e.samples);
     require_finite(where, name + ".log_importance", e.log_importance);
-  }
+  });
 }
 
 inline void check_slack(std::string_view where, const Eigen::VectorXd& slack, Index f) {

@@ -142,11 +142,25 @@ struct ControlSumCase {  // a sum with the control cost as a learned feature
   static motif::Trajectory<2> x() { return plane_line(); }
 };
 
+struct ArmFeaturesSumCase {  // the trajectory features of sec 4.4 as a weighted sum (signed below)
+  static constexpr int Dof = 7;
+  static auto cost() {
+    motif::ArmFeatureParameters p;
+    p.end_link = 7;
+    p.tool_point = wam().grasp.translation;
+    using Features = motif::ArmTrajectoryFeatures<motif::SerialChain<7>, motif::test::BallField>;
+    const Features f(wam().chain, wam().spheres, ball(), p);
+    const Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(f.feature_count(), 0.1, 2.0);
+    return motif::SignedWeightedSum<7, Features>(w, f);
+  }
+  static motif::Trajectory<7> x() { return wam_line<7>(); }
+};
+
 template <class Case>
 class CostConformance : public ::testing::Test {};
 using CostCases = ::testing::Types<PathCost2DCase, ObstacleCase, ObstacleDynamicCase, TorqueCase, TorqueDynamicCase,
                                    UprightCase, JointLimitCase, JointLimitDynamicCase, ControlCase, ControlDynamicCase,
-                                   ArmSumCase, ControlSumCase>;
+                                   ArmSumCase, ControlSumCase, ArmFeaturesSumCase>;
 TYPED_TEST_SUITE(CostConformance, CostCases);
 
 TYPED_TEST(CostConformance, WritesEveryColumnFiniteAndDeterministic) {

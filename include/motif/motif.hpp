@@ -1,6 +1,7 @@
 // Umbrella header: everything in motif except collision/ (which needs FCL).
 #pragma once
 
+#include "motif/concepts/configuration_cost.hpp"
 #include "motif/concepts/distance_field.hpp"
 #include "motif/concepts/robot_model.hpp"
 #include "motif/concepts/trajectory_cost.hpp"
@@ -11,6 +12,8 @@
 #include "motif/core/random.hpp"
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
+#include "motif/costs/arm_trajectory_features.hpp"
+#include "motif/costs/configuration.hpp"
 #include "motif/costs/control.hpp"
 #include "motif/costs/cost_map_2d.hpp"
 #include "motif/costs/joint_limits.hpp"
@@ -21,6 +24,8 @@
 #include "motif/geometry/distance_field.hpp"
 #include "motif/geometry/height_map.hpp"
 #include "motif/irl/path_integral_irl.hpp"
+#include "motif/irl/pi_opt.hpp"
+#include "motif/irl/relative_entropy_irl.hpp"
 #include "motif/optim/owlqn.hpp"
 #include "motif/planning/arm_planner.hpp"
 #include "motif/planning/plan.hpp"

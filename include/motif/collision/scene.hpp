@@ -168,15 +168,17 @@ inline fcl::Transform3d capsule_pose(const Eigen::Vector3d& a, const Eigen::Vect
 namespace detail {
 
 // Calls f(geometry, pose) for every capsule of the robot at configuration q (a capsule of
-// zero length is a sphere).
-template <RobotModel Robot, class F>
+// zero length is a sphere) until f returns false, except those for which skip(a, b, radius)
+// (its world end points) is true: they are never built as FCL objects.
+template <RobotModel Robot, class F, class Skip>
 void for_each_capsule(const Robot& robot, const std::vector<LinkCapsule>& capsules,
-                      const JointVector<Robot::compile_time_dof>& q, F&& f) {
+                      const JointVector<Robot::compile_time_dof>& q, F&& f, Skip&& skip) {
   typename Robot::Data data = robot.make_data();  // on the stack for a fixed Dof
   forward_kinematics(robot, q, data);
   for (const auto& c : capsules) {
     require_in_range("motif::collision", "capsule.link", double(c.link), 0.0, double(robot.link_count()));
     const Eigen::Vector3d a = link_point(robot, data, c.link, c.p0), b = link_point(robot, data, c.link, c.p1);
+    if (skip(a, b, c.radius)) continue;
     const double length = (b - a).norm();
     if (length > 0.0) {
       fcl::Capsuled cap(c.radius, length);
@@ -196,10 +198,13 @@ template <RobotModel Robot>
 double robot_clearance(const Robot& chain, const std::vector<LinkCapsule>& capsules,
                        const JointVector<Robot::compile_time_dof>& q, const CollisionScene& scene) {
   double best = std::numeric_limits<double>::infinity();
-  detail::for_each_capsule(chain, capsules, q, [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
-    best = std::min(best, scene.distance(g, pose));
-    return best > 0.0;
-  });
+  detail::for_each_capsule(
+      chain, capsules, q,
+      [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
+        best = std::min(best, scene.distance(g, pose));
+        return best > 0.0;
+      },
+      [](const Eigen::Vector3d&, const Eigen::Vector3d&, double) { return false; });
   return best;
 }
 
@@ -210,22 +215,17 @@ double robot_clearance(const Robot& chain, const std::vector<LinkCapsule>& capsu
 template <RobotModel Robot>
 bool robot_collides(const Robot& chain, const std::vector<LinkCapsule>& capsules,
                     const JointVector<Robot::compile_time_dof>& q, const CollisionScene& scene) {
-  typename Robot::Data data = chain.make_data();
-  forward_kinematics(chain, q, data);
-  for (const auto& c : capsules) {
-    detail::require_in_range("motif::collision", "capsule.link", double(c.link), 0.0, double(chain.link_count()));
-    const Eigen::Vector3d a = link_point(chain, data, c.link, c.p0), b = link_point(chain, data, c.link, c.p1);
-    if (!scene.may_touch(a.cwiseMin(b).array() - c.radius, a.cwiseMax(b).array() + c.radius)) continue;
-    const double length = (b - a).norm();
-    if (length > 0.0) {
-      fcl::Capsuled cap(c.radius, length);
-      if (scene.collides(cap, capsule_pose(a, b))) return true;
-    } else {
-      fcl::Sphered sphere(c.radius);
-      if (scene.collides(sphere, capsule_pose(a, b))) return true;
-    }
-  }
-  return false;
+  bool hit = false;
+  detail::for_each_capsule(
+      chain, capsules, q,
+      [&](fcl::CollisionGeometryd& g, const fcl::Transform3d& pose) {
+        hit = scene.collides(g, pose);
+        return !hit;
+      },
+      [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
+        return !scene.may_touch(a.cwiseMin(b).array() - radius, a.cwiseMax(b).array() + radius);
+      });
+  return hit;
 }
 
 /// robot_collides as a predicate object: the exact collision flag of a configuration, for

@@ -70,8 +70,11 @@ inline void check_relent_examples(std::string_view where, const std::vector<RelE
   });
 }
 
-inline void check_slack(std::string_view where, const Eigen::VectorXd& slack, Index f) {
-  require_size(where, "slack", slack.size(), f);
+// The examples, and a slack per feature (finite, non-negative).
+inline void check_relent_problem(std::string_view where, const std::vector<RelEntExample>& examples,
+                                 const Eigen::VectorXd& slack) {
+  check_relent_examples(where, examples);
+  require_size(where, "slack", slack.size(), examples.front().demonstration.size());
   require_finite(where, "slack", slack);
   if ((slack.array() < 0.0).any()) fail_argument(where, "slack", "must be non-negative");
 }
@@ -126,9 +129,8 @@ inline Eigen::VectorXd hoeffding_slack(const std::vector<RelEntExample>& example
 inline RelEntFit fit_relent(const std::vector<RelEntExample>& examples, const Eigen::VectorXd& slack,
                             const RelEntParameters& params = {}) {
   constexpr std::string_view where = "motif::fit_relent";
-  detail::check_relent_examples(where, examples);
+  detail::check_relent_problem(where, examples, slack);
   const Index f = examples.front().demonstration.size();
-  detail::check_slack(where, slack, f);
   params.validate(where);
   const Eigen::VectorXd c = static_cast<double>(examples.size()) * slack;
   Eigen::VectorXd w = Eigen::VectorXd::Zero(f), g(f), pg(f);
@@ -162,9 +164,8 @@ inline RelEntFit fit_relent(const std::vector<RelEntExample>& examples, const Ei
 inline RelEntFit fit_relent_owlqn(const std::vector<RelEntExample>& examples, const Eigen::VectorXd& slack,
                                   const OwlqnParameters& params = {}) {
   constexpr std::string_view where = "motif::fit_relent_owlqn";
-  detail::check_relent_examples(where, examples);
+  detail::check_relent_problem(where, examples, slack);
   const Index f = examples.front().demonstration.size();
-  detail::check_slack(where, slack, f);
   auto objective = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) { return relent_loss(examples, w, &g); };
   const OwlqnResult r =
       minimize_l1(objective, Eigen::VectorXd::Zero(f), static_cast<double>(examples.size()) * slack, params);

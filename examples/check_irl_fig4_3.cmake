@@ -25,7 +25,7 @@ function(require_fields file json)
 endfunction()
 require_fields(fig4_3_ik.json "${json}" sample_counts w_star feature_names setup,instances
                methods,pi_loc,5,cost_difference_mean methods,pi_loc,5,cost_difference_sd
-               methods,pi_loc,1,weights_last_run methods,relent,5,ess_median methods,pi_opt,5,cost_difference_mean
+               methods,pi_loc,1,weights_last_run methods,relent,5,ess_median methods,relent,5,zero_optimality methods,pi_opt,5,cost_difference_mean
                methods,cioc,1,cost_difference_mean methods,cioc,5,weights_last_run setup,cioc_skipped)
 # The trajectory domain, reduced: one run, K = 2, the sign-constrained method and CIOC.
 execute_process(COMMAND ${EXE} trajectory --quick --samples 2 --methods pi_loc,cioc --out ${OUT}/traj

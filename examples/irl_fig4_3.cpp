@@ -5,7 +5,7 @@
 // and CIOC (a Laplace approximation in place of the samples: one fit, the same for every K).
 //
 //   motif_irl_fig4_3 ik|trajectory|all [--runs 20|10] [--samples 1,2,5,10,20,50,100]
-//                    [--methods pi_loc,pi_loc_unsigned,pi_opt,relent,cioc] [--seed 1] [--threads 1]
+//                    [--methods pi_loc,pi_loc_unsigned,pi_loc_scaled,pi_opt,relent,cioc] [--seed 1] [--threads 1]
 //                    [--out DIR] [--quick]
 //
 // The protocol: a known sparse w* solves every instance (the demonstration: eq 4.8 from the
@@ -16,8 +16,8 @@
 // per problem); the learned w~ re-solves every instance the same way; the run's value is the
 // mean over instances of w* . (phi~ - phi*). On trajectories the features are scaled by their
 // spread before learning and the squared rates held non-negative (pi_loc), or not
-// (pi_loc_unsigned, the ablation). Writes DIR/fig4_3_ik.json and DIR/fig4_3_trajectory.json
-// (plot with examples/plot_irl_fig4_3.py).
+// (pi_loc_unsigned, the ablation); in IK, pi_loc_scaled is the ablation that scales. Writes DIR/fig4_3_ik.json and
+// DIR/fig4_3_trajectory.json (plot with examples/plot_irl_fig4_3.py).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -55,12 +55,12 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr
-      << "motif_irl_fig4_3: " << why
-      << "\nusage: motif_irl_fig4_3 ik|trajectory|all [--runs N] [--samples K1,K2,...]"
-         " [--methods pi_loc,pi_loc_unsigned,pi_opt,relent,cioc] [--opt-runs N] [--sample-sigma S] [--cost-to-go N]"
-         " [--seed S] [--threads T] [--out DIR]"
-         " [--quick]\n";
+  std::cerr << "motif_irl_fig4_3: " << why
+            << "\nusage: motif_irl_fig4_3 ik|trajectory|all [--runs N] [--samples K1,K2,...]"
+               " [--methods pi_loc,pi_loc_unsigned,pi_loc_scaled,pi_opt,relent,cioc] [--opt-runs N] [--sample-sigma S] "
+               "[--cost-to-go N]"
+               " [--seed S] [--threads T] [--out DIR]"
+               " [--quick]\n";
   std::exit(2);
 }
 
@@ -97,7 +97,8 @@ Options parse(int argc, char** argv) {
     } else if (a == "--methods") {
       std::stringstream ss(value());
       for (std::string m; std::getline(ss, m, ',');) {
-        if (m != "pi_loc" && m != "pi_loc_unsigned" && m != "pi_opt" && m != "relent" && m != "cioc")
+        if (m != "pi_loc" && m != "pi_loc_unsigned" && m != "pi_loc_scaled" && m != "pi_opt" && m != "relent" &&
+            m != "cioc")
           usage("unknown method '" + m + "'");
         o.methods.push_back(m);
       }
@@ -192,6 +193,7 @@ struct RunResult {  // one run at one sample count
   double fit_seconds = 0.0;
   int non_zero = 0, resolve_unsettled = 0;
   double ess = 0.0, largest_weight = 0.0;  // RelEnt: median effective sample size, mean largest weight
+  double zero_optimality = 0.0;            // RelEnt: <= 1 when w = 0 is its exact optimum (the slack decides)
   bool done = false;                       // false for runs a method skipped (--opt-runs)
   Eigen::VectorXd weights;
 };
@@ -237,14 +239,16 @@ void write_method(std::ostream& json, const std::string& name, const std::vector
     json << ", \"resolve_unsettled\": ";
     write_array(json, unset);
     if (name == "relent") {
-      std::vector<double> ess, top;
+      std::vector<double> ess, top, zero;
       for (const auto& r : done) {
         ess.push_back(r.ess);
         top.push_back(r.largest_weight);
+        zero.push_back(r.zero_optimality);
       }
       json << ",\n        \"ess_mean\": " << mean(ess) << ", \"ess_median\": " << median(ess) << ", \"ess\": ";
       write_array(json, ess);
-      json << ", \"largest_weight_mean\": " << mean(top);
+      json << ", \"largest_weight_mean\": " << mean(top) << ", \"zero_optimality\": ";
+      write_array(json, zero);
     }
     json << ",\n        \"weights_last_run\": ";
     write_vector(json, done.back().weights);
@@ -269,6 +273,19 @@ void write_names(std::ostream& json, const std::vector<std::string>& names) {
   json << "[";
   for (std::size_t i = 0; i < names.size(); ++i) json << (i ? ", " : "") << "\"" << names[i] << "\"";
   json << "]";
+}
+
+// Each feature's spread (sd) over the rows in use (demonstrations and samples): the scale the
+// learner sees; features that never vary (no collision anywhere) keep scale 1.
+Eigen::VectorXd feature_spread(const Eigen::MatrixXd& all) {
+  const Eigen::RowVectorXd centre = all.colwise().mean();
+  Eigen::VectorXd scale = ((all.rowwise() - centre).array().square().colwise().sum() /
+                           std::max<double>(1.0, static_cast<double>(all.rows() - 1)))
+                              .sqrt()
+                              .transpose();
+  for (Index j = 0; j < scale.size(); ++j)
+    if (!(scale(j) > 0.0)) scale(j) = 1.0;
+  return scale;
 }
 
 // Panel (a).
@@ -410,13 +427,34 @@ int run_ik(Options o) {
         const int k = o.samples[ki];
         RunResult rr;
         const auto tf = std::chrono::steady_clock::now();
-        if (method == "pi_loc") {
+        if (method == "pi_loc" || method == "pi_loc_scaled") {
+          // pi_loc_scaled (an ablation): features divided by their spread over the
+          // demonstrations and samples in use, as on trajectories, and the weights mapped back.
+          std::vector<Index> rows;
+          Index total = 0;
+          for (std::size_t i = 0; i < instances.size(); ++i) {
+            rows.push_back(std::min<Index>(k, sample_phi[i].rows()));
+            total += rows.back() > 0 ? rows.back() + 1 : 0;
+          }
+          Eigen::VectorXd scale = Eigen::VectorXd::Ones(F);
+          if (method == "pi_loc_scaled") {
+            Eigen::MatrixXd all(total, F);
+            Index at = 0;
+            for (std::size_t i = 0; i < instances.size(); ++i) {
+              if (rows[i] == 0) continue;
+              all.row(at) = phi_star[i].transpose();
+              all.middleRows(at + 1, rows[i]) = sample_phi[i].topRows(rows[i]);
+              at += rows[i] + 1;
+            }
+            scale = feature_spread(all);
+          }
           std::vector<motif::IrlExample> examples;
           for (std::size_t i = 0; i < instances.size(); ++i)
-            if (sample_phi[i].rows() > 0)
-              examples.push_back({phi_star[i], sample_phi[i].topRows(std::min<Index>(k, sample_phi[i].rows()))});
+            if (rows[i] > 0)
+              examples.push_back({phi_star[i].cwiseQuotient(scale),
+                                  sample_phi[i].topRows(rows[i]) * scale.cwiseInverse().asDiagonal()});
           const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 5);
-          rr.weights = cv.fit.weights;
+          rr.weights = cv.fit.weights.cwiseQuotient(scale);
           rr.lambda = cv.lambda;
         } else {  // relent
           std::vector<motif::RelEntExample> examples;
@@ -430,6 +468,7 @@ int run_ik(Options o) {
           const auto diag = motif::relent_effective_sample_size(examples, fit.weights);
           rr.ess = median(diag.effective_sample_size);
           rr.largest_weight = mean(diag.largest_weight);
+          rr.zero_optimality = motif::relent_zero_optimality(examples, slack);
         }
         rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
         evaluate(rr);
@@ -479,6 +518,8 @@ int run_ik(Options o) {
 int run_trajectory(Options o) {
   if (o.runs == 0) o.runs = 10;
   if (o.methods.empty()) o.methods = {"pi_loc", "pi_loc_unsigned", "pi_opt", "relent", "cioc"};
+  for (const auto& m : o.methods)
+    if (m == "pi_loc_scaled") usage("pi_loc_scaled is an IK-domain ablation (PI LOC scales on trajectories)");
   const auto t0 = std::chrono::steady_clock::now();
   const std::unique_ptr<irl_traj::Domain> domain = irl_traj::make_domain();
   const irl_traj::Domain& d = *domain;
@@ -566,18 +607,6 @@ int run_trajectory(Options o) {
       better[run_index] += static_cast<int>(((m * w_star).array() < w_star.dot(phi_star[i])).count());
       sample_phi.push_back(std::move(m));
     }
-    // Each feature's spread over the rows in use (demonstrations and samples): the scale the
-    // learner sees; features that never vary (no collision anywhere) keep scale 1.
-    auto spread = [&](const Eigen::MatrixXd& all) {
-      const Eigen::RowVectorXd centre = all.colwise().mean();
-      Eigen::VectorXd scale = ((all.rowwise() - centre).array().square().colwise().sum() /
-                               std::max<double>(1.0, static_cast<double>(all.rows() - 1)))
-                                  .sqrt()
-                                  .transpose();
-      for (Index j = 0; j < F; ++j)
-        if (!(scale(j) > 0.0)) scale(j) = 1.0;
-      return scale;
-    };
     // Re-solves every problem under w with the demonstration's seed: the cost difference.
     auto evaluate = [&](RunResult& rr) {
       rr.done = true;
@@ -644,7 +673,7 @@ int run_trajectory(Options o) {
         // held non-negative as PI LOC; w_0 is all ones in the planner's units.
         Eigen::MatrixXd demos(static_cast<Index>(P), F);
         for (std::size_t i = 0; i < P; ++i) demos.row(static_cast<Index>(i)) = phi_star[i].transpose();
-        const Eigen::VectorXd scale = spread(demos);
+        const Eigen::VectorXd scale = feature_spread(demos);
         std::vector<Eigen::VectorXd> scaled;
         for (const auto& p : phi_star) scaled.push_back(p.cwiseQuotient(scale));
         motif::PiOptParameters pp;
@@ -680,7 +709,7 @@ int run_trajectory(Options o) {
           all.row(static_cast<Index>(i) * (k + 1)) = phi_star[i].transpose();
           all.middleRows(static_cast<Index>(i) * (k + 1) + 1, k) = sample_phi[i].topRows(k);
         }
-        const Eigen::VectorXd scale = spread(all);
+        const Eigen::VectorXd scale = feature_spread(all);
         RunResult rr;
         const auto tf = std::chrono::steady_clock::now();
         if (method == "relent") {
@@ -694,6 +723,7 @@ int run_trajectory(Options o) {
           const auto diag = motif::relent_effective_sample_size(examples, fit.weights);
           rr.ess = median(diag.effective_sample_size);
           rr.largest_weight = mean(diag.largest_weight);
+          rr.zero_optimality = motif::relent_zero_optimality(examples, slack);
         } else {
           // Start-major, so that example j belongs to problem j mod P: the folds are the problems.
           std::vector<motif::IrlExample> examples;

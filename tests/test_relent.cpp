@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <motif/core/random.hpp>
 #include <motif/irl/path_integral_irl.hpp>
 #include <motif/irl/relative_entropy_irl.hpp>
@@ -108,6 +109,25 @@ TEST(RelEnt, EffectiveSampleSize) {
   d = motif::relent_effective_sample_size({e}, Eigen::VectorXd::Zero(2));
   EXPECT_NEAR(d.effective_sample_size[0], 1.0, 1e-9);
   EXPECT_NEAR(d.largest_weight[0], 1.0, 1e-9);
+}
+
+// The subgradient condition at zero: below 1 the fit is exactly zero (the slack wins), above 1
+// it is not; the ratio scales inversely with the slack.
+TEST(RelEnt, ZeroOptimalityDecidesWhetherAnythingIsLearned) {
+  const auto ex = examples(w_true, 8, 12, 1.0, 7);
+  const Eigen::VectorXd unit = Eigen::VectorXd::Ones(5);
+  const double r = motif::relent_zero_optimality(ex, unit);
+  ASSERT_GT(r, 0.0);
+  EXPECT_NEAR(motif::relent_zero_optimality(ex, 2.0 * unit), r / 2.0, 1e-12 * r);
+  const motif::RelEntFit loose = motif::fit_relent_owlqn(ex, 1.05 * r * unit);
+  EXPECT_EQ(loose.weights.cwiseAbs().maxCoeff(), 0.0);
+  const motif::RelEntFit tight = motif::fit_relent_owlqn(ex, 0.7 * r * unit);
+  EXPECT_GT(tight.weights.cwiseAbs().maxCoeff(), 0.0);
+  Eigen::VectorXd no_slack = unit;
+  no_slack(0) = 0.0;  // a feature with a gradient and no slack: never optimal at zero
+  EXPECT_EQ(motif::relent_zero_optimality(ex, no_slack), std::numeric_limits<double>::infinity());
+  EXPECT_THROW(motif::relent_zero_optimality(ex, -unit), std::invalid_argument);
+  EXPECT_THROW(motif::relent_zero_optimality(ex, Eigen::VectorXd::Ones(4)), std::invalid_argument);
 }
 
 TEST(RelEnt, BadInput) {

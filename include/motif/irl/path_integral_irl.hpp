@@ -25,6 +25,7 @@
 #include "motif/core/check.hpp"
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
+#include "motif/optim/lambda_search.hpp"
 #include "motif/optim/owlqn.hpp"
 
 namespace motif {
@@ -140,21 +141,6 @@ IrlFit fit_irl_subset(const std::vector<IrlExample>& examples, double lambda, co
 
 }  // namespace detail
 
-namespace detail {
-
-// A fit's lambda (finite, >= 0) and its start: w0, or zero if w0 is empty, with f entries.
-inline Eigen::VectorXd check_lambda_and_start(std::string_view where, double lambda, const Eigen::VectorXd& w0,
-                                              Index f) {
-  if (!(lambda >= 0.0) || !std::isfinite(lambda))
-    fail_argument(where, "lambda", "must be finite and non-negative, but is " + describe(lambda));
-  const Eigen::VectorXd start = w0.size() == 0 ? Eigen::VectorXd::Zero(f) : w0;
-  require_size(where, "w0", start.size(), f);
-  require_finite(where, "w0", start);
-  return start;
-}
-
-}  // namespace detail
-
 /// Minimises eq 4.6 for a given lambda >= 0, from w0 (default zero).
 inline IrlFit fit_irl(const std::vector<IrlExample>& examples, double lambda, const IrlParameters& params = {},
                       const Eigen::VectorXd& w0 = Eigen::VectorXd()) {
@@ -173,52 +159,6 @@ struct IrlCrossValidation {
   double lambda = 0.0;                ///< the best
   IrlFit fit;                         ///< on all examples with lambda * folds / (folds - 1)
 };
-
-namespace detail {
-
-inline void check_lambda_search(std::string_view where, std::size_t examples, int folds, double largest,
-                                double smallest) {
-  require_at_least(where, "folds", folds, 2);
-  if (static_cast<std::size_t>(folds) > examples)
-    fail_argument(where, "folds", "exceeds the number of examples (" + std::to_string(examples) + ")");
-  require_positive(where, "largest", largest);
-  require_positive(where, "smallest", smallest);
-  if (smallest > largest) fail_argument(where, "smallest", "exceeds largest");
-}
-
-// The seed's lambda search, for any L1-regularised fit: lambda from `largest` down to
-// `smallest` (halving), fold of example i = i mod folds, each fold's fit warm-started from its
-// fit at the previous lambda; stops once the held-out loss rises (the largest lambda of the
-// lowest loss wins ties). `fit_fold(lambda, warm, train, test)` returns {weights, held-out
-// loss}; a Loss is anything ordered by < that sums with += from Loss{} (a double, or a
-// lexicographic pair).
-template <class Loss, class FitFold>
-void search_lambda(int folds, double largest, double smallest, Index features, FitFold&& fit_fold,
-                   std::vector<double>& lambdas, std::vector<Loss>& held_out_loss, double& best_lambda) {
-  std::vector<Eigen::VectorXd> warm(static_cast<std::size_t>(folds), Eigen::VectorXd::Zero(features));
-  std::size_t best = 0;
-  best_lambda = largest;
-  for (double lambda = largest; lambda >= smallest * (1.0 - 1e-12); lambda *= 0.5) {
-    Loss held_out{};
-    for (int k = 0; k < folds; ++k) {
-      const auto train = [&](std::size_t i) { return static_cast<int>(i % static_cast<std::size_t>(folds)) != k; };
-      const auto test = [&](std::size_t i) { return !train(i); };
-      auto [weights, loss] = fit_fold(lambda, warm[static_cast<std::size_t>(k)], train, test);
-      warm[static_cast<std::size_t>(k)] = std::move(weights);
-      held_out += loss;
-    }
-    lambdas.push_back(lambda);
-    held_out_loss.push_back(held_out);
-    if (held_out_loss.size() == 1 || held_out < held_out_loss[best]) {
-      best = held_out_loss.size() - 1;
-      best_lambda = lambda;
-    } else if (held_out_loss[best] < held_out) {
-      break;  // the held-out loss rose (a plateau, e.g. w = 0 at large lambda, is walked on)
-    }
-  }
-}
-
-}  // namespace detail
 
 /// Chooses lambda by `folds`-fold cross-validation as the seed's implementation did: lambda
 /// from 2^8 down to 2^-8 (halving), each fit warm-started from the previous one, fold of

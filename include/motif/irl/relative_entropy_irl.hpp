@@ -108,6 +108,24 @@ inline double relent_objective(const std::vector<RelEntExample>& examples, const
   return relent_loss(examples, w) + static_cast<double>(examples.size()) * slack.dot(w.cwiseAbs());
 }
 
+/// How far w = 0 is from optimal: max_j |dL/dw_j (0)| / (m slack_j), L = relent_loss. The
+/// objective is convex, so w = 0 minimises it exactly when this is <= 1 (zero is then in the
+/// subdifferential): the slack alone then decides the fit, whatever the solver. A feature with
+/// zero slack and a non-zero gradient gives +infinity.
+inline double relent_zero_optimality(const std::vector<RelEntExample>& examples, const Eigen::VectorXd& slack) {
+  detail::check_relent_problem("motif::relent_zero_optimality", examples, slack);
+  Eigen::VectorXd gradient;
+  relent_loss(examples, Eigen::VectorXd::Zero(examples.front().demonstration.size()), &gradient);
+  const double m = static_cast<double>(examples.size());
+  double worst = 0.0;
+  for (Index j = 0; j < gradient.size(); ++j) {
+    const double g = std::abs(gradient(j));
+    if (g == 0.0) continue;
+    worst = std::max(worst, slack(j) > 0.0 ? g / (m * slack(j)) : std::numeric_limits<double>::infinity());
+  }
+  return worst;
+}
+
 /// Hoeffding slack per feature: with m demonstrations and each feature's range over the
 /// demonstrations and samples, |mean - expectation| <= range sqrt(ln(2 / delta) / (2 m)) with
 /// probability at least 1 - delta.

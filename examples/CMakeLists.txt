@@ -19,6 +19,13 @@ target_link_libraries(motif_wam_model PRIVATE motif::motif motif_warnings)
 add_executable(motif_littledog_model littledog_model.cpp)
 target_link_libraries(motif_littledog_model PRIVATE motif::motif motif_warnings)
 
+# The terrain classes of the seed's chapter 5 (Table 5.3), drawn at 1 mm.
+add_executable(motif_terrains terrains.cpp)
+target_link_libraries(motif_terrains PRIVATE motif::motif motif_warnings)
+if(MOTIF_BUILD_TESTS)
+  add_test(NAME example_terrains COMMAND motif_terrains --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_terrains)
+endif()
+
 if(TARGET motif::fcl)
   add_executable(motif_wam_shelf wam_shelf.cpp)
   target_link_libraries(motif_wam_shelf PRIVATE motif::fcl motif_warnings)
@@ -58,7 +65,7 @@ if(TARGET motif::urdf)
   endif()
 endif()
 
-# Fig 4.3 (chapter 4): inverse RL on the IK and trajectory domains (PI LOC so far); the
+# Fig 4.3 (chapter 4): inverse RL on the IK and trajectory domains; the
 # trajectory domain's collision flag needs FCL.
 if(TARGET motif::fcl)
   add_executable(motif_irl_fig4_3 irl_fig4_3.cpp)
@@ -71,6 +78,8 @@ if(TARGET motif::fcl)
     set_tests_properties(example_irl_fig4_3_bad_flag PROPERTIES WILL_FAIL TRUE)
     add_test(NAME example_irl_fig4_3_ablation_on_ik COMMAND motif_irl_fig4_3 ik --methods pi_loc_unsigned)
     set_tests_properties(example_irl_fig4_3_ablation_on_ik PROPERTIES WILL_FAIL TRUE)
+    add_test(NAME example_irl_fig4_3_ablation_on_trajectories COMMAND motif_irl_fig4_3 trajectory --methods pi_loc_scaled)
+    set_tests_properties(example_irl_fig4_3_ablation_on_trajectories PROPERTIES WILL_FAIL TRUE)
   endif()
 else()
   message(STATUS "motif: FCL not found; motif_irl_fig4_3 (Fig 4.3) is skipped")

@@ -58,3 +58,32 @@ TEST(LittleDog, LegInverseKinematicsRoundTrips) {
   EXPECT_EQ(reachable, 8000);
   EXPECT_GT(solutions, reachable);  // most points have more than one solution
 }
+
+// The nearest solution is the nearest of all solutions within limits (brute force), and
+// none exists exactly when there are none.
+TEST(LittleDog, NearestLegSolutionIsTheNearestOfAll) {
+  const auto dog = motif::robots::littledog();
+  motif::Xoshiro256 g(12);
+  int found = 0;
+  for (Leg l : motif::robots::all_legs) {
+    for (int n = 0; n < 500; ++n) {
+      const Eigen::Vector3d p =
+          dog.foot_position(l, dog.stance(l)) +
+          Eigen::Vector3d(0.2 * g.uniform() - 0.1, 0.2 * g.uniform() - 0.1, 0.2 * g.uniform() - 0.1);
+      const auto all = motif::robots::leg_inverse_kinematics(dog, l, p);
+      Eigen::Vector3d q;
+      const bool ok = motif::robots::nearest_leg_solution(dog, l, p, dog.stance(l), q);
+      ASSERT_EQ(ok, !all.empty());
+      if (!ok) continue;
+      ++found;
+      double best = 1e300;
+      for (const auto& s : all) best = std::min(best, (s - dog.stance(l)).squaredNorm());
+      EXPECT_NEAR((q - dog.stance(l)).squaredNorm(), best, 1e-12);
+      EXPECT_LT((dog.foot_position(l, q) - p).norm(), 1e-9);
+    }
+  }
+  EXPECT_GT(found, 500);  // 720 of the 2,000 points are reachable
+  Eigen::Vector3d q;
+  EXPECT_FALSE(motif::robots::nearest_leg_solution(dog, Leg::LeftFront, Eigen::Vector3d(std::nan(""), 0, 0),
+                                                   Eigen::Vector3d::Zero(), q));
+}

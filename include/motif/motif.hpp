@@ -29,6 +29,7 @@
 #include "motif/irl/pi_opt.hpp"
 #include "motif/irl/relative_entropy_irl.hpp"
 #include "motif/locomotion/foothold_ranking.hpp"
+#include "motif/locomotion/pose_features.hpp"
 #include "motif/locomotion/terrain_templates.hpp"
 #include "motif/optim/lambda_search.hpp"
 #include "motif/optim/owlqn.hpp"

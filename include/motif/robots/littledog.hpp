@@ -8,8 +8,10 @@
 // lower leg: knee to foot). Say so when using the centre of mass for fine balance.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -87,20 +89,20 @@ inline LittleDog littledog() {
   return dog;
 }
 
-/// All joint solutions (up to 4: two hip rolls times two knee bends) that put the foot of
-/// leg `l` at `p` (body coordinates), within joint limits if `within_limits`. Empty when
-/// the point is out of reach: no NaN.
-inline std::vector<Eigen::Vector3d> leg_inverse_kinematics(const LittleDog& dog, Leg l, const Eigen::Vector3d& p,
-                                                           bool within_limits = true) {
-  detail::require_finite("motif::robots::leg_inverse_kinematics", "p", p);
+namespace detail {
+
+// The analytic solutions (up to 4: two hip rolls times two knee bends) that put the foot of
+// leg `l` at `p` (body coordinates), as principal angles in (-pi, pi], each passed to
+// `take`; none when the point is out of reach.
+template <class Take>
+void leg_ik_principal(const LittleDog& dog, Leg l, const Eigen::Vector3d& p, Take&& take) {
   const SerialChain<3>& c = dog.chain(l);
   const double sy = LittleDog::left(l);
   const Eigen::Vector3d r = p - c.joints[0].before.translation;  // from the hip-roll joint
   // Roll: in the rolled frame the foot's y equals the pitch joint's lateral offset y0.
   const double y0 = sy * LittleDog::roll_to_pitch;
   const double rho = std::hypot(r.y(), r.z());
-  std::vector<Eigen::Vector3d> out;
-  if (rho < std::abs(y0)) return out;
+  if (rho < std::abs(y0)) return;
   const double phi = std::atan2(r.z(), r.y());
   const double spread = std::acos(std::clamp(y0 / rho, -1.0, 1.0));
   const Eigen::Vector3d f = dog.foot[static_cast<std::size_t>(l)];
@@ -120,29 +122,67 @@ inline std::vector<Eigen::Vector3d> leg_inverse_kinematics(const LittleDog& dog,
       const double vx = f.x() * std::cos(knee) + f.z() * std::sin(knee);
       const double vz = -a - f.x() * std::sin(knee) + f.z() * std::cos(knee);
       const double pitch = std::atan2(px, pz) - std::atan2(vx, vz);
-      const Eigen::Vector3d base(std::remainder(roll, 2 * std::numbers::pi),
-                                 std::remainder(pitch, 2 * std::numbers::pi),
-                                 std::remainder(knee, 2 * std::numbers::pi));
-      // Pitch and knee limits span more than 2 pi in places: try each angle shifted by a turn.
-      for (int w = 0; w < 27; ++w) {
-        const Eigen::Vector3d q = base + 2 * std::numbers::pi * Eigen::Vector3d(w % 3 - 1, (w / 3) % 3 - 1, w / 9 - 1);
-        if (within_limits ? ((q.array() < c.lower.array()).any() || (q.array() > c.upper.array()).any())
-                          : w != 13)  // without limits: the principal angles only
-          continue;
-        bool duplicate = false;
-        for (const auto& o : out) duplicate = duplicate || (o - q).norm() < 1e-9;
-        if (!duplicate) out.push_back(q);
-      }
+      take(Eigen::Vector3d(std::remainder(roll, 2 * std::numbers::pi), std::remainder(pitch, 2 * std::numbers::pi),
+                           std::remainder(knee, 2 * std::numbers::pi)));
     }
   }
+}
+
+}  // namespace detail
+
+/// All joint solutions (up to 4: two hip rolls times two knee bends) that put the foot of
+/// leg `l` at `p` (body coordinates), within joint limits if `within_limits`. Empty when
+/// the point is out of reach: no NaN.
+inline std::vector<Eigen::Vector3d> leg_inverse_kinematics(const LittleDog& dog, Leg l, const Eigen::Vector3d& p,
+                                                           bool within_limits = true) {
+  motif::detail::require_finite("motif::robots::leg_inverse_kinematics", "p", p);
+  const SerialChain<3>& c = dog.chain(l);
+  std::vector<Eigen::Vector3d> out;
+  detail::leg_ik_principal(dog, l, p, [&](const Eigen::Vector3d& base) {
+    // Pitch and knee limits span more than 2 pi in places: try each angle shifted by a turn.
+    for (int w = 0; w < 27; ++w) {
+      const Eigen::Vector3d q = base + 2 * std::numbers::pi * Eigen::Vector3d(w % 3 - 1, (w / 3) % 3 - 1, w / 9 - 1);
+      if (within_limits ? ((q.array() < c.lower.array()).any() || (q.array() > c.upper.array()).any())
+                        : w != 13)  // without limits: the principal angles only
+        continue;
+      bool duplicate = false;
+      for (const auto& o : out) duplicate = duplicate || (o - q).norm() < 1e-9;
+      if (!duplicate) out.push_back(q);
+    }
+  });
   return out;
+}
+
+/// The solution within limits nearest `reference` (squared joint distance; each joint's turn
+/// chosen apart, since the distance separates), written to `q`; false when the point is out
+/// of reach or no solution is within limits. Allocates nothing: for pose searches.
+inline bool nearest_leg_solution(const LittleDog& dog, Leg l, const Eigen::Vector3d& p,
+                                 const Eigen::Vector3d& reference, Eigen::Vector3d& q) {
+  const SerialChain<3>& c = dog.chain(l);
+  double best = std::numeric_limits<double>::infinity();
+  detail::leg_ik_principal(dog, l, p, [&](const Eigen::Vector3d& base) {
+    Eigen::Vector3d pick;
+    double d = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int w = -1; w <= 1; ++w) {
+        const double v = base(j) + 2 * std::numbers::pi * w;
+        if (v < c.lower(j) || v > c.upper(j)) continue;
+        if (std::abs(v - reference(j)) < nearest) nearest = std::abs(v - reference(j)), pick(j) = v;
+      }
+      if (!std::isfinite(nearest)) return;  // this joint has no angle within its limits
+      d += nearest * nearest;
+    }
+    if (d < best) best = d, q = pick;
+  });
+  return std::isfinite(best);
 }
 
 /// Centre of mass of the whole robot in the world, for a body pose and the 12 joint angles
 /// (leg-major: LF, RF, LH, RH; roll, pitch, knee each).
 inline Eigen::Vector3d littledog_center_of_mass(const LittleDog& dog, const Eigen::Isometry3d& body_pose,
                                                 const Eigen::Matrix<double, 12, 1>& q) {
-  detail::require_finite("motif::robots::littledog_center_of_mass", "q", q);
+  motif::detail::require_finite("motif::robots::littledog_center_of_mass", "q", q);
   double mass = LittleDog::body_mass;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // body COM at the body origin
   ChainData<3> d;

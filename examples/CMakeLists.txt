@@ -39,6 +39,15 @@ else()
 endif()
 
 if(TARGET motif_mujoco)
+  # Foothold ranking learned from a synthetic expert (chapter 5, Table 5.1); its slip rule is
+  # calibrated against a MuJoCo probe.
+  add_executable(motif_foothold_learning foothold_learning.cpp)
+  target_link_libraries(motif_foothold_learning PRIVATE motif_mujoco motif_warnings)
+  if(MOTIF_BUILD_TESTS)
+    add_test(NAME example_foothold_learning
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_foothold_learning> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_footholds
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_foothold_learning.cmake)
+  endif()
   add_executable(motif_pi2_tasks pi2_tasks.cpp)
   target_link_libraries(motif_pi2_tasks PRIVATE motif_mujoco motif_warnings)
   if(MOTIF_BUILD_TESTS)

@@ -195,3 +195,79 @@ TEST(FootholdRanking, BadInputIsNamed) {
 }
 
 }  // namespace
+
+// An expert who prefers footholds that look like one planted patch: templates (a library
+// holding that patch among random ones) recover it; the 9 quadric terrain features, which
+// see only slope, curvature and roughness, do not.
+#include <motif/locomotion/terrain_templates.hpp>
+
+namespace {
+
+TEST(FootholdRanking, PlantedPatchFoundByTemplatesMissedByFeatures) {
+  const motif::TemplateGrid<8, 8> grid(0.024, 0.024, 0.003);
+  motif::Xoshiro256 rng(13);
+  using Patch = motif::TemplateGrid<8, 8>::Patch;
+  // Every patch has its quadric part removed and its roughness set to 4 mm, so the nine
+  // terrain features are the same for all of them: only the shape tells them apart.
+  Eigen::Matrix<double, 64, 6> design;
+  for (int k = 0; k < 64; ++k) {
+    const double x = grid.local_points()(0, k), y = grid.local_points()(1, k);
+    design.row(k) << 1.0, x, y, x * x, x * y, y * y;
+  }
+  const Eigen::Matrix<double, 64, 64> residual =
+      Eigen::Matrix<double, 64, 64>::Identity() - design * (design.transpose() * design).inverse() * design.transpose();
+  auto shaped = [&](const Patch& raw) {
+    const Patch r = residual * raw;
+    return Patch(r * (0.004 / std::sqrt(r.squaredNorm() / 64)));
+  };
+  auto noise_patch = [&] {
+    Patch p;
+    for (int k = 0; k < 64; ++k) p(k) = motif::standard_normal(rng);
+    return shaped(p);
+  };
+  const Patch planted = noise_patch();
+  motif::TemplateSet<64>::Centres centres(20, 64);
+  centres.row(0) = planted.transpose();
+  for (Index k = 1; k < 20; ++k) centres.row(k) = noise_patch().transpose();
+  const motif::TemplateSet<64> library(centres, 1.0 / (64 * 0.004 * 0.004));
+  // Each choice: 10 candidates of noise, one of them the planted patch plus a little noise; the
+  // expert picks the planted one.
+  auto make = [&](int count, std::vector<motif::FootholdDemonstration>& with_templates,
+                  std::vector<motif::FootholdDemonstration>& with_features) {
+    for (int d = 0; d < count; ++d) {
+      motif::FootholdDemonstration t, f;
+      t.candidates.resize(10, 20);
+      f.candidates.resize(10, 9);
+      const Index chosen = static_cast<Index>(rng.uniform() * 10);
+      for (Index i = 0; i < 10; ++i) {
+        Patch p = noise_patch();
+        if (i == chosen) p = shaped(planted + 0.1 * p);
+        Eigen::VectorXd row(20);
+        library.features(p, row);
+        t.candidates.row(i) = row.transpose();
+        Eigen::Matrix<double, 9, 1> tf;
+        grid.terrain_features(p, tf);
+        f.candidates.row(i) = tf.transpose();
+      }
+      t.chosen = f.chosen = chosen;
+      with_templates.push_back(t);
+      with_features.push_back(f);
+    }
+  };
+  std::vector<motif::FootholdDemonstration> tr_t, tr_f, te_t, te_f;
+  make(100, tr_t, tr_f);
+  make(200, te_t, te_f);
+  const motif::RankingCrossValidation by_templates = motif::cross_validate_ranking(tr_t, 5);
+  const motif::RankingCrossValidation by_features = motif::cross_validate_ranking(tr_f, 5);
+  const double top_t = motif::ranking_quality(te_t, by_templates.fit.weights).top1;
+  const double top_f = motif::ranking_quality(te_f, by_features.fit.weights).top1;
+  EXPECT_GE(top_t, 0.95);
+  EXPECT_LE(top_f, 0.5);
+  // The planted template carries the model.
+  Index strongest = 0;
+  by_templates.fit.weights.maxCoeff(&strongest);
+  EXPECT_EQ(strongest, 0);
+  std::printf("held-out top-1: templates %.3f, terrain features %.3f\n", top_t, top_f);
+}
+
+}  // namespace

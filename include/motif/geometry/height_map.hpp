@@ -57,6 +57,24 @@ class HeightMap {
     return (1 - f[0]) * (1 - f[1]) * h00 + f[0] * (1 - f[1]) * h10 + (1 - f[0]) * f[1] * h01 + f[0] * f[1] * h11;
   }
 
+  /// Bilinear height at a point known to lie on the map (origin <= xy <= origin + extent):
+  /// no checks and no clamping, for loops that check their window once.
+  double height_inside(const Eigen::Vector2d& xy) const noexcept {
+    const double u = (xy.x() - origin_.x()) / resolution_, v = (xy.y() - origin_.y()) / resolution_;
+    const Index i = std::min<Index>(static_cast<Index>(u), h_.rows() - 2);
+    const Index j = std::min<Index>(static_cast<Index>(v), h_.cols() - 2);
+    const double fu = u - double(i), fv = v - double(j);
+    const double* c0 = h_.data() + j * h_.rows() + i;  // column-major: (i, j), (i + 1, j)
+    const double* c1 = c0 + h_.rows();                 // (i, j + 1), (i + 1, j + 1)
+    return (1 - fv) * ((1 - fu) * c0[0] + fu * c0[1]) + fv * ((1 - fu) * c1[0] + fu * c1[1]);
+  }
+
+  /// Whether (x, y) lies on the map.
+  bool contains(const Eigen::Vector2d& xy) const noexcept {
+    const Eigen::Vector2d d = xy - origin_, e = extent();
+    return d.x() >= 0.0 && d.y() >= 0.0 && d.x() <= e.x() && d.y() <= e.y();
+  }
+
   /// Unit upward surface normal at (x, y).
   Eigen::Vector3d normal(const Eigen::Vector2d& xy) const {
     Eigen::Vector2d g;

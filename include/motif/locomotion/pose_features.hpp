@@ -57,8 +57,8 @@ struct BodyPose {
 struct PoseFinderParameters {
   double z_step = 0.01;     ///< m, the grid of body height around its current value
   double angle_step = 0.1;  ///< rad, the grid of roll, pitch and yaw
-  int z_steps = 3, roll_steps = 2, pitch_steps = 2, yaw_steps = 1;  ///< grid half-widths, in steps
-  int sweeps = 3;                    ///< coordinate-descent sweeps at most (stops when none moves)
+  int z_steps = 2, roll_steps = 2, pitch_steps = 2, yaw_steps = 1;  ///< grid half-widths, in steps
+  int sweeps = 4;                    ///< coordinate-descent rounds at most (it stops when none moves)
   double body_clearance = 0.03;      ///< m of terrain clearance wanted under the body's bottom
   double clearance_weight = 1000.0;  ///< times (shortfall)^2, added to the joint-space cost
   static constexpr double body_half_length = 0.15, body_half_width = 0.09, body_half_height = 0.025;
@@ -106,9 +106,10 @@ inline double body_clearance(const HeightMap& map, const Eigen::Vector3d& positi
 }
 
 // The finder's objective at one pose: joints of the nearest IK solutions to the stance,
-// sum |q - stance|^2, plus the clearance penalty; infinity if a foot is out of reach.
+// sum |q - stance|^2, plus the clearance penalty; infinity if a foot is out of reach, and
+// as soon as the sum passes `bound` (the search only asks whether a trial beats its best).
 inline double pose_cost(const LittleDog& dog, const HeightMap& map, const FootSet& feet, BodyPose& pose,
-                        const PoseFinderParameters& params) {
+                        const PoseFinderParameters& params, double bound = std::numeric_limits<double>::infinity()) {
   const Eigen::Matrix3d r = pose.rotation();
   double cost = 0.0;
   for (Leg l : robots::all_legs) {
@@ -119,6 +120,7 @@ inline double pose_cost(const LittleDog& dog, const HeightMap& map, const FootSe
       return std::numeric_limits<double>::infinity();
     pose.joints.segment<3>(3 * i) = q;
     cost += (q - dog.stance(l)).squaredNorm();
+    if (cost >= bound) return std::numeric_limits<double>::infinity();
   }
   const double shortfall = std::max(0.0, params.body_clearance - body_clearance(map, pose.position, r));
   return cost + params.clearance_weight * shortfall * shortfall;
@@ -128,8 +130,9 @@ inline double pose_cost(const LittleDog& dog, const HeightMap& map, const FootSe
 
 /// The body pose for four footholds: x, y at the feet's centroid; z, roll, pitch, yaw by
 /// coordinate descent from (mean foothold height + nominal height, 0, 0, heading), each
-/// coordinate trying its grid of +-steps around its current value, sweeps until none moves.
-/// `reachable` is false when no pose of the search reaches all four feet.
+/// coordinate trying its grid of +-steps around its current value, cyclically, until four
+/// coordinates in a row leave the pose where it is (or `sweeps` rounds). `reachable` is false
+/// when no pose of the search reaches all four feet.
 inline BodyPose find_pose(const LittleDog& dog, const HeightMap& map, const FootSet& feet, double heading,
                           const PoseFinderParameters& params = {}) {
   constexpr std::string_view where = "motif::find_pose";
@@ -147,30 +150,29 @@ inline BodyPose find_pose(const LittleDog& dog, const HeightMap& map, const Foot
   double* const coordinate[4] = {&trial.position.z(), &trial.roll, &trial.pitch, &trial.yaw};
   const double step[4] = {params.z_step, params.angle_step, params.angle_step, params.angle_step};
   const int steps[4] = {params.z_steps, params.roll_steps, params.pitch_steps, params.yaw_steps};
-  for (int sweep = 0; sweep < params.sweeps; ++sweep) {
-    bool moved = false;
-    for (int c = 0; c < 4; ++c) {
-      const double centre = *coordinate[c];
-      BodyPose best = pose;
-      for (int k = -steps[c]; k <= steps[c]; ++k) {
-        if (k == 0) continue;
-        trial = pose;
-        *coordinate[c] = centre + k * step[c];
-        trial.cost = detail::pose_cost(dog, map, feet, trial, params);
-        ++pose.evaluations;
-        if (trial.cost < best.cost) best = trial;
-      }
-      if (best.cost < pose.cost) {
-        best.evaluations = pose.evaluations;
-        pose = best;
-        moved = true;
-      }
+  int unmoved = 0;  // coordinates in a row that kept the pose
+  for (int visit = 0; visit < 4 * params.sweeps && unmoved < 4; ++visit) {
+    const int c = visit % 4;
+    const double centre = *coordinate[c];
+    BodyPose best = pose;
+    for (int k = -steps[c]; k <= steps[c]; ++k) {
+      if (k == 0) continue;
       trial = pose;
+      *coordinate[c] = centre + k * step[c];
+      trial.cost = detail::pose_cost(dog, map, feet, trial, params, best.cost);
+      ++pose.evaluations;
+      if (trial.cost < best.cost) best = trial;
     }
-    if (!moved) break;
+    if (best.cost < pose.cost) {
+      best.evaluations = pose.evaluations;
+      pose = best;
+      unmoved = 1;  // this coordinate is at its line minimum now
+    } else {
+      ++unmoved;
+    }
+    trial = pose;
   }
   pose.reachable = std::isfinite(pose.cost);
-  if (pose.reachable) detail::pose_cost(dog, map, feet, pose, params);  // the joints of the final pose
   return pose;
 }
 

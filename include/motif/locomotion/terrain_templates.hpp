@@ -62,7 +62,7 @@ class TemplateGrid {
       const double x = local_(0, k), y = local_(1, k);
       design.row(k) << 1.0, x, y, x * x, x * y, y * y;
     }
-    fit_ = design.colPivHouseholderQr().solve(Eigen::Matrix<double, points, points>::Identity());
+    gram_inverse_ = (design.transpose() * design).inverse();
     design_ = design;
   }
 
@@ -79,14 +79,17 @@ class TemplateGrid {
     detail::require_finite(where, "foothold", foothold);
     if (!std::isfinite(heading)) detail::fail_argument(where, "heading", "must be finite");
     const double c = std::cos(heading), s = std::sin(heading), side = mirror ? -1.0 : 1.0;
-    const Eigen::Vector2d lo = map.origin(), hi = map.origin() + map.extent();
-    const double h0 = map.height(foothold);
-    for (int k = 0; k < points; ++k) {
+    const auto world = [&](int k) {
       const double x = local_(0, k), y = side * local_(1, k);
-      const Eigen::Vector2d p = foothold + Eigen::Vector2d(c * x - s * y, s * x + c * y);
-      if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) return false;
-      patch(k) = map.height(p) - h0;
-    }
+      return Eigen::Vector2d(foothold.x() + c * x - s * y, foothold.y() + s * x + c * y);
+    };
+    // The window is the convex hull of its corner points, and the map a rectangle: if the
+    // corners are on it, every point is, and the loop below needs no checks.
+    for (int k : {0, Ny - 1, points - Ny, points - 1})
+      if (!map.contains(world(k))) return false;
+    if (!map.contains(foothold)) return false;
+    const double h0 = map.height_inside(foothold);
+    for (int k = 0; k < points; ++k) patch(k) = map.height_inside(world(k)) - h0;
     return true;
   }
 
@@ -95,7 +98,8 @@ class TemplateGrid {
   /// parts, then the standard deviation of the fit's residual (roughness the quadric does
   /// not explain; 0 on planes and paraboloids).
   void terrain_features(const Patch& patch, TerrainFeatures& out) const {
-    const Eigen::Matrix<double, 6, 1> q = fit_ * patch;
+    // The least-squares fit q = (D'D)^-1 D' t (D'D inverted once: 6 x 6).
+    const Eigen::Matrix<double, 6, 1> q = gram_inverse_ * (design_.transpose() * patch);
     const double v[4] = {q(1), q(2), 2.0 * q(3), 2.0 * q(5)};
     for (int i = 0; i < 4; ++i) {
       out(2 * i) = std::max(v[i], 0.0);
@@ -108,8 +112,8 @@ class TemplateGrid {
   double resolution_;
   Eigen::Vector2d offset_;
   Eigen::Matrix<double, 2, points> local_;
-  Eigen::Matrix<double, 6, points> fit_;
   Eigen::Matrix<double, points, 6> design_;
+  Eigen::Matrix<double, 6, 6> gram_inverse_;
 };
 
 /// Eq 5.4 for one scale: template features exp(-h |t - c_k|^2) of a patch t against stored
@@ -147,8 +151,9 @@ class TemplateSet {
 };
 
 /// The bandwidth that puts the median template feature at 1/2 on training patches: h = ln 2 /
-/// the median of |t - c_k|^2 over the given patches (rows) and centres. This project's choice;
-/// the seed says only that h is set per scale.
+/// the median of |t - c_k|^2 over the given patches (rows) and centres, counting only pairs
+/// that differ (much terrain is flat, and flat patches equal a flat template exactly). This
+/// project's choice; the seed says only that h is set per scale.
 template <int Points>
 double median_bandwidth(const Eigen::Matrix<double, Eigen::Dynamic, Points, Eigen::RowMajor>& patches,
                         const Eigen::Matrix<double, Eigen::Dynamic, Points, Eigen::RowMajor>& centres) {
@@ -160,10 +165,13 @@ double median_bandwidth(const Eigen::Matrix<double, Eigen::Dynamic, Points, Eige
   std::vector<double> d;
   d.reserve(static_cast<std::size_t>(patches.rows() * centres.rows()));
   for (Index i = 0; i < patches.rows(); ++i)
-    for (Index k = 0; k < centres.rows(); ++k) d.push_back((patches.row(i) - centres.row(k)).squaredNorm());
+    for (Index k = 0; k < centres.rows(); ++k) {
+      const double dist = (patches.row(i) - centres.row(k)).squaredNorm();
+      if (dist > 0.0) d.push_back(dist);
+    }
+  if (d.empty()) detail::fail_argument(where, "patches", "are all equal to the centres");
   auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
   std::nth_element(d.begin(), mid, d.end());
-  if (!(*mid > 0.0)) detail::fail_argument(where, "patches", "are all equal to the centres (median distance 0)");
   return std::log(2.0) / *mid;
 }
 

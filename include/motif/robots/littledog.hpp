@@ -93,9 +93,11 @@ namespace detail {
 
 // The analytic solutions (up to 4: two hip rolls times two knee bends) that put the foot of
 // leg `l` at `p` (body coordinates), as principal angles in (-pi, pi], each passed to
-// `take`; none when the point is out of reach.
-template <class Take>
-void leg_ik_principal(const LittleDog& dog, Leg l, const Eigen::Vector3d& p, Take&& take) {
+// `take`; none when the point is out of reach. `keep(joint, angle)` is asked first for each
+// roll (joint 0) and then each knee (joint 2) of it, and a false skips that branch before
+// the rest of it is computed (a search for the nearest solution prunes with it).
+template <class Keep, class Take>
+void leg_ik_principal(const LittleDog& dog, Leg l, const Eigen::Vector3d& p, Keep&& keep, Take&& take) {
   const SerialChain<3>& c = dog.chain(l);
   const double sy = LittleDog::left(l);
   const Eigen::Vector3d r = p - c.joints[0].before.translation;  // from the hip-roll joint
@@ -109,6 +111,7 @@ void leg_ik_principal(const LittleDog& dog, Leg l, const Eigen::Vector3d& p, Tak
   const double b = std::hypot(f.x(), f.z()), a = LittleDog::thigh;
   const double psi = std::atan2(f.x(), f.z());  // foot offset as b (sin psi, cos psi) in (x, z)
   for (double roll : {phi - spread, phi + spread}) {
+    if (!keep(0, std::remainder(roll, 2 * std::numbers::pi))) continue;
     const double cr = std::cos(roll), sr = std::sin(roll);
     // Foot relative to the pitch joint in the rolled frame, in the x-z plane.
     const double px = r.x(), pz = -r.y() * sr + r.z() * cr;
@@ -118,6 +121,7 @@ void leg_ik_principal(const LittleDog& dog, Leg l, const Eigen::Vector3d& p, Tak
     if (std::abs(k) > b * (1 + 1e-12)) continue;
     const double beta = std::acos(std::clamp(k / b, -1.0, 1.0));
     for (double knee : {-psi + beta, -psi - beta}) {
+      if (!keep(2, std::remainder(knee, 2 * std::numbers::pi))) continue;
       // v = (0, -a) + Ry(knee) f in (x, z); Ry adds its angle to atan2(x, z).
       const double vx = f.x() * std::cos(knee) + f.z() * std::sin(knee);
       const double vz = -a - f.x() * std::sin(knee) + f.z() * std::cos(knee);
@@ -138,18 +142,21 @@ inline std::vector<Eigen::Vector3d> leg_inverse_kinematics(const LittleDog& dog,
   motif::detail::require_finite("motif::robots::leg_inverse_kinematics", "p", p);
   const SerialChain<3>& c = dog.chain(l);
   std::vector<Eigen::Vector3d> out;
-  detail::leg_ik_principal(dog, l, p, [&](const Eigen::Vector3d& base) {
-    // Pitch and knee limits span more than 2 pi in places: try each angle shifted by a turn.
-    for (int w = 0; w < 27; ++w) {
-      const Eigen::Vector3d q = base + 2 * std::numbers::pi * Eigen::Vector3d(w % 3 - 1, (w / 3) % 3 - 1, w / 9 - 1);
-      if (within_limits ? ((q.array() < c.lower.array()).any() || (q.array() > c.upper.array()).any())
-                        : w != 13)  // without limits: the principal angles only
-        continue;
-      bool duplicate = false;
-      for (const auto& o : out) duplicate = duplicate || (o - q).norm() < 1e-9;
-      if (!duplicate) out.push_back(q);
-    }
-  });
+  detail::leg_ik_principal(
+      dog, l, p, [](int, double) { return true; },
+      [&](const Eigen::Vector3d& base) {
+        // Pitch and knee limits span more than 2 pi in places: try each angle shifted by a turn.
+        for (int w = 0; w < 27; ++w) {
+          const Eigen::Vector3d q =
+              base + 2 * std::numbers::pi * Eigen::Vector3d(w % 3 - 1, (w / 3) % 3 - 1, w / 9 - 1);
+          if (within_limits ? ((q.array() < c.lower.array()).any() || (q.array() > c.upper.array()).any())
+                            : w != 13)  // without limits: the principal angles only
+            continue;
+          bool duplicate = false;
+          for (const auto& o : out) duplicate = duplicate || (o - q).norm() < 1e-9;
+          if (!duplicate) out.push_back(q);
+        }
+      });
   return out;
 }
 
@@ -159,22 +166,30 @@ inline std::vector<Eigen::Vector3d> leg_inverse_kinematics(const LittleDog& dog,
 inline bool nearest_leg_solution(const LittleDog& dog, Leg l, const Eigen::Vector3d& p,
                                  const Eigen::Vector3d& reference, Eigen::Vector3d& q) {
   const SerialChain<3>& c = dog.chain(l);
-  double best = std::numeric_limits<double>::infinity();
-  detail::leg_ik_principal(dog, l, p, [&](const Eigen::Vector3d& base) {
-    Eigen::Vector3d pick;
-    double d = 0.0;
-    for (int j = 0; j < 3; ++j) {
-      double nearest = std::numeric_limits<double>::infinity();
-      for (int w = -1; w <= 1; ++w) {
-        const double v = base(j) + 2 * std::numbers::pi * w;
-        if (v < c.lower(j) || v > c.upper(j)) continue;
-        if (std::abs(v - reference(j)) < nearest) nearest = std::abs(v - reference(j)), pick(j) = v;
-      }
-      if (!std::isfinite(nearest)) return;  // this joint has no angle within its limits
-      d += nearest * nearest;
+  // A joint's angle within its limits nearest the reference (whole turns apart), and its
+  // squared distance; infinity if no turn of it is within the limits.
+  const auto nearest_turn = [&](int j, double base, double& pick) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int w = -1; w <= 1; ++w) {
+      const double v = base + 2 * std::numbers::pi * w;
+      if (v < c.lower(j) || v > c.upper(j)) continue;
+      const double d = (v - reference(j)) * (v - reference(j));
+      if (d < best) best = d, pick = v;
     }
-    if (d < best) best = d, q = pick;
-  });
+    return best;
+  };
+  double best = std::numeric_limits<double>::infinity(), roll_part = 0.0, knee_part = 0.0;
+  Eigen::Vector3d pick;
+  detail::leg_ik_principal(
+      dog, l, p,
+      [&](int joint, double angle) {  // prune a branch whose partial distance cannot win
+        if (joint == 0) return (roll_part = nearest_turn(0, angle, pick(0))) < best;
+        return (knee_part = roll_part + nearest_turn(2, angle, pick(2))) < best;
+      },
+      [&](const Eigen::Vector3d& base) {
+        const double d = knee_part + nearest_turn(1, base(1), pick(1));
+        if (d < best) best = d, q = pick;
+      });
   return std::isfinite(best);
 }
 

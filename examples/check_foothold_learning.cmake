@@ -1,0 +1,31 @@
+# ctest: a reduced motif_foothold_learning run (--quick) must write every field the issue and
+# the plotting script read, with the three models and both leg pairs; bad flags exit 2.
+execute_process(COMMAND ${EXE} --quick --threads 2 --out ${OUT} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "motif_foothold_learning --quick exited with ${rc}")
+endif()
+file(READ ${OUT}/foothold_learning.json json)
+foreach(path library,sizes library,h demonstrations,training demonstrations,training_pairs expert,hash
+        expert,linear_fit_r2 expert,probe,rank_correlation expert,parameters,slip_tilt table_5_1,templates_features,front
+        table_5_1,templates_only,hind kept_templates,small,patches reward_maps)
+  string(REPLACE "," ";" keys "${path}")
+  string(JSON value ERROR_VARIABLE err GET "${json}" ${keys})
+  if(err)
+    message(FATAL_ERROR "foothold_learning.json lacks ${path}: ${err}")
+  endif()
+endforeach()
+foreach(model features_only templates_only templates_features)
+  foreach(key front,lambda front,cv_pair_error front,cv_top1 hind,templates_kept hind,features_kept held_out,top1
+          held_out,pair_accuracy held_out,expert_regret learning_curve,held_out_top1)
+    string(REPLACE "," ";" keys "${key}")
+    string(JSON value ERROR_VARIABLE err GET "${json}" models ${model} ${keys})
+    if(err)
+      message(FATAL_ERROR "foothold_learning.json lacks models.${model}.${key}: ${err}")
+    endif()
+  endforeach()
+endforeach()
+execute_process(COMMAND ${EXE} --demos 0 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "motif_foothold_learning --demos 0 should exit 2, got ${rc}")
+endif()
+message(STATUS "motif_foothold_learning: JSON fields present")

@@ -1,0 +1,227 @@
+// The synthetic foothold expert of motif_foothold_learning (seed sec 5.4): no human is here,
+// so a hidden rule of the foothold's geometry at the full 1 mm resolution stands in for the
+// seed's demonstrator. The library never includes this file (scripts/check_rooms.py and the
+// room_rules test enforce it); the learner sees only the candidates' features and the
+// expert's choices.
+//
+// The rule follows the seed's criteria, each through a non-linear transform, so that it is
+// neither one of the learner's features nor linear in them (the example reports the R^2 of
+// its best linear fit):
+//  - slip on a tilted contact: a logistic of the tangent of the contact's tilt (where the
+//    foot sphere dropped onto the map comes to rest), its threshold and width calibrated
+//    on training terrains against a MuJoCo probe (examples/foot_slip_probe.hpp);
+//  - a foot stuck in a tight pocket (the rim rising above the contact on most sides within
+//    12-20 mm), while a mild concavity (a rim 1-5 mm up on average) beats flat ground, as
+//    the seed's Fig 5.6 says;
+//  - the distance to a drop-off edge (a point within 4 cm more than 2 cm below the contact);
+//  - shin and knee clearance at the robot's pose for that foothold (the library's pose
+//    finder), every millimetre along the shin against the highest terrain under it;
+//  - stability (the next support triangle's in-radius, saturating) and progress (saturating).
+// Its choice is noisy (Gumbel noise on the utility: an imperfect demonstrator).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <motif/core/random.hpp>
+#include <motif/locomotion/pose_features.hpp>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace foothold_expert {
+
+using motif::Index;
+
+struct Parameters {
+  // Slip: risk = 1 / (1 + exp(-(tan(tilt) - slip_tilt) / slip_width)); the two constants are
+  // replaced by the probe's calibration (motif_foothold_learning does it on training terrains).
+  double slip_tilt = 0.35, slip_width = 0.06, slip_weight = 3.0;
+  // Pockets: stuck when the rim rises more than pocket_depth on more than pocket_fraction of
+  // 16 directions; a mild concavity (mean rim in [mild_lo, mild_hi]) earns mild_bonus.
+  double pocket_depth = 0.008, pocket_fraction = 0.6, pocket_weight = 2.0;
+  double mild_lo = 0.001, mild_hi = 0.005, mild_bonus = 0.4;
+  // Drop-off edges: penalty edge_weight * exp(-distance / edge_scale).
+  double edge_drop = 0.02, edge_radius = 0.04, edge_scale = 0.008, edge_weight = 2.5;
+  // Shin and knee: penalty weight * (shortfall / margin)^2 below the margins.
+  double shin_margin = 0.008, shin_weight = 3.0, knee_margin = 0.02, knee_weight = 1.0;
+  // Stability and progress (saturating): reward weight * min(value, cap).
+  double stability_cap = 0.035, stability_weight = 40.0, progress_cap = 0.08, progress_weight = 15.0;
+  double lateral_weight = 200.0;  ///< times the squared lateral step
+  double noise = 0.15;            ///< Gumbel scale on the utility
+  double clearly_worse = 0.5;     ///< the scripted walker's choice is recorded below the expert's by this much
+
+  /// The parameters as (name, value), for the JSON and the hash.
+  std::vector<std::pair<std::string, double>> named() const {
+    return {{"slip_tilt", slip_tilt},
+            {"slip_width", slip_width},
+            {"slip_weight", slip_weight},
+            {"pocket_depth", pocket_depth},
+            {"pocket_fraction", pocket_fraction},
+            {"pocket_weight", pocket_weight},
+            {"mild_lo", mild_lo},
+            {"mild_hi", mild_hi},
+            {"mild_bonus", mild_bonus},
+            {"edge_drop", edge_drop},
+            {"edge_radius", edge_radius},
+            {"edge_scale", edge_scale},
+            {"edge_weight", edge_weight},
+            {"shin_margin", shin_margin},
+            {"shin_weight", shin_weight},
+            {"knee_margin", knee_margin},
+            {"knee_weight", knee_weight},
+            {"stability_cap", stability_cap},
+            {"stability_weight", stability_weight},
+            {"progress_cap", progress_cap},
+            {"progress_weight", progress_weight},
+            {"lateral_weight", lateral_weight},
+            {"noise", noise},
+            {"clearly_worse", clearly_worse}};
+  }
+
+  /// FNV-1a over the parameters' bytes: the frozen expert's fingerprint.
+  std::uint64_t hash() const {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (const auto& [name, v] : named()) {
+      for (char c : name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+      unsigned char bytes[sizeof(double)];
+      std::memcpy(bytes, &v, sizeof v);
+      for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
+    }
+    return h;
+  }
+};
+
+/// Where a foot sphere dropped onto the foothold comes to rest: the map node under it that
+/// lifts its centre highest. Returns the contact normal's horizontal part over its vertical
+/// part (the tangent of the contact's tilt, pointing downhill): on a slope the plane's
+/// slope, on an edge that the sphere straddles zero (it rests on the top), and in a V the
+/// side it touches first.
+inline Eigen::Vector2d contact_normal_slope(const motif::HeightMap& map, const Eigen::Vector2d& f) {
+  const double res = map.resolution(), r = motif::LittleDog::foot_radius;
+  const int n = static_cast<int>(std::ceil(r / res));
+  double top = -std::numeric_limits<double>::infinity();
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();
+  double lift = r;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      const Eigen::Vector2d d(i * res, j * res);
+      const double d2 = d.squaredNorm();
+      if (d2 > r * r) continue;
+      const double l = std::sqrt(r * r - d2), c = map.height(f + d) + l;
+      if (c > top) top = c, at = d, lift = l;
+    }
+  return -at / std::max(lift, 1e-9);  // from the contact towards the centre, horizontally
+}
+
+/// Tangent of the contact's tilt (contact_normal_slope's length).
+inline double contact_tilt(const motif::HeightMap& map, const Eigen::Vector2d& f) {
+  return contact_normal_slope(map, f).norm();
+}
+
+/// The rim around a foothold: per direction (16), the highest terrain relative to the
+/// contact between 12 and 20 mm away.
+inline std::array<double, 16> rim(const motif::HeightMap& map, const Eigen::Vector3d& f) {
+  std::array<double, 16> out{};
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 16;
+    const Eigen::Vector2d u(std::cos(a), std::sin(a));
+    double top = -std::numeric_limits<double>::infinity();
+    for (double rho = 0.012; rho <= 0.020 + 1e-12; rho += 0.001)
+      top = std::max(top, map.height(f.head<2>() + rho * u) - f.z());
+    out[static_cast<std::size_t>(k)] = top;
+  }
+  return out;
+}
+
+/// Distance to the nearest drop-off within `edge_radius` (infinity if none).
+inline double edge_distance(const motif::HeightMap& map, const Eigen::Vector3d& f, const Parameters& p) {
+  const double res = 2.0 * map.resolution();  // every 2 mm
+  const int n = static_cast<int>(std::ceil(p.edge_radius / res));
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      const Eigen::Vector2d d(i * res, j * res);
+      const double dist = d.norm();
+      if (dist > p.edge_radius || dist >= best) continue;
+      if (map.height(f.head<2>() + d) < f.z() - p.edge_drop) best = dist;
+    }
+  return best;
+}
+
+/// Lowest clearance of a segment of radius `radius` over the terrain: every millimetre along
+/// it, its height minus the radius minus the highest terrain within 5 mm under it.
+inline double segment_clearance(const motif::HeightMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                double radius) {
+  const double len = (b - a).norm();
+  const int n = std::max(2, static_cast<int>(std::ceil(len / 0.001)) + 1);
+  double c = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d p = a + (b - a) * (double(k) / (n - 1));
+    double under = -std::numeric_limits<double>::infinity();
+    for (int i = -5; i <= 5; i += 5)
+      for (int j = -5; j <= 5; j += 5) under = std::max(under, map.height(p.head<2>() + 0.001 * Eigen::Vector2d(i, j)));
+    c = std::min(c, p.z() - radius - under);
+  }
+  return c;
+}
+
+struct Judgement {
+  double utility = 0.0;
+  double slip_risk = 0.0, tilt = 0.0;  // for the probe's rank correlation and the JSON
+};
+
+/// The expert's utility of placing `swing` at candidate `f`, with the robot at `pose`.
+inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map, const motif::FootSet& current,
+                       motif::Leg swing, const Eigen::Vector3d& f, const motif::BodyPose& pose, double heading,
+                       const Parameters& p) {
+  Judgement j;
+  j.tilt = contact_tilt(map, f.head<2>());
+  j.slip_risk = 1.0 / (1.0 + std::exp(-(j.tilt - p.slip_tilt) / p.slip_width));
+  double u = -p.slip_weight * j.slip_risk;
+  const auto r = rim(map, f);
+  int high = 0;
+  double mean = 0.0;
+  for (double h : r) {
+    high += h > p.pocket_depth;
+    mean += h / 16.0;
+  }
+  const double frac = high / 16.0;
+  if (frac > p.pocket_fraction) u -= p.pocket_weight * (frac - p.pocket_fraction) / (1.0 - p.pocket_fraction);
+  if (mean >= p.mild_lo && mean <= p.mild_hi && frac <= p.pocket_fraction) u += p.mild_bonus;
+  const double e = edge_distance(map, f, p);
+  if (std::isfinite(e)) u -= p.edge_weight * std::exp(-e / p.edge_scale);
+  // Shin and knee of the swinging leg at the pose.
+  const auto i = static_cast<Index>(swing);
+  motif::ChainData<3> d;
+  motif::forward_kinematics(dog.chain(swing), Eigen::Vector3d(pose.joints.segment<3>(3 * i)), d);
+  const Eigen::Matrix3d rot = pose.rotation();
+  const Eigen::Vector3d knee = pose.position + rot * d.origin[2];
+  const Eigen::Vector3d foot =
+      pose.position + rot * (d.rotation[2] * dog.foot[static_cast<std::size_t>(i)] + d.origin[2]);
+  // The shin up to the foot sphere's top (the sphere itself stands on the foothold).
+  const Eigen::Vector3d shin_end = foot + (knee - foot).normalized() * motif::LittleDog::foot_radius;
+  const double shin = segment_clearance(map, knee, shin_end, motif::LittleDog::shin_radius);
+  if (shin < p.shin_margin) u -= p.shin_weight * std::pow((p.shin_margin - shin) / p.shin_margin, 2);
+  const double kc = knee.z() - map.height(knee.head<2>());
+  if (kc < p.knee_margin) u -= p.knee_weight * std::pow((p.knee_margin - kc) / p.knee_margin, 2);
+  // Stability and progress.
+  motif::FootSet feet = current;
+  feet[static_cast<std::size_t>(i)] = f;
+  const auto t = motif::detail::support_without(feet, motif::next_in_gait(swing));
+  u += p.stability_weight * std::min(motif::detail::inradius(t[0], t[1], t[2]), p.stability_cap);
+  const Eigen::Vector2d fwd(std::cos(heading), std::sin(heading)), left(-fwd.y(), fwd.x());
+  const Eigen::Vector2d step = (f - current[static_cast<std::size_t>(i)]).head<2>();
+  u += p.progress_weight * std::min(step.dot(fwd), p.progress_cap);
+  u -= p.lateral_weight * std::pow(step.dot(left), 2);
+  j.utility = u;
+  return j;
+}
+
+/// A standard Gumbel variate (the noise of a soft-max choice).
+inline double gumbel(motif::Xoshiro256& rng) {
+  return -std::log(-std::log(std::max(rng.uniform(), 1e-300)));
+}
+
+}  // namespace foothold_expert

@@ -1,0 +1,818 @@
+// Foothold ranking learned from an expert's choices (seed sec 5.4, Table 5.1): the synthetic
+// expert (examples/foothold_expert.hpp, its slip rule calibrated on training terrains against
+// a MuJoCo probe and then frozen) walks LittleDog over training courses; where a scripted
+// walker's choice would be clearly worse, the choice and its candidate set F are a
+// demonstration. Three models are learned per leg pair (front, hind) by L1-regularised
+// logistic regression on the pairwise differences (eq 5.5), lambda by cross-validation with
+// folds by demonstration: pose + terrain features, pose + templates, pose + terrain features +
+// templates; then ranked on held-out courses (held-out classes' ranges and seeds, untouched
+// before this run).
+//
+//   motif_foothold_learning [--out DIR] [--demos N] [--seed S] [--threads T] [--quick]
+//
+// Writes DIR/foothold_learning.json (plot with examples/plot_foothold_learning.py).
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <motif/core/executor.hpp>
+#include <motif/locomotion/foothold_features.hpp>
+#include <motif/locomotion/foothold_ranking.hpp>
+#include <numeric>
+#include <sstream>
+
+#include "foot_slip_probe.hpp"
+#include "foothold_expert.hpp"
+#include "terrain_classes.hpp"
+
+namespace {
+
+using motif::Index;
+using motif::Leg;
+
+struct Options {
+  std::filesystem::path out = "out";
+  int demos = 800;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  bool quick = false;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "motif_foothold_learning: " << why
+            << "\nusage: motif_foothold_learning [--out DIR] [--demos N] [--seed S] [--threads T] [--quick]\n";
+  std::exit(2);
+}
+
+int positive_int(const std::string& flag, const std::string& s) {
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (end == s.c_str() || *end != '\0' || v < 1 || v > 1000000)
+    usage(flag + " needs a positive integer, not '" + s + "'");
+  return static_cast<int>(v);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  bool demos_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--out") {
+      o.out = value();
+    } else if (a == "--demos") {
+      o.demos = positive_int(a, value());
+      demos_given = true;
+    } else if (a == "--seed") {
+      o.seed = static_cast<std::uint64_t>(positive_int(a, value()));
+    } else if (a == "--threads") {
+      o.threads = positive_int(a, value());
+    } else if (a == "--quick") {
+      o.quick = true;
+    } else {
+      usage("unknown argument '" + a + "'");
+    }
+  }
+  if (o.quick && !demos_given) o.demos = 60;
+  if (o.demos < 20) usage("--demos needs at least 20 (5 folds per leg pair)");
+  return o;
+}
+
+// ------------------------------------------------------------------------------------
+// The set-up (this project's choices where the seed is silent; all in the JSON).
+constexpr double heading = 0.0;                           // courses run along +x
+const motif::CandidateGrid grid{0.0, 0.15, 0.05, 0.025};  // 7 x 5 candidates around the swinging foot
+constexpr double nominal_stride = 0.06;                   // the scripted walker steps this far ahead
+constexpr double start_x = 0.22, goal_x = 2.0;            // body centroid: start on module 0, stop in module 3
+constexpr int max_steps = 160;
+constexpr int library_small = 316, library_medium = 315, library_large = 315;  // 946, the seed's count
+constexpr int folds = 5;
+
+bool is_front(Leg l) {
+  return motif::LittleDog::front(l) > 0.0;
+}
+
+// Course k of a split: two rough modules (every class pair comes round), seed from the split's range.
+terrains::Course course_of(terrains::Split split, int k, std::uint64_t seed) {
+  const auto& rc = terrains::rough_classes;
+  const std::size_t a = static_cast<std::size_t>(k) % rc.size(),
+                    b = (a + 1 + static_cast<std::size_t>(k) / rc.size()) % rc.size();
+  const std::uint64_t s = (split == terrains::Split::Training ? 1 : terrains::held_out_seed_base) + seed * 1000 +
+                          static_cast<std::uint64_t>(k);
+  return terrains::make_course(rc[a], rc[b], split, s);
+}
+
+// The feet at the stance with the body centroid at (x, 0), on the map.
+motif::FootSet stance_at(const motif::LittleDog& dog, const motif::HeightMap& map, double x) {
+  motif::FootSet f;
+  for (Leg l : motif::robots::all_legs) {
+    const Eigen::Vector3d p = dog.foot_position(l, dog.stance(l));
+    const Eigen::Vector2d xy(x + p.x(), p.y());
+    f[static_cast<std::size_t>(l)] = Eigen::Vector3d(xy.x(), xy.y(), map.height(xy));
+  }
+  return f;
+}
+
+// One recorded choice: where, which leg, the candidates' positions and the expert's
+// (noise-free) utilities; `chosen` is the noisy expert's pick.
+struct Choice {
+  int course = 0;
+  motif::FootSet feet;
+  Leg swing = Leg::LeftHind;
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<double> utility;
+  Index chosen = 0, walker = 0;
+  bool demonstration = false;  // the walker's pick is clearly worse
+};
+
+struct Walk {
+  std::vector<Choice> choices;
+  int steps = 0, stuck = 0, unreachable = 0, off_map = 0;
+  bool reached_goal = false;
+};
+
+// The expert walks course `map` from the start; every step's choice is kept.
+Walk walk(const motif::LittleDog& dog, const motif::HeightMap& map, int course, const foothold_expert::Parameters& ex,
+          std::uint64_t seed, const motif::FootholdScales& scales, const motif::TemplateLibrary& empty) {
+  Walk w;
+  motif::FootSet feet = stance_at(dog, map, start_x);
+  motif::Xoshiro256 rng = motif::rollout_stream(seed, 77, static_cast<std::uint64_t>(course));
+  for (int step = 0; step < max_steps; ++step) {
+    const Leg swing = motif::gait_order[static_cast<std::size_t>(step % 4)];
+    const motif::CandidateSet set = motif::foothold_candidates(dog, map, feet, swing, heading, scales, empty, grid);
+    w.unreachable += set.unreachable;
+    w.off_map += set.off_map;
+    ++w.steps;
+    if (set.positions.empty()) {
+      ++w.stuck;
+      break;
+    }
+    Choice c;
+    c.course = course;
+    c.feet = feet;
+    c.swing = swing;
+    c.positions = set.positions;
+    double best = -std::numeric_limits<double>::infinity(), walker_distance = std::numeric_limits<double>::infinity();
+    const Eigen::Vector2d nominal =
+        feet[static_cast<std::size_t>(swing)].head<2>() + Eigen::Vector2d(nominal_stride, 0.0);
+    for (std::size_t i = 0; i < set.positions.size(); ++i) {
+      const double u =
+          foothold_expert::judge(dog, map, feet, swing, set.positions[i], set.poses[i], heading, ex).utility;
+      c.utility.push_back(u);
+      const double noisy = u + ex.noise * foothold_expert::gumbel(rng);
+      if (noisy > best) best = noisy, c.chosen = static_cast<Index>(i);
+      const double dn = (set.positions[i].head<2>() - nominal).norm();
+      if (dn < walker_distance) walker_distance = dn, c.walker = static_cast<Index>(i);
+    }
+    c.demonstration = c.utility[static_cast<std::size_t>(c.walker)] <
+                      c.utility[static_cast<std::size_t>(c.chosen)] - ex.clearly_worse;
+    feet[static_cast<std::size_t>(swing)] = set.positions[static_cast<std::size_t>(c.chosen)];
+    w.choices.push_back(std::move(c));
+    double cx = 0.0;
+    for (const auto& f : feet) cx += 0.25 * f.x();
+    if (cx > goal_x) {
+      w.reached_goal = true;
+      break;
+    }
+  }
+  return w;
+}
+
+// ------------------------------------------------------------------------------------
+// Calibration of the expert's slip rule against the probe, on training terrains only.
+struct Calibration {
+  double slip_tilt = 0.0, slip_width = 0.0, rank_correlation = 0.0, threshold = 0.003;
+  int probes = 0, slipped = 0;
+  bool calibrated = false;          // false: the fit was unusable and the defaults stand
+  double fit_a = 0.0, fit_b = 0.0;  // P(slip) = 1 / (1 + exp(-(a + b tan(tilt))))
+  double seconds = 0.0;
+};
+
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < order.size();) {  // ties share their mean rank
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * double(i + j);
+    i = j + 1;
+  }
+  return r;
+}
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / ra.size(),
+               mb = std::accumulate(rb.begin(), rb.end(), 0.0) / rb.size();
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    sab += (ra[i] - ma) * (rb[i] - mb);
+    saa += (ra[i] - ma) * (ra[i] - ma);
+    sbb += (rb[i] - mb) * (rb[i] - mb);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
+Calibration calibrate(foothold_expert::Parameters& ex, std::uint64_t seed, int probes) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Calibration cal;
+  foot_slip_probe::Probe probe;
+  motif::Xoshiro256 rng = motif::rollout_stream(seed, 91, 0);
+  std::vector<double> tilt, slip;
+  // Footholds on the rough training classes (their own seeds), stratified by tilt: random
+  // points of a module are mostly flat, so up to probes / 16 are kept per 0.1 of tan(tilt)
+  // in [0, 1.6). The side load points downhill: the worst case of a stance foot's push.
+  constexpr int bins = 16;
+  std::vector<int> per_bin(bins, 0);
+  const int cap = std::max(1, probes / bins);
+  for (int k = 0; k < 40 && static_cast<int>(tilt.size()) < probes; ++k) {
+    const terrains::TerrainClass c =
+        terrains::rough_classes[static_cast<std::size_t>(k) % terrains::rough_classes.size()];
+    motif::TerrainScene scene;
+    const auto region = terrains::module_region(0);
+    terrains::add_module(scene, c, terrains::Split::Training, 500000 + seed * 1000 + static_cast<std::uint64_t>(k),
+                         region);
+    const motif::HeightMap map = motif::rasterise(scene, region, 0.001);
+    const Eigen::AlignedBox2d window(region.min().array() + 0.03, region.max().array() - 0.03);
+    for (int t = 0; t < 400; ++t) {
+      const Eigen::Vector2d f(window.min().x() + rng.uniform() * window.sizes().x(),
+                              window.min().y() + rng.uniform() * window.sizes().y());
+      if (map.height(f) < scene.floor + 0.01) continue;                         // in a gap: nothing to stand on
+      const Eigen::Vector2d g = foothold_expert::contact_normal_slope(map, f);  // points downhill
+      const int bin = static_cast<int>(g.norm() * 10.0);
+      if (bin >= bins || per_bin[static_cast<std::size_t>(bin)] >= cap) continue;
+      ++per_bin[static_cast<std::size_t>(bin)];
+      tilt.push_back(g.norm());
+      slip.push_back(probe.slip(map, f, g.norm() > 0.0 ? std::atan2(g.y(), g.x()) : heading));
+    }
+  }
+  cal.probes = static_cast<int>(tilt.size());
+  // 1-D logistic regression of [slip > threshold] on the tilt (Newton's method, a tiny ridge).
+  double a = 0.0, b = 0.0;
+  for (int it = 0; it < 50; ++it) {
+    Eigen::Matrix2d h = 1e-6 * Eigen::Matrix2d::Identity();
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < tilt.size(); ++i) {
+      const double y = slip[i] > cal.threshold ? 1.0 : 0.0;
+      const double p = 1.0 / (1.0 + std::exp(-(a + b * tilt[i])));
+      const Eigen::Vector2d x(1.0, tilt[i]);
+      g += (p - y) * x;
+      h += p * (1 - p) * x * x.transpose();
+    }
+    const Eigen::Vector2d d = h.ldlt().solve(g);
+    a -= d(0);
+    b -= d(1);
+    if (d.norm() < 1e-10) break;
+  }
+  for (double s : slip) cal.slipped += s > cal.threshold;
+  cal.fit_a = a;
+  cal.fit_b = b;
+  // A usable fit: slipping more likely with tilt, its midpoint above zero (a midpoint past
+  // the probed range is an extrapolation, but the shallow slope it comes with is measured).
+  cal.calibrated = b > 0.0 && -a / b > 0.0;
+  if (cal.calibrated) {
+    cal.slip_tilt = -a / b;
+    cal.slip_width = 1.0 / b;
+    ex.slip_tilt = cal.slip_tilt;
+    ex.slip_width = cal.slip_width;
+  }
+  std::vector<double> risk;
+  for (double t : tilt) risk.push_back(1.0 / (1.0 + std::exp(-(t - ex.slip_tilt) / ex.slip_width)));
+  cal.rank_correlation = spearman(risk, slip);
+  cal.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return cal;
+}
+
+// ------------------------------------------------------------------------------------
+// Models: which columns each sees.
+struct Model {
+  std::string name;
+  bool terrain = false, templates = false;
+};
+const std::vector<Model> models = {
+    {"features_only", true, false}, {"templates_only", false, true}, {"templates_features", true, true}};
+
+std::vector<Index> columns_of(const Model& m, const motif::FootholdLayout& layout) {
+  std::vector<Index> c;
+  for (Index j = 0; j < motif::pose_feature_count; ++j) c.push_back(j);
+  if (m.terrain)
+    for (Index j = 0; j < motif::FootholdScales::terrain_feature_count; ++j)
+      c.push_back(motif::FootholdLayout::terrain + j);
+  if (m.templates)
+    for (Index j = motif::FootholdLayout::templates; j < layout.size(); ++j) c.push_back(j);
+  return c;
+}
+
+struct Fitted {
+  motif::RankingCrossValidation cv;
+  Eigen::VectorXd weights;  // in the full layout's columns (zero where the model sees none)
+  Eigen::VectorXd scale;
+  double seconds = 0.0;
+  double cv_pair_error = 0.0, cv_top1 = 0.0;
+};
+
+// Demonstrations restricted to `cols`, each column divided by its sd over the training
+// candidates (weights mapped back); lambda by cross-validation with folds by demonstration.
+Fitted fit_model(const std::vector<motif::FootholdDemonstration>& full, const std::vector<Index>& cols, Index width) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Fitted out;
+  const Index f = static_cast<Index>(cols.size());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(f), sq = Eigen::VectorXd::Zero(f);
+  double rows = 0;
+  for (const auto& d : full)
+    for (Index i = 0; i < d.candidates.rows(); ++i) {
+      for (Index j = 0; j < f; ++j) {
+        const double v = d.candidates(i, cols[static_cast<std::size_t>(j)]);
+        mean(j) += v;
+        sq(j) += v * v;
+      }
+      rows += 1;
+    }
+  mean /= rows;
+  out.scale = (sq / rows - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt();
+  for (Index j = 0; j < f; ++j)
+    if (!(out.scale(j) > 1e-12)) out.scale(j) = 1.0;
+  std::vector<motif::FootholdDemonstration> demos;
+  for (const auto& d : full) {
+    motif::FootholdDemonstration e;
+    e.chosen = d.chosen;
+    e.candidates.resize(d.candidates.rows(), f);
+    for (Index j = 0; j < f; ++j)
+      e.candidates.col(j) = d.candidates.col(cols[static_cast<std::size_t>(j)]) / out.scale(j);
+    demos.push_back(std::move(e));
+  }
+  motif::OwlqnParameters solver;
+  solver.tolerance = 1e-7;
+  out.cv = motif::cross_validate_ranking(demos, folds, solver, 64.0, 1.0 / 256.0);
+  out.weights = Eigen::VectorXd::Zero(width);
+  for (Index j = 0; j < f; ++j) out.weights(cols[static_cast<std::size_t>(j)]) = out.cv.fit.weights(j) / out.scale(j);
+  const std::size_t best = static_cast<std::size_t>(
+      std::find(out.cv.lambdas.begin(), out.cv.lambdas.end(), out.cv.lambda) - out.cv.lambdas.begin());
+  out.cv_pair_error = out.cv.held_out_pair_error[best];
+  out.cv_top1 = out.cv.held_out_top1[best];
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+// Held-out quality in the expert's terms: top-1 against the expert's pick, pair accuracy,
+// and the expert's regret (best noise-free utility minus that of the model's pick).
+struct HeldOut {
+  double top1 = 0.0, pair_accuracy = 0.0, regret = 0.0;
+  int demonstrations = 0;
+};
+
+HeldOut held_out_quality(const std::vector<motif::FootholdDemonstration>& demos,
+                         const std::vector<const Choice*>& choices, const Eigen::VectorXd& w) {
+  HeldOut h;
+  const motif::RankingQuality q = motif::ranking_quality(demos, w);
+  h.top1 = q.top1;
+  h.pair_accuracy = q.pair_accuracy;
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    Index pick = 0;
+    (demos[d].candidates * w).maxCoeff(&pick);
+    const auto& u = choices[d]->utility;
+    h.regret += *std::max_element(u.begin(), u.end()) - u[static_cast<std::size_t>(pick)];
+  }
+  h.regret /= static_cast<double>(demos.size());
+  h.demonstrations = static_cast<int>(demos.size());
+  return h;
+}
+
+template <class T>
+void write_array(std::ostream& o, const std::vector<T>& v) {
+  o << "[";
+  for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+  o << "]";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::filesystem::create_directories(o.out);
+  const auto t_start = std::chrono::steady_clock::now();
+  const motif::LittleDog dog = motif::robots::littledog();
+  const motif::FootholdScales scales;
+  motif::ThreadPool pool(static_cast<std::size_t>(o.threads));
+
+  // 1. The expert: calibrated on training terrains, then frozen.
+  foothold_expert::Parameters expert;
+  const Calibration cal = calibrate(expert, o.seed, o.quick ? 40 : 300);
+  std::cout << (cal.calibrated ? "" : "(calibration unusable: default slip constants) ") << "slip probe: " << cal.probes
+            << " training footholds, " << cal.slipped << " slipped > " << cal.threshold * 1000
+            << " mm; calibrated slip_tilt " << expert.slip_tilt << ", width " << expert.slip_width
+            << ", rank correlation " << cal.rank_correlation << " (" << cal.seconds << " s)\n";
+  const std::uint64_t expert_hash = expert.hash();
+
+  // 2. Walks over training courses until enough demonstrations; then held-out courses.
+  const motif::TemplateLibrary empty;
+  auto walk_split = [&](terrains::Split split, int wanted, std::vector<motif::HeightMap>& maps,
+                        std::vector<Walk>& walks, std::vector<std::string>& names) {
+    int have = 0;
+    for (int batch = 0; have < wanted && batch < 50; ++batch) {
+      const int per = o.threads * 2;
+      std::vector<motif::HeightMap> batch_maps;
+      std::vector<std::string> batch_names;
+      for (int k = 0; k < per; ++k) {
+        const terrains::Course c = course_of(split, batch * per + k, o.seed);
+        batch_maps.push_back(motif::rasterise(c.scene, c.area, 0.001));
+        batch_names.push_back(terrains::name(c.modules[0].terrain) + "+" + terrains::name(c.modules[1].terrain));
+      }
+      std::vector<Walk> batch_walks(static_cast<std::size_t>(per));
+      pool.parallel_for(static_cast<std::size_t>(per), [&](std::size_t k, std::size_t) {
+        batch_walks[k] = walk(dog, batch_maps[k], static_cast<int>(maps.size() + k), expert,
+                              o.seed + (split == terrains::Split::Training ? 0 : 1000000), scales, empty);
+      });
+      for (int k = 0; k < per && have < wanted; ++k) {
+        for (const auto& c : batch_walks[static_cast<std::size_t>(k)].choices) have += c.demonstration;
+        maps.push_back(std::move(batch_maps[static_cast<std::size_t>(k)]));
+        walks.push_back(std::move(batch_walks[static_cast<std::size_t>(k)]));
+        names.push_back(batch_names[static_cast<std::size_t>(k)]);
+      }
+    }
+    return have;
+  };
+  std::vector<motif::HeightMap> train_maps, test_maps;
+  std::vector<Walk> train_walks, test_walks;
+  std::vector<std::string> train_names, test_names;
+  const auto t_walk = std::chrono::steady_clock::now();
+  const int n_train = walk_split(terrains::Split::Training, o.demos, train_maps, train_walks, train_names);
+  std::cout << "training: " << n_train << " demonstrations on " << train_maps.size() << " courses ("
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t_walk).count() << " s)\n";
+
+  // 3. The template library from training candidates (every scale from the same footholds).
+  motif::Xoshiro256 lib_rng = motif::rollout_stream(o.seed, 55, 0);
+  std::vector<std::pair<std::size_t, Eigen::Vector3d>> pool_points;  // (course, foothold) with the swing leg's mirror
+  std::vector<bool> pool_mirror;
+  for (std::size_t k = 0; k < train_walks.size(); ++k)
+    for (const auto& c : train_walks[k].choices)
+      for (const auto& p : c.positions) {
+        pool_points.emplace_back(k, p);
+        pool_mirror.push_back(motif::LittleDog::left(c.swing) < 0.0);
+      }
+  std::vector<std::size_t> pick(pool_points.size());
+  std::iota(pick.begin(), pick.end(), 0);
+  for (std::size_t i = 0; i + 1 < pick.size(); ++i)  // Fisher-Yates with the seeded stream
+    std::swap(pick[i], pick[i + static_cast<std::size_t>(lib_rng.uniform() * double(pick.size() - i))]);
+  // Distinct patches only (per scale): flat ground is one template, not hundreds.
+  using Small = motif::TemplateSet<motif::FootholdScales::Small::points>;
+  using Medium = motif::TemplateSet<motif::FootholdScales::Medium::points>;
+  using Large = motif::TemplateSet<motif::FootholdScales::Large::points>;
+  Small::Centres cs(library_small, Small::Centres::ColsAtCompileTime);
+  Medium::Centres cm(library_medium, Medium::Centres::ColsAtCompileTime);
+  Large::Centres cl(library_large, Large::Centres::ColsAtCompileTime);
+  int ns = 0, nm = 0, nl = 0;
+  motif::FootholdPatches patch;
+  std::vector<std::size_t> unused;  // pool points no template came from: they set h
+  auto add_distinct = [](auto& centres, int& n, int cap, const auto& p) {
+    if (n >= cap) return false;
+    for (int k = 0; k < n; ++k)
+      if ((centres.row(k).transpose() - p).squaredNorm() < 1e-6) return false;
+    centres.row(n++) = p.transpose();
+    return true;
+  };
+  for (std::size_t idx : pick) {
+    const auto& [k, p] = pool_points[idx];
+    motif::sample_patches(scales, train_maps[k], p.head<2>(), heading, pool_mirror[idx], patch);
+    bool used = add_distinct(cs, ns, library_small, patch.small);
+    used = add_distinct(cm, nm, library_medium, patch.medium) || used;
+    used = add_distinct(cl, nl, library_large, patch.large) || used;
+    if (!used && unused.size() < 400) unused.push_back(idx);
+    if (ns == library_small && nm == library_medium && nl == library_large && unused.size() >= 400) break;
+  }
+  cs.conservativeResize(ns, Eigen::NoChange);
+  cm.conservativeResize(nm, Eigen::NoChange);
+  cl.conservativeResize(nl, Eigen::NoChange);
+  const Index n_fit = static_cast<Index>(unused.size());
+  Small::Centres fs(n_fit, Small::Centres::ColsAtCompileTime);
+  Medium::Centres fm(n_fit, Medium::Centres::ColsAtCompileTime);
+  Large::Centres fl(n_fit, Large::Centres::ColsAtCompileTime);
+  for (Index i = 0; i < n_fit; ++i) {
+    const auto& [k, p] = pool_points[unused[static_cast<std::size_t>(i)]];
+    motif::sample_patches(scales, train_maps[k], p.head<2>(), heading, pool_mirror[unused[static_cast<std::size_t>(i)]],
+                          patch);
+    fs.row(i) = patch.small.transpose();
+    fm.row(i) = patch.medium.transpose();
+    fl.row(i) = patch.large.transpose();
+  }
+  motif::TemplateLibrary lib;
+  lib.small = Small(cs, motif::median_bandwidth<Small::Centres::ColsAtCompileTime>(fs, cs));
+  lib.medium = Medium(cm, motif::median_bandwidth<Medium::Centres::ColsAtCompileTime>(fm, cm));
+  lib.large = Large(cl, motif::median_bandwidth<Large::Centres::ColsAtCompileTime>(fl, cl));
+  const motif::FootholdLayout layout = motif::layout_of(lib);
+  std::cout << "template library: " << lib.small.size() << " / " << lib.medium.size() << " / " << lib.large.size()
+            << " (h " << lib.small.h() << ", " << lib.medium.h() << ", " << lib.large.h() << ")\n";
+
+  // 4. Held-out courses: walked only now, after everything above is fixed.
+  const int held_wanted = o.quick ? 20 : std::max(200, o.demos / 4);
+  const int n_test = walk_split(terrains::Split::HeldOut, held_wanted, test_maps, test_walks, test_names);
+  std::cout << "held-out: " << n_test << " demonstrations on " << test_maps.size() << " courses\n";
+
+  // 5. Every demonstration's F with the library (the walks fixed the candidates and choices).
+  struct Demo {
+    motif::FootholdDemonstration d;
+    const Choice* choice = nullptr;
+  };
+  auto with_library = [&](const std::vector<Walk>& walks, const std::vector<motif::HeightMap>& maps) {
+    std::vector<const Choice*> list;
+    for (const auto& w : walks)
+      for (const auto& c : w.choices)
+        if (c.demonstration) list.push_back(&c);
+    std::vector<Demo> out(list.size());
+    pool.parallel_for(list.size(), [&](std::size_t i, std::size_t) {
+      const Choice& c = *list[i];
+      const motif::CandidateSet set = motif::foothold_candidates(dog, maps[static_cast<std::size_t>(c.course)], c.feet,
+                                                                 c.swing, heading, scales, lib, grid);
+      if (set.positions.size() != c.positions.size())
+        throw std::runtime_error("the candidate set changed between passes");
+      out[i].d.candidates = set.features;
+      out[i].d.chosen = c.chosen;
+      out[i].choice = &c;
+    });
+    return out;
+  };
+  const auto t_feat = std::chrono::steady_clock::now();
+  const std::vector<Demo> train = with_library(train_walks, train_maps);
+  const std::vector<Demo> test = with_library(test_walks, test_maps);
+  const double feature_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_feat).count();
+  Index pairs = 0;
+  for (const auto& d : train) pairs += d.d.candidates.rows() - 1;
+  std::cout << "features: " << layout.size() << " per candidate, " << pairs << " training pairs (" << feature_seconds
+            << " s)\n";
+
+  // 6. R^2 of the expert's utility by its best linear fit in the learner's full features.
+  double r2 = 0.0;
+  {
+    Index n = 0;
+    for (const auto& d : train) n += d.d.candidates.rows();
+    Eigen::MatrixXd x(n, layout.size() + 1);
+    Eigen::VectorXd y(n);
+    Index r = 0;
+    for (const auto& d : train)
+      for (Index i = 0; i < d.d.candidates.rows(); ++i, ++r) {
+        x.row(r) << 1.0, d.d.candidates.row(i);
+        y(r) = d.choice->utility[static_cast<std::size_t>(i)];
+      }
+    const Eigen::MatrixXd xtx = x.transpose() * x + 1e-9 * Eigen::MatrixXd::Identity(x.cols(), x.cols());
+    const Eigen::VectorXd beta = xtx.ldlt().solve(x.transpose() * y);
+    const double ss = (y.array() - y.mean()).square().sum(), res = (y - x * beta).squaredNorm();
+    r2 = 1.0 - res / ss;
+  }
+  std::cout << "expert: R^2 of its best linear fit by the learner's features " << r2 << "\n";
+
+  // 7. The three models per leg pair, then held-out ranking and the learning curve.
+  std::ofstream json(o.out / "foothold_learning.json");
+  json << std::setprecision(8);
+  json << "{\n  \"seed\": " << o.seed << ", \"quick\": " << (o.quick ? "true" : "false")
+       << ", \"threads\": " << o.threads << ",\n  \"setup\": {\"heading\": " << heading
+       << ", \"grid\": {\"behind\": " << grid.behind << ", \"ahead\": " << grid.ahead << ", \"across\": " << grid.across
+       << ", \"spacing\": " << grid.spacing << "}, \"nominal_stride\": " << nominal_stride << ", \"folds\": " << folds
+       << ", \"feature_scaling\": \"sd over training candidates\""
+       << ", \"training_courses\": ";
+  std::vector<std::string> q;
+  for (const auto& n : train_names) q.push_back("\"" + n + "\"");
+  write_array(json, q);
+  q.clear();
+  for (const auto& n : test_names) q.push_back("\"" + n + "\"");
+  json << ", \"held_out_courses\": ";
+  write_array(json, q);
+  int steps = 0, stuck = 0, unreachable = 0, off_map = 0, goals = 0;
+  for (const auto& w : train_walks)
+    steps += w.steps, stuck += w.stuck, unreachable += w.unreachable, off_map += w.off_map, goals += w.reached_goal;
+  json << ", \"training_steps\": " << steps << ", \"training_stuck\": " << stuck
+       << ", \"training_reached_goal\": " << goals << ", \"candidates_unreachable\": " << unreachable
+       << ", \"candidates_off_map\": " << off_map << "},\n";
+  json << "  \"library\": {\"sizes\": [" << lib.small.size() << ", " << lib.medium.size() << ", " << lib.large.size()
+       << "], \"resolutions\": [" << scales.small.resolution() << ", " << scales.medium.resolution() << ", "
+       << scales.large.resolution() << "], \"windows_mm\": [[24, 24], [54, 54], [144, 54]], \"h\": [" << lib.small.h()
+       << ", " << lib.medium.h() << ", " << lib.large.h()
+       << "], \"h_rule\": \"ln 2 / median squared distance (training)\"},\n";
+  json << "  \"demonstrations\": {\"training\": " << train.size() << ", \"held_out\": " << test.size()
+       << ", \"training_pairs\": " << pairs << ", \"feature_seconds\": " << feature_seconds << "},\n";
+  json << "  \"expert\": {\"hash\": \"" << std::hex << expert_hash << std::dec << "\", \"linear_fit_r2\": " << r2
+       << ", \"probe\": {\"footholds\": " << cal.probes << ", \"slipped\": " << cal.slipped
+       << ", \"threshold_m\": " << cal.threshold << ", \"friction\": " << foot_slip_probe::Settings{}.friction
+       << ", \"load_n\": " << foot_slip_probe::Settings{}.load
+       << ", \"side_fraction\": " << foot_slip_probe::Settings{}.side_fraction
+       << ", \"rank_correlation\": " << cal.rank_correlation
+       << ", \"calibrated\": " << (cal.calibrated ? "true" : "false") << ", \"fit_a\": " << cal.fit_a
+       << ", \"fit_b\": " << cal.fit_b
+       << ", \"tilt_bins\": 16, \"side_load\": \"downhill\", \"seconds\": " << cal.seconds << "}, \"parameters\": {";
+  {
+    const auto named = expert.named();
+    for (std::size_t k = 0; k < named.size(); ++k)
+      json << (k ? ", " : "") << "\"" << named[k].first << "\": " << named[k].second;
+  }
+  json << "}},\n  \"feature_names\": {\"pose\": [";
+  for (int j = 0; j < motif::pose_feature_count; ++j)
+    json << (j ? ", " : "") << "\"" << motif::pose_feature_names()[static_cast<std::size_t>(j)] << "\"";
+  json << "], \"terrain\": [";
+  const std::vector<std::string> names = layout.names();
+  for (int j = 0; j < motif::FootholdScales::terrain_feature_count; ++j)
+    json << (j ? ", " : "") << "\"" << names[static_cast<std::size_t>(motif::FootholdLayout::terrain + j)] << "\"";
+  json << "]},\n  \"models\": {\n";
+
+  std::map<std::string, std::map<std::string, Eigen::VectorXd>> weights;  // model -> pair -> weights
+  const std::vector<int> curve_sizes =
+      o.quick ? std::vector<int>{20, 40} : std::vector<int>{25, 50, 100, 200, 400, 800};
+  std::map<std::string, std::vector<double>> curve;  // model -> held-out top-1 per size (both pairs pooled)
+  for (std::size_t mi = 0; mi < models.size(); ++mi) {
+    const Model& m = models[mi];
+    const std::vector<Index> cols = columns_of(m, layout);
+    json << "    \"" << m.name << "\": {";
+    HeldOut pooled;
+    for (int pair = 0; pair < 2; ++pair) {
+      const bool front = pair == 0;
+      std::vector<motif::FootholdDemonstration> tr, te;
+      std::vector<const Choice*> te_choice;
+      for (const auto& d : train)
+        if (is_front(d.choice->swing) == front) tr.push_back(d.d);
+      for (const auto& d : test)
+        if (is_front(d.choice->swing) == front) te.push_back(d.d), te_choice.push_back(d.choice);
+      const Fitted fit = fit_model(tr, cols, layout.size());
+      weights[m.name][front ? "front" : "hind"] = fit.weights;
+      const HeldOut h = held_out_quality(te, te_choice, fit.weights);
+      pooled.top1 += h.top1 * h.demonstrations;
+      pooled.pair_accuracy += h.pair_accuracy * h.demonstrations;
+      pooled.regret += h.regret * h.demonstrations;
+      pooled.demonstrations += h.demonstrations;
+      int kept[3] = {0, 0, 0}, features_kept = 0;
+      Index at = motif::FootholdLayout::templates;
+      const Index counts[3] = {layout.templates_small, layout.templates_medium, layout.templates_large};
+      for (int s = 0; s < 3; ++s) {
+        for (Index k = 0; k < counts[s]; ++k) kept[s] += fit.weights(at + k) != 0.0;
+        at += counts[s];
+      }
+      for (Index j = 0; j < motif::FootholdLayout::templates; ++j) features_kept += fit.weights(j) != 0.0;
+      std::cout << m.name << (front ? " front" : " hind") << ": lambda " << fit.cv.lambda << ", CV pair error "
+                << fit.cv_pair_error << ", CV top-1 " << fit.cv_top1 << ", templates kept " << kept[0] << " / "
+                << kept[1] << " / " << kept[2] << ", features kept " << features_kept << "; held-out top-1 " << h.top1
+                << ", pair accuracy " << h.pair_accuracy << ", expert regret " << h.regret << " (" << fit.seconds
+                << " s, " << fit.cv.fit.iterations << " iterations in the refit)\n";
+      json << (pair ? ",\n      " : "\n      ") << "\"" << (front ? "front" : "hind")
+           << "\": {\"demonstrations\": " << tr.size() << ", \"lambda\": " << fit.cv.lambda
+           << ", \"cv_pair_error\": " << fit.cv_pair_error << ", \"cv_top1\": " << fit.cv_top1
+           << ", \"templates_kept\": [" << kept[0] << ", " << kept[1] << ", " << kept[2]
+           << "], \"features_kept\": " << features_kept << ", \"fit_seconds\": " << fit.seconds
+           << ",\n        \"lambdas\": ";
+      write_array(json, fit.cv.lambdas);
+      json << ", \"cv_held_out_loss\": ";
+      write_array(json, fit.cv.held_out_loss);
+      json << ", \"cv_pair_errors\": ";
+      write_array(json, fit.cv.held_out_pair_error);
+      json << ",\n        \"held_out\": {\"top1\": " << h.top1 << ", \"pair_accuracy\": " << h.pair_accuracy
+           << ", \"expert_regret\": " << h.regret << ", \"demonstrations\": " << h.demonstrations
+           << "},\n        \"weights\": [";
+      for (Index j = 0; j < fit.weights.size(); ++j) json << (j ? ", " : "") << fit.weights(j);
+      json << "]}";
+    }
+    pooled.top1 /= pooled.demonstrations;
+    pooled.pair_accuracy /= pooled.demonstrations;
+    pooled.regret /= pooled.demonstrations;
+    json << ",\n      \"held_out\": {\"top1\": " << pooled.top1 << ", \"pair_accuracy\": " << pooled.pair_accuracy
+         << ", \"expert_regret\": " << pooled.regret << ", \"demonstrations\": " << pooled.demonstrations << "}";
+    // The learning curve: the first n training demonstrations (both pairs), held-out top-1.
+    std::vector<double> top;
+    for (int n : curve_sizes) {
+      if (n > static_cast<int>(train.size())) break;
+      HeldOut pooled_n;
+      for (int pair = 0; pair < 2; ++pair) {
+        const bool front = pair == 0;
+        std::vector<motif::FootholdDemonstration> tr, te;
+        std::vector<const Choice*> te_choice;
+        for (int i = 0; i < n; ++i)
+          if (is_front(train[static_cast<std::size_t>(i)].choice->swing) == front)
+            tr.push_back(train[static_cast<std::size_t>(i)].d);
+        for (const auto& d : test)
+          if (is_front(d.choice->swing) == front) te.push_back(d.d), te_choice.push_back(d.choice);
+        if (static_cast<int>(tr.size()) < folds) continue;
+        const Fitted fit = fit_model(tr, cols, layout.size());
+        const HeldOut h = held_out_quality(te, te_choice, fit.weights);
+        pooled_n.top1 += h.top1 * h.demonstrations;
+        pooled_n.demonstrations += h.demonstrations;
+      }
+      top.push_back(pooled_n.demonstrations ? pooled_n.top1 / pooled_n.demonstrations : 0.0);
+    }
+    curve[m.name] = top;
+    json << ",\n      \"learning_curve\": {\"demonstrations\": ";
+    write_array(json,
+                std::vector<int>(curve_sizes.begin(), curve_sizes.begin() + static_cast<std::ptrdiff_t>(top.size())));
+    json << ", \"held_out_top1\": ";
+    write_array(json, top);
+    json << "}}" << (mi + 1 < models.size() ? "," : "") << "\n";
+  }
+  json << "  },\n";
+
+  // Table 5.1 beside the seed's: templates kept per scale (front legs; hind in the JSON above).
+  json << "  \"table_5_1\": {\"seed\": {\"templates_features\": [1, 19, 23], \"templates_only\": [10, 24, 28], \"of\": "
+          "946}";
+  for (const char* name : {"templates_features", "templates_only"}) {
+    json << ", \"" << name << "\": {";
+    for (int pair = 0; pair < 2; ++pair) {
+      const Eigen::VectorXd& w = weights[name][pair ? "hind" : "front"];
+      int kept[3] = {0, 0, 0};
+      Index at = motif::FootholdLayout::templates;
+      const Index counts[3] = {layout.templates_small, layout.templates_medium, layout.templates_large};
+      for (int s = 0; s < 3; ++s) {
+        for (Index k = 0; k < counts[s]; ++k) kept[s] += w(at + k) != 0.0;
+        at += counts[s];
+      }
+      json << (pair ? ", " : "") << "\"" << (pair ? "hind" : "front") << "\": [" << kept[0] << ", " << kept[1] << ", "
+           << kept[2] << "]";
+    }
+    json << "}";
+  }
+  json << "},\n";
+
+  // Kept templates (templates + features, front) as height images, and the reward maps of one
+  // training and one held-out module under each model's terrain part and the expert's terrain terms.
+  json << "  \"kept_templates\": {";
+  {
+    const Eigen::VectorXd& w = weights["templates_features"]["front"];
+    Index at = motif::FootholdLayout::templates;
+    auto dump = [&](const char* scale, const auto& set, int nx, int ny, bool comma) {
+      json << (comma ? ", " : "") << "\"" << scale << "\": {\"shape\": [" << nx << ", " << ny << "], \"weights\": [";
+      bool first = true;
+      std::ostringstream patches;
+      for (Index k = 0; k < set.size(); ++k)
+        if (w(at + k) != 0.0) {
+          json << (first ? "" : ", ") << w(at + k);
+          patches << (first ? "[" : ", [");
+          for (Index p = 0; p < set.centres().cols(); ++p) patches << (p ? ", " : "") << set.centres()(k, p);
+          patches << "]";
+          first = false;
+        }
+      json << "], \"patches\": [" << patches.str() << "]}";
+      at += set.size();
+    };
+    dump("small", lib.small, 8, 8, false);
+    dump("medium", lib.medium, 9, 9, true);
+    dump("large", lib.large, 16, 6, true);
+  }
+  json << "},\n  \"reward_maps\": [";
+  for (int which = 0; which < 2; ++which) {
+    // Course 2 of each split starts with a rock module (course_of's class order): more to see
+    // than a gap or a barrier.
+    const std::vector<motif::HeightMap>& maps = which ? test_maps : train_maps;
+    const std::size_t shown = std::min<std::size_t>(2, maps.size() - 1);
+    const motif::HeightMap& map = maps[shown];
+    const double x0 = terrains::module_length + 0.04, x1 = 2 * terrains::module_length - 0.04, step = 0.01;
+    const double y0 = -0.2, y1 = 0.2;
+    json << (which ? ",\n   " : "\n   ") << "{\"split\": \"" << (which ? "held_out" : "training")
+         << "\", \"course\": \"" << (which ? test_names : train_names)[shown] << "\", \"x\": [" << x0 << ", " << x1
+         << "], \"y\": [" << y0 << ", " << y1 << "], \"step\": " << step << ", \"heights\": ";
+    std::vector<Eigen::Vector2d> points;
+    for (double x = x0; x <= x1 + 1e-9; x += step)
+      for (double y = y0; y <= y1 + 1e-9; y += step) points.emplace_back(x, y);
+    std::vector<double> h(points.size()), ex(points.size());
+    std::map<std::string, std::vector<double>> r;
+    for (const auto& m : models) r[m.name].assign(points.size(), 0.0);
+    Eigen::VectorXd row = Eigen::VectorXd::Zero(layout.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      h[i] = map.height(points[i]);
+      motif::sample_patches(scales, map, points[i], heading, false, patch);
+      motif::terrain_and_template_features(scales, lib, patch, row);
+      for (const auto& m : models) {
+        const Eigen::VectorXd& w = weights[m.name]["front"];
+        r[m.name][i] = w.tail(layout.size() - motif::FootholdLayout::terrain)
+                           .dot(row.tail(layout.size() - motif::FootholdLayout::terrain));
+      }
+      // The expert's terrain terms alone (slip, pockets, edges): what a map can show without a pose.
+      const Eigen::Vector3d f(points[i].x(), points[i].y(), h[i]);
+      const double tilt = foothold_expert::contact_tilt(map, points[i]);
+      double u = -expert.slip_weight / (1.0 + std::exp(-(tilt - expert.slip_tilt) / expert.slip_width));
+      const auto rim = foothold_expert::rim(map, f);
+      int high = 0;
+      double mean = 0.0;
+      for (double v : rim) high += v > expert.pocket_depth, mean += v / 16.0;
+      const double frac = high / 16.0;
+      if (frac > expert.pocket_fraction)
+        u -= expert.pocket_weight * (frac - expert.pocket_fraction) / (1.0 - expert.pocket_fraction);
+      if (mean >= expert.mild_lo && mean <= expert.mild_hi && frac <= expert.pocket_fraction) u += expert.mild_bonus;
+      const double e = foothold_expert::edge_distance(map, f, expert);
+      if (std::isfinite(e)) u -= expert.edge_weight * std::exp(-e / expert.edge_scale);
+      ex[i] = u;
+    }
+    write_array(json, h);
+    json << ", \"expert\": ";
+    write_array(json, ex);
+    for (const auto& m : models) {
+      json << ", \"" << m.name << "\": ";
+      write_array(json, r[m.name]);
+    }
+    json << "}";
+  }
+  json << "\n  ],\n  \"seconds\": " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()
+       << "\n}\n";
+  std::cout << "wrote " << (o.out / "foothold_learning.json").string() << "\n";
+  return 0;
+}

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Draws motif_foothold_learning's figures: kept templates, reward maps, lambda paths and the
+learning curve (foothold_templates.png, foothold_reward_maps.png, foothold_lambda_path.png,
+foothold_learning_curve.png)."""
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+out = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
+d = json.loads((out / "foothold_learning.json").read_text())
+models = ["features_only", "templates_only", "templates_features"]
+label = {"features_only": "features only", "templates_only": "templates only", "templates_features": "templates + features"}
+
+# Kept templates (templates + features, front legs), strongest first, per scale.
+kept = d["kept_templates"]
+rows = [s for s in ("small", "medium", "large")]
+n = max(1, max(len(kept[s]["weights"]) for s in rows))
+n = min(n, 12)
+fig, axes = plt.subplots(3, n, figsize=(1.6 * n, 5.2), squeeze=False)
+for r, s in enumerate(rows):
+    w = np.array(kept[s]["weights"])
+    order = np.argsort(-np.abs(w))[:n]
+    nx, ny = kept[s]["shape"]
+    for c in range(n):
+        ax = axes[r, c]
+        ax.set_xticks([])
+        ax.set_yticks([])
+        if c >= len(order):
+            ax.axis("off")
+            continue
+        p = np.array(kept[s]["patches"][order[c]]).reshape(nx, ny) * 1000.0
+        ax.imshow(p, origin="lower", cmap="terrain", vmin=-20, vmax=20)
+        ax.set_title(f"{w[order[c]]:+.2f}", fontsize=8)
+    axes[r, 0].set_ylabel(s, fontsize=9)
+fig.suptitle("Kept templates (templates + features, front legs): heights relative to the foothold, +-20 mm; title: weight")
+fig.savefig(out / "foothold_templates.png", dpi=90)
+plt.close(fig)
+
+# Reward maps: the height, the expert's terrain terms, each model's terrain + template part.
+maps = d["reward_maps"]
+fig, axes = plt.subplots(len(maps), 5, figsize=(16, 3.6 * len(maps)), squeeze=False, constrained_layout=True)
+for r, m in enumerate(maps):
+    xs = np.arange(m["x"][0], m["x"][1] + 1e-9, m["step"])
+    ys = np.arange(m["y"][0], m["y"][1] + 1e-9, m["step"])
+    shape = (len(xs), len(ys))
+    extent = [m["y"][0] * 100, m["y"][1] * 100, m["x"][0] * 100, m["x"][1] * 100]
+    panels = [("height (cm)", np.array(m["heights"]) * 100, "terrain"), ("expert (terrain terms)", np.array(m["expert"]), "viridis")]
+    panels += [(label[k], np.array(m[k]), "viridis") for k in models]
+    for c, (title, v, cmap) in enumerate(panels):
+        ax = axes[r, c]
+        im = ax.imshow(v.reshape(shape), origin="lower", extent=extent, cmap=cmap)
+        ax.set_title(f"{m['split'].replace('_', '-')}: {title}", fontsize=9)
+        fig.colorbar(im, ax=ax, shrink=0.7)
+fig.suptitle("Reward maps (the terrain module of each course, front-leg models; x up, cm)")
+fig.savefig(out / "foothold_reward_maps.png", dpi=80)
+plt.close(fig)
+
+# Lambda paths of the cross-validation (front legs).
+fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+for k in models:
+    f = d["models"][k]["front"]
+    axes[0].semilogx(f["lambdas"], f["cv_held_out_loss"], "o-", label=label[k])
+    axes[1].semilogx(f["lambdas"], f["cv_pair_errors"], "o-", label=label[k])
+    axes[0].axvline(f["lambda"], color=axes[0].lines[-1].get_color(), ls=":", lw=1)
+axes[0].set_xlabel("lambda")
+axes[0].set_ylabel("held-out loss (5 folds)")
+axes[1].set_xlabel("lambda")
+axes[1].set_ylabel("held-out pair error")
+axes[0].legend()
+fig.suptitle("Cross-validation along the lambda path (front legs; dotted: chosen)")
+fig.tight_layout()
+fig.savefig(out / "foothold_lambda_path.png", dpi=90)
+plt.close(fig)
+
+# Learning curve: held-out top-1 against training demonstrations.
+fig, ax = plt.subplots(figsize=(6, 4))
+for k in models:
+    c = d["models"][k]["learning_curve"]
+    ax.semilogx(c["demonstrations"], c["held_out_top1"], "o-", label=label[k])
+ax.set_xlabel("training demonstrations (both leg pairs)")
+ax.set_ylabel("held-out top-1")
+ax.legend()
+ax.set_title("Learning curve on held-out courses")
+fig.tight_layout()
+fig.savefig(out / "foothold_learning_curve.png", dpi=90)
+print(f"wrote the foothold figures to {out}")

@@ -99,13 +99,15 @@ bool is_front(Leg l) {
   return motif::LittleDog::front(l) > 0.0;
 }
 
-// Course k of a split: two rough modules (every class pair comes round), seed from the split's range.
+// Course k of a split: two rough modules, seed from the split's range. Training courses
+// cycle through every ordered pair of classes; held-out courses take the classes two by two,
+// so that any five of them hold all ten classes.
 terrains::Course course_of(terrains::Split split, int k, std::uint64_t seed) {
   const auto& rc = terrains::rough_classes;
-  const std::size_t a = static_cast<std::size_t>(k) % rc.size(),
-                    b = (a + 1 + static_cast<std::size_t>(k) / rc.size()) % rc.size();
-  const std::uint64_t s = (split == terrains::Split::Training ? 1 : terrains::held_out_seed_base) + seed * 1000 +
-                          static_cast<std::uint64_t>(k);
+  const std::size_t n = rc.size(), u = static_cast<std::size_t>(k);
+  const bool train = split == terrains::Split::Training;
+  const std::size_t a = train ? u % n : (2 * u) % n, b = train ? (a + 1 + u / n) % n : (2 * u + 1) % n;
+  const std::uint64_t s = (train ? 1 : terrains::held_out_seed_base) + seed * 1000 + static_cast<std::uint64_t>(k);
   return terrains::make_course(rc[a], rc[b], split, s);
 }
 
@@ -415,10 +417,12 @@ int main(int argc, char** argv) {
 
   // 2. Walks over training courses until enough demonstrations; then held-out courses.
   const motif::TemplateLibrary empty;
-  auto walk_split = [&](terrains::Split split, int wanted, std::vector<motif::HeightMap>& maps,
+  // Courses until `wanted` demonstrations and at least `courses` courses.
+  auto walk_split = [&](terrains::Split split, int wanted, int courses, std::vector<motif::HeightMap>& maps,
                         std::vector<Walk>& walks, std::vector<std::string>& names) {
     int have = 0;
-    for (int batch = 0; have < wanted && batch < 50; ++batch) {
+    const auto more = [&] { return have < wanted || static_cast<int>(maps.size()) < courses; };
+    for (int batch = 0; more() && batch < 50; ++batch) {
       const int per = o.threads * 2;
       std::vector<motif::HeightMap> batch_maps;
       std::vector<std::string> batch_names;
@@ -432,7 +436,7 @@ int main(int argc, char** argv) {
         batch_walks[k] = walk(dog, batch_maps[k], static_cast<int>(maps.size() + k), expert,
                               o.seed + (split == terrains::Split::Training ? 0 : 1000000), scales, empty);
       });
-      for (int k = 0; k < per && have < wanted; ++k) {
+      for (int k = 0; k < per && more(); ++k) {
         for (const auto& c : batch_walks[static_cast<std::size_t>(k)].choices) have += c.demonstration;
         maps.push_back(std::move(batch_maps[static_cast<std::size_t>(k)]));
         walks.push_back(std::move(batch_walks[static_cast<std::size_t>(k)]));
@@ -445,7 +449,7 @@ int main(int argc, char** argv) {
   std::vector<Walk> train_walks, test_walks;
   std::vector<std::string> train_names, test_names;
   const auto t_walk = std::chrono::steady_clock::now();
-  const int n_train = walk_split(terrains::Split::Training, o.demos, train_maps, train_walks, train_names);
+  const int n_train = walk_split(terrains::Split::Training, o.demos, 1, train_maps, train_walks, train_names);
   std::cout << "training: " << n_train << " demonstrations on " << train_maps.size() << " courses ("
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t_walk).count() << " s)\n";
 
@@ -514,7 +518,8 @@ int main(int argc, char** argv) {
 
   // 4. Held-out courses: walked only now, after everything above is fixed.
   const int held_wanted = o.quick ? 20 : std::max(200, o.demos / 4);
-  const int n_test = walk_split(terrains::Split::HeldOut, held_wanted, test_maps, test_walks, test_names);
+  const int n_test =
+      walk_split(terrains::Split::HeldOut, held_wanted, o.quick ? 1 : 5, test_maps, test_walks, test_names);
   std::cout << "held-out: " << n_test << " demonstrations on " << test_maps.size() << " courses\n";
 
   // 5. Every demonstration's F with the library (the walks fixed the candidates and choices).
@@ -576,7 +581,8 @@ int main(int argc, char** argv) {
        << ", \"threads\": " << o.threads << ",\n  \"setup\": {\"heading\": " << heading
        << ", \"grid\": {\"behind\": " << grid.behind << ", \"ahead\": " << grid.ahead << ", \"across\": " << grid.across
        << ", \"spacing\": " << grid.spacing << "}, \"nominal_stride\": " << nominal_stride << ", \"folds\": " << folds
-       << ", \"feature_scaling\": \"sd over training candidates\""
+       << ", \"feature_scaling\": \"sd over training candidates\", \"held_out_min_courses\": " << (o.quick ? 1 : 5)
+       << ", \"held_out_classes\": \"two by two, all ten in five courses\""
        << ", \"training_courses\": ";
   std::vector<std::string> q;
   for (const auto& n : train_names) q.push_back("\"" + n + "\"");
@@ -760,10 +766,10 @@ int main(int argc, char** argv) {
   }
   json << "},\n  \"reward_maps\": [";
   for (int which = 0; which < 2; ++which) {
-    // Course 2 of each split starts with a rock module (course_of's class order): more to see
-    // than a gap or a barrier.
+    // Training course 2 and held-out course 1 start with a rock module (course_of's class
+    // order): more to see than a gap or a barrier.
     const std::vector<motif::HeightMap>& maps = which ? test_maps : train_maps;
-    const std::size_t shown = std::min<std::size_t>(2, maps.size() - 1);
+    const std::size_t shown = std::min<std::size_t>(which ? 1 : 2, maps.size() - 1);
     const motif::HeightMap& map = maps[shown];
     const double x0 = terrains::module_length + 0.04, x1 = 2 * terrains::module_length - 0.04, step = 0.01;
     const double y0 = -0.2, y1 = 0.2;

@@ -15,8 +15,12 @@ for a in "$@"; do
 done
 jobs=$(nproc)
 cmake --preset release >/dev/null
-targets="motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_wam_shelf motif_pi2_tasks
-         motif_custom_robot motif_chomp_analytic motif_dynamic_dof motif_urdf_robot"
+targets="motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_custom_robot motif_chomp_analytic
+         motif_dynamic_dof motif_terrains"
+# The examples that need an optional dependency (FCL, urdfdom, MuJoCo) exist only when it was found.
+for t in motif_wam_shelf motif_urdf_robot motif_pi2_tasks motif_irl_fig4_3 motif_foothold_learning; do
+  cmake --build --preset release --target help | grep -q " $t\$" && targets="$targets $t"
+done
 cmake --build --preset release -j"$jobs" --target $targets
 bin=./build/release/examples
 py=$(motif_python)
@@ -71,5 +75,14 @@ if [ -x $bin/motif_irl_fig4_3 ]; then
   "$py" examples/plot_irl_fig4_3.py out
 fi
 
+# Chapter 5: the terrain classes, and foothold ranking learned from the synthetic expert
+# (Table 5.1; quick: 300 demonstrations, full: 800).
+$bin/motif_terrains --out out && "$py" examples/plot_terrains.py out
+if [ -x $bin/motif_foothold_learning ]; then
+  if [ $full = 1 ]; then fl=(); else fl=(--demos 300); fi
+  $bin/motif_foothold_learning --out out --threads "$jobs" "${fl[@]}" | tee out/foothold_learning.txt
+  "$py" examples/plot_foothold_learning.py out
+fi
+
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
-echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/wam_model.png, out/littledog_model.png"
+echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/wam_model.png, out/littledog_model.png"

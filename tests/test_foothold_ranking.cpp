@@ -6,7 +6,9 @@
 #include <cmath>
 #include <motif/core/random.hpp>
 #include <motif/locomotion/foothold_ranking.hpp>
+#include <motif/locomotion/terrain_templates.hpp>
 
+#include "message_of.hpp"
 #include "reference_l1.hpp"
 
 using motif::Index;
@@ -167,12 +169,8 @@ TEST(FootholdRanking, QualityByHand) {
 
 TEST(FootholdRanking, BadInputIsNamed) {
   const auto throws_naming = [](auto&& call, const std::string& name) {
-    try {
-      call();
-      ADD_FAILURE() << "no exception for " << name;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-    }
+    const std::string what = motif::test::message_of(call);
+    EXPECT_NE(what.find(name), std::string::npos) << "expected an error naming " << name << ", got '" << what << "'";
   };
   auto demos = demos_of(w_true, 6, 5, 1.0, 7);
   throws_naming([&] { motif::fit_ranking({}, 1.0); }, "demonstrations");
@@ -199,7 +197,6 @@ TEST(FootholdRanking, BadInputIsNamed) {
 // An expert who prefers footholds that look like one planted patch: templates (a library
 // holding that patch among random ones) recover it; the 9 quadric terrain features, which
 // see only slope, curvature and roughness, do not.
-#include <motif/locomotion/terrain_templates.hpp>
 
 namespace {
 

@@ -7,6 +7,8 @@
 #include <motif/geometry/terrain.hpp>
 #include <numbers>
 
+#include "message_of.hpp"
+
 using motif::Index;
 
 namespace {
@@ -127,12 +129,8 @@ TEST(Terrain, BadInputIsNamed) {
   motif::TerrainScene s;
   motif::Xoshiro256 rng(1);
   const auto throws_naming = [](auto&& call, const std::string& name) {
-    try {
-      call();
-      ADD_FAILURE() << "no exception for " << name;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-    }
+    const std::string what = motif::test::message_of(call);
+    EXPECT_NE(what.find(name), std::string::npos) << "expected an error naming " << name << ", got '" << what << "'";
   };
   throws_naming([&] { motif::rasterise(s, module, 0.0); }, "resolution");
   throws_naming([&] { motif::rasterise(s, Eigen::AlignedBox2d(), 0.01); }, "area");

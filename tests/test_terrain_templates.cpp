@@ -7,6 +7,8 @@
 #include <motif/core/random.hpp>
 #include <motif/locomotion/terrain_templates.hpp>
 
+#include "message_of.hpp"
+
 using motif::Index;
 
 namespace {
@@ -134,12 +136,8 @@ TEST(TerrainTemplates, WindowsLeavingTheMapAreReported) {
 
 TEST(TerrainTemplates, BadInputIsNamed) {
   const auto throws_naming = [](auto&& call, const std::string& name) {
-    try {
-      call();
-      ADD_FAILURE() << "no exception for " << name;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-    }
+    const std::string what = motif::test::message_of(call);
+    EXPECT_NE(what.find(name), std::string::npos) << "expected an error naming " << name << ", got '" << what << "'";
   };
   throws_naming([] { Small(0.025, 0.024, 0.003); }, "length");
   throws_naming([] { Small(0.024, 0.021, 0.003); }, "width");

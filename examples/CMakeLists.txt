@@ -48,6 +48,12 @@ if(TARGET motif_mujoco)
       COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_foothold_learning> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_footholds
               -P ${CMAKE_CURRENT_SOURCE_DIR}/check_foothold_learning.cmake)
   endif()
+  # The probe itself against Coulomb's law on planes and an edge.
+  add_executable(motif_foot_slip_probe_check foot_slip_probe_check.cpp)
+  target_link_libraries(motif_foot_slip_probe_check PRIVATE motif_mujoco motif_warnings)
+  if(MOTIF_BUILD_TESTS)
+    add_test(NAME example_foot_slip_probe COMMAND motif_foot_slip_probe_check)
+  endif()
   add_executable(motif_pi2_tasks pi2_tasks.cpp)
   target_link_libraries(motif_pi2_tasks PRIVATE motif_mujoco motif_warnings)
   if(MOTIF_BUILD_TESTS)

@@ -4,8 +4,8 @@
 // the robot's foot radius on three slide joints (a foot on a leg does not roll), carrying the
 // stance load (a third of the robot's weight, as the foot's own mass: an external force on a
 // light body sinks it through MuJoCo's soft contact) until it settles, then pushed
-// sideways along the heading with a fraction of that load; the slip is how far it moves
-// horizontally while pushed. Example code: MuJoCo is an optional dependency of the examples.
+// sideways with a fraction of that load; the slip is how far it ends, horizontally, from
+// where it was placed. Example code: MuJoCo is an optional dependency of the examples.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -98,13 +98,14 @@ class Probe {
         mj_step(m, d);
       }
     };
+    // The slip counts from where the foot was placed: a foot that slides off an edge or down
+    // a rock face while it takes the load has slipped as much as one pushed off.
     run(s_.settle, 0.0, 0.0);
-    const Eigen::Vector2d before(d->qpos[0], d->qpos[1]);
     const double side = s_.side_fraction * s_.load;
     run(s_.push, side * std::cos(heading), side * std::sin(heading));
     const Eigen::Vector2d after(d->qpos[0], d->qpos[1]);
     if (!std::isfinite(after.x()) || !std::isfinite(after.y())) throw std::runtime_error("foot_slip_probe: diverged");
-    return (after - before).norm();
+    return after.norm();
   }
 
   const Settings& settings() const noexcept { return s_; }

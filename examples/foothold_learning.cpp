@@ -258,11 +258,14 @@ Calibration calibrate(foothold_expert::Parameters& ex, std::uint64_t seed, int p
     }
   }
   cal.probes = static_cast<int>(tilt.size());
-  // 1-D logistic regression of [slip > threshold] on the tilt (Newton's method, a tiny ridge).
+  // 1-D logistic regression of [slip > threshold] on the tilt (Newton's method). A small ridge
+  // keeps the fit finite where slipping and holding footholds separate perfectly (a few
+  // probes); it moves the full run's midpoint by under 1%.
+  constexpr double ridge = 1e-2;
   double a = 0.0, b = 0.0;
   for (int it = 0; it < 50; ++it) {
-    Eigen::Matrix2d h = 1e-6 * Eigen::Matrix2d::Identity();
-    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d h = ridge * Eigen::Matrix2d::Identity();
+    Eigen::Vector2d g = ridge * Eigen::Vector2d(a, b);
     for (std::size_t i = 0; i < tilt.size(); ++i) {
       const double y = slip[i] > cal.threshold ? 1.0 : 0.0;
       const double p = 1.0 / (1.0 + std::exp(-(a + b * tilt[i])));
@@ -411,8 +414,9 @@ int main(int argc, char** argv) {
   const Calibration cal = calibrate(expert, o.seed, o.quick ? 40 : 300);
   std::cout << (cal.calibrated ? "" : "(calibration unusable: default slip constants) ") << "slip probe: " << cal.probes
             << " training footholds, " << cal.slipped << " slipped > " << cal.threshold * 1000
-            << " mm; calibrated slip_tilt " << expert.slip_tilt << ", width " << expert.slip_width
-            << ", rank correlation " << cal.rank_correlation << " (" << cal.seconds << " s)\n";
+            << " mm; P(slip) = logistic(" << cal.fit_a << " + " << cal.fit_b << " tan(tilt)); slip_tilt "
+            << expert.slip_tilt << ", width " << expert.slip_width << ", rank correlation " << cal.rank_correlation
+            << " (" << cal.seconds << " s)\n";
   const std::uint64_t expert_hash = expert.hash();
 
   // 2. Walks over training courses until enough demonstrations; then held-out courses.
@@ -631,6 +635,16 @@ int main(int argc, char** argv) {
   const std::vector<int> curve_sizes =
       o.quick ? std::vector<int>{20, 40} : std::vector<int>{25, 50, 100, 200, 400, 800};
   std::map<std::string, std::vector<double>> curve;  // model -> held-out top-1 per size (both pairs pooled)
+  // The curve's subsets: the first n of one seeded random order of the training
+  // demonstrations (nested, and each a mix of all courses; the walk order would make n change
+  // the terrain classes too).
+  std::vector<std::size_t> curve_order(train.size());
+  std::iota(curve_order.begin(), curve_order.end(), std::size_t{0});
+  {
+    motif::Xoshiro256 rng = motif::rollout_stream(o.seed, 92, 0);
+    for (std::size_t i = curve_order.size(); i > 1; --i)
+      std::swap(curve_order[i - 1], curve_order[static_cast<std::size_t>(rng.uniform() * double(i)) % i]);
+  }
   for (std::size_t mi = 0; mi < models.size(); ++mi) {
     const Model& m = models[mi];
     const std::vector<Index> cols = columns_of(m, layout);
@@ -686,7 +700,7 @@ int main(int argc, char** argv) {
     pooled.regret /= pooled.demonstrations;
     json << ",\n      \"held_out\": {\"top1\": " << pooled.top1 << ", \"pair_accuracy\": " << pooled.pair_accuracy
          << ", \"expert_regret\": " << pooled.regret << ", \"demonstrations\": " << pooled.demonstrations << "}";
-    // The learning curve: the first n training demonstrations (both pairs), held-out top-1.
+    // The learning curve: n training demonstrations (both pairs), held-out top-1.
     std::vector<double> top;
     for (int n : curve_sizes) {
       if (n > static_cast<int>(train.size())) break;
@@ -695,9 +709,10 @@ int main(int argc, char** argv) {
         const bool front = pair == 0;
         std::vector<motif::FootholdDemonstration> tr, te;
         std::vector<const Choice*> te_choice;
-        for (int i = 0; i < n; ++i)
-          if (is_front(train[static_cast<std::size_t>(i)].choice->swing) == front)
-            tr.push_back(train[static_cast<std::size_t>(i)].d);
+        for (int i = 0; i < n; ++i) {
+          const auto& d = train[curve_order[static_cast<std::size_t>(i)]];
+          if (is_front(d.choice->swing) == front) tr.push_back(d.d);
+        }
         for (const auto& d : test)
           if (is_front(d.choice->swing) == front) te.push_back(d.d), te_choice.push_back(d.choice);
         if (static_cast<int>(tr.size()) < folds) continue;
@@ -709,7 +724,8 @@ int main(int argc, char** argv) {
       top.push_back(pooled_n.demonstrations ? pooled_n.top1 / pooled_n.demonstrations : 0.0);
     }
     curve[m.name] = top;
-    json << ",\n      \"learning_curve\": {\"demonstrations\": ";
+    json << ",\n      \"learning_curve\": {\"subsets\": \"nested: the first n of a seeded random order\", "
+            "\"demonstrations\": ";
     write_array(json,
                 std::vector<int>(curve_sizes.begin(), curve_sizes.begin() + static_cast<std::ptrdiff_t>(top.size())));
     json << ", \"held_out_top1\": ";

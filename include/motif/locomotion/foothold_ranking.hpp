@@ -186,7 +186,7 @@ struct RankingCrossValidation {
 /// lambda by `folds`-fold cross-validation, demonstration d in fold d mod folds (a
 /// demonstration's pairs never straddle folds), on the seed's path (halving from `largest`,
 /// stopped once the held-out loss rises), then a refit on everything with lambda_best *
-/// folds / (folds - 1).
+/// folds / (folds - 1), started from the folds' mean weights at lambda_best.
 inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdDemonstration>& demos, int folds = 5,
                                                      const OwlqnParameters& solver = {}, double largest = 256.0,
                                                      double smallest = 1.0 / 1024.0) {
@@ -199,6 +199,7 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
   Eigen::VectorXd scores(n), u(n);
   double current = -1.0;
   Index wrong = 0, pairs = 0, first = 0;
+  Eigen::VectorXd refit_start = Eigen::VectorXd::Zero(f);  // the folds' mean at the best lambda
   const auto close_lambda = [&] {
     if (current < 0.0) return;
     cv.held_out_pair_error.push_back(pairs ? static_cast<double>(wrong) / static_cast<double>(pairs) : 0.0);
@@ -228,10 +229,10 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
         const double loss = detail::ranking_loss(demos, fit.weights, nullptr, test, scores, u);
         return std::pair{std::move(fit.weights), loss};
       },
-      cv.lambdas, cv.held_out_loss, cv.lambda);
+      cv.lambdas, cv.held_out_loss, cv.lambda, &refit_start);
   close_lambda();
   const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
-  cv.fit = detail::fit_ranking_subset(demos, refit, solver, Eigen::VectorXd::Zero(f), [](std::size_t) { return true; });
+  cv.fit = detail::fit_ranking_subset(demos, refit, solver, refit_start, [](std::size_t) { return true; });
   return cv;
 }
 

@@ -43,10 +43,12 @@ inline void check_lambda_search(std::string_view where, std::size_t examples, in
 // fit at the previous lambda; stops once the held-out loss rises (the largest lambda of the
 // lowest loss wins ties). `fit_fold(lambda, warm, train, test)` returns {weights, held-out
 // loss}; a Loss is anything ordered by < that sums with += from Loss{} (a double, or a
-// lexicographic pair).
+// lexicographic pair). `best_mean`, if given, gets the mean of the folds' weights at the best
+// lambda: a warm start for the refit on all examples.
 template <class Loss, class FitFold>
 void search_lambda(int folds, double largest, double smallest, Index features, FitFold&& fit_fold,
-                   std::vector<double>& lambdas, std::vector<Loss>& held_out_loss, double& best_lambda) {
+                   std::vector<double>& lambdas, std::vector<Loss>& held_out_loss, double& best_lambda,
+                   Eigen::VectorXd* best_mean = nullptr) {
   std::vector<Eigen::VectorXd> warm(static_cast<std::size_t>(folds), Eigen::VectorXd::Zero(features));
   std::size_t best = 0;
   best_lambda = largest;
@@ -64,6 +66,10 @@ void search_lambda(int folds, double largest, double smallest, Index features, F
     if (held_out_loss.size() == 1 || held_out < held_out_loss[best]) {
       best = held_out_loss.size() - 1;
       best_lambda = lambda;
+      if (best_mean) {
+        best_mean->setZero(features);
+        for (const auto& w : warm) *best_mean += w / static_cast<double>(folds);
+      }
     } else if (held_out_loss[best] < held_out) {
       break;  // the held-out loss rose (a plateau, e.g. w = 0 at large lambda, is walked on)
     }

@@ -90,6 +90,14 @@ if(MOTIF_BUILD_TESTS OR MOTIF_BUILD_EXAMPLES OR MOTIF_BUILD_BENCHMARKS)
   if(TARGET motif_reference_liblinear)
     target_compile_definitions(motif_reference_liblinear INTERFACE MOTIF_HAVE_LIBLINEAR)
   endif()
+  # CGAL's exact QP solver (Debian's libcgal-dev, header-only on GMP and MPFR): the oracle of
+  # optim/qp.hpp.
+  motif_optional(motif_reference_cgal CGAL/QP_functions.h gmp "the QP solver is not compared with CGAL")
+  if(TARGET motif_reference_cgal)
+    find_library(motif_reference_mpfr_LIBRARY mpfr)
+    target_link_libraries(motif_reference_cgal INTERFACE ${motif_reference_mpfr_LIBRARY})
+    target_compile_definitions(motif_reference_cgal INTERFACE MOTIF_HAVE_CGAL)
+  endif()
 endif()
 
 install(TARGETS motif EXPORT motifTargets)

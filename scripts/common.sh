@@ -1,6 +1,6 @@
 # Shared by demo.sh, test.sh and bench.sh: make sure the Debian packages are there.
 # As root, installs what is missing; otherwise prints the exact command and stops.
-MOTIF_PACKAGES="cmake g++ make clang-format git libeigen3-dev libgtest-dev libbenchmark-dev liborocos-kdl-dev libfcl-dev liburdfdom-dev libmujoco-dev liblbfgs-dev liblinear-dev python3-matplotlib python3-numpy"
+MOTIF_PACKAGES="cmake g++ make clang-format git libeigen3-dev libgtest-dev libbenchmark-dev liborocos-kdl-dev libfcl-dev liburdfdom-dev libmujoco-dev liblbfgs-dev liblinear-dev libcgal-dev libboost-graph-dev libgsl-dev python3-matplotlib python3-numpy"
 
 motif_install_packages() {
   local missing=()

@@ -98,6 +98,13 @@ if(MOTIF_BUILD_TESTS OR MOTIF_BUILD_EXAMPLES OR MOTIF_BUILD_BENCHMARKS)
     target_link_libraries(motif_reference_cgal INTERFACE ${motif_reference_mpfr_LIBRARY})
     target_compile_definitions(motif_reference_cgal INTERFACE MOTIF_HAVE_CGAL)
   endif()
+  # GSL's natural cubic spline (Debian's libgsl-dev): the oracle of the minimum-acceleration spline.
+  motif_optional(motif_reference_gsl gsl/gsl_spline.h gsl "the swing spline is not compared with GSL")
+  if(TARGET motif_reference_gsl)
+    find_library(motif_reference_gslcblas_LIBRARY gslcblas)
+    target_link_libraries(motif_reference_gsl INTERFACE ${motif_reference_gslcblas_LIBRARY})
+    target_compile_definitions(motif_reference_gsl INTERFACE MOTIF_HAVE_GSL)
+  endif()
 endif()
 
 install(TARGETS motif EXPORT motifTargets)

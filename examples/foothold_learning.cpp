@@ -323,13 +323,23 @@ struct Fitted {
   Eigen::VectorXd scale;
   double seconds = 0.0;
   double cv_pair_error = 0.0, cv_top1 = 0.0;
+  bool folds_by_course = false;
 };
 
 // Demonstrations restricted to `cols`, each column divided by its sd over the training
-// candidates (weights mapped back); lambda by cross-validation with folds by demonstration.
-Fitted fit_model(const std::vector<motif::FootholdDemonstration>& full, const std::vector<Index>& cols, Index width) {
+// candidates (weights mapped back); lambda by cross-validation with folds by course (course
+// c in fold c mod folds): successive demonstrations on one course see the same terrain, so
+// folds by demonstration would let a fold's terrain leak into its training folds. Where a
+// fold would be empty (a few demonstrations), folds by demonstration.
+Fitted fit_model(const std::vector<motif::FootholdDemonstration>& full, const std::vector<int>& course,
+                 const std::vector<Index>& cols, Index width) {
   const auto t0 = std::chrono::steady_clock::now();
   Fitted out;
+  std::vector<int> fold_of;
+  for (int c : course) fold_of.push_back(c % folds);
+  for (int k = 0; k < folds; ++k)
+    if (std::find(fold_of.begin(), fold_of.end(), k) == fold_of.end()) fold_of.clear();
+  out.folds_by_course = !fold_of.empty();
   const Index f = static_cast<Index>(cols.size());
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(f), sq = Eigen::VectorXd::Zero(f);
   double rows = 0;
@@ -357,7 +367,7 @@ Fitted fit_model(const std::vector<motif::FootholdDemonstration>& full, const st
   }
   motif::OwlqnParameters solver;
   solver.tolerance = 1e-7;
-  out.cv = motif::cross_validate_ranking(demos, folds, solver, 64.0, 1.0 / 256.0);
+  out.cv = motif::cross_validate_ranking(demos, folds, solver, 64.0, 1.0 / 256.0, fold_of);
   out.weights = Eigen::VectorXd::Zero(width);
   for (Index j = 0; j < f; ++j) out.weights(cols[static_cast<std::size_t>(j)]) = out.cv.fit.weights(j) / out.scale(j);
   const std::size_t best = static_cast<std::size_t>(
@@ -653,12 +663,13 @@ int main(int argc, char** argv) {
     for (int pair = 0; pair < 2; ++pair) {
       const bool front = pair == 0;
       std::vector<motif::FootholdDemonstration> tr, te;
+      std::vector<int> tr_course;
       std::vector<const Choice*> te_choice;
       for (const auto& d : train)
-        if (is_front(d.choice->swing) == front) tr.push_back(d.d);
+        if (is_front(d.choice->swing) == front) tr.push_back(d.d), tr_course.push_back(d.choice->course);
       for (const auto& d : test)
         if (is_front(d.choice->swing) == front) te.push_back(d.d), te_choice.push_back(d.choice);
-      const Fitted fit = fit_model(tr, cols, layout.size());
+      const Fitted fit = fit_model(tr, tr_course, cols, layout.size());
       weights[m.name][front ? "front" : "hind"] = fit.weights;
       const HeldOut h = held_out_quality(te, te_choice, fit.weights);
       pooled.top1 += h.top1 * h.demonstrations;
@@ -682,8 +693,9 @@ int main(int argc, char** argv) {
            << "\": {\"demonstrations\": " << tr.size() << ", \"lambda\": " << fit.cv.lambda
            << ", \"cv_pair_error\": " << fit.cv_pair_error << ", \"cv_top1\": " << fit.cv_top1
            << ", \"templates_kept\": [" << kept[0] << ", " << kept[1] << ", " << kept[2]
-           << "], \"features_kept\": " << features_kept << ", \"fit_seconds\": " << fit.seconds
-           << ",\n        \"lambdas\": ";
+           << "], \"features_kept\": " << features_kept << ", \"fit_seconds\": " << fit.seconds << ", \"cv_folds\": \""
+           << (fit.folds_by_course ? "by course" : "by demonstration") << "\""
+           << ", \"refit_iterations\": " << fit.cv.fit.iterations << ",\n        \"lambdas\": ";
       write_array(json, fit.cv.lambdas);
       json << ", \"cv_held_out_loss\": ";
       write_array(json, fit.cv.held_out_loss);
@@ -708,15 +720,16 @@ int main(int argc, char** argv) {
       for (int pair = 0; pair < 2; ++pair) {
         const bool front = pair == 0;
         std::vector<motif::FootholdDemonstration> tr, te;
+        std::vector<int> tr_course;
         std::vector<const Choice*> te_choice;
         for (int i = 0; i < n; ++i) {
           const auto& d = train[curve_order[static_cast<std::size_t>(i)]];
-          if (is_front(d.choice->swing) == front) tr.push_back(d.d);
+          if (is_front(d.choice->swing) == front) tr.push_back(d.d), tr_course.push_back(d.choice->course);
         }
         for (const auto& d : test)
           if (is_front(d.choice->swing) == front) te.push_back(d.d), te_choice.push_back(d.choice);
         if (static_cast<int>(tr.size()) < folds) continue;
-        const Fitted fit = fit_model(tr, cols, layout.size());
+        const Fitted fit = fit_model(tr, tr_course, cols, layout.size());
         const HeldOut h = held_out_quality(te, te_choice, fit.weights);
         pooled_n.top1 += h.top1 * h.demonstrations;
         pooled_n.demonstrations += h.demonstrations;

@@ -151,6 +151,47 @@ TEST(FootholdRanking, FoldsAreWholeDemonstrations) {
   EXPECT_DOUBLE_EQ(cv.lambdas.front(), 8.0);
 }
 
+// Grouped folds: demonstrations sharing a group (a course) stay in one fold; the first
+// lambda's held-out loss equals fold fits made here by hand on the groups; fold_of = d mod
+// folds is the default exactly.
+TEST(FootholdRanking, GroupedFoldsKeepGroupsTogether) {
+  const auto demos = demos_of(w_true, 30, 7, 1.0, 9);
+  const int folds = 3;
+  std::vector<int> fold_of;
+  for (std::size_t d = 0; d < demos.size(); ++d) fold_of.push_back(static_cast<int>(d / 10));  // groups of 10
+  const motif::RankingCrossValidation cv = motif::cross_validate_ranking(demos, folds, {}, 8.0, 1.0, fold_of);
+  double held_out = 0.0;
+  for (int k = 0; k < folds; ++k) {
+    std::vector<motif::FootholdDemonstration> train, test;
+    for (std::size_t d = 0; d < demos.size(); ++d) (fold_of[d] == k ? test : train).push_back(demos[d]);
+    held_out += motif::ranking_loss(test, motif::fit_ranking(train, 8.0).weights);
+  }
+  EXPECT_NEAR(cv.held_out_loss.front(), held_out, 1e-9 * held_out);
+  std::vector<int> modulo;
+  for (std::size_t d = 0; d < demos.size(); ++d) modulo.push_back(static_cast<int>(d % folds));
+  const auto a = motif::cross_validate_ranking(demos, folds, {}, 8.0, 1.0 / 8.0);
+  const auto b = motif::cross_validate_ranking(demos, folds, {}, 8.0, 1.0 / 8.0, modulo);
+  EXPECT_EQ(a.held_out_loss, b.held_out_loss);
+  EXPECT_EQ(a.fit.weights, b.fit.weights);
+  // Bad groupings.
+  EXPECT_NE(motif::test::message_of([&] {
+              motif::cross_validate_ranking(demos, folds, {}, 8.0, 1.0, {0, 1, 2});
+            }).find("fold_of"),
+            std::string::npos);
+  std::vector<int> empty_fold(demos.size(), 0);
+  empty_fold[0] = 2;
+  EXPECT_NE(motif::test::message_of([&] {
+              motif::cross_validate_ranking(demos, folds, {}, 8.0, 1.0, empty_fold);
+            }).find("fold 1 empty"),
+            std::string::npos);
+  std::vector<int> outside = fold_of;
+  outside[4] = 3;
+  EXPECT_NE(motif::test::message_of([&] {
+              motif::cross_validate_ranking(demos, folds, {}, 8.0, 1.0, outside);
+            }).find("fold_of"),
+            std::string::npos);
+}
+
 TEST(FootholdRanking, QualityByHand) {
   std::vector<motif::FootholdDemonstration> demos(2);
   demos[0].candidates = (Eigen::MatrixXd(3, 1) << 1.0, 3.0, 2.0).finished();

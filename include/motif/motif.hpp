@@ -32,6 +32,7 @@
 #include "motif/locomotion/foothold_features.hpp"
 #include "motif/locomotion/foothold_ranking.hpp"
 #include "motif/locomotion/pose_features.hpp"
+#include "motif/locomotion/swing_trajectory.hpp"
 #include "motif/locomotion/terrain_templates.hpp"
 #include "motif/optim/graph_search.hpp"
 #include "motif/optim/lambda_search.hpp"

@@ -183,16 +183,19 @@ struct RankingCrossValidation {
   RankingFit fit;                                          ///< on all demonstrations with lambda * folds / (folds - 1)
 };
 
-/// lambda by `folds`-fold cross-validation, demonstration d in fold d mod folds (a
-/// demonstration's pairs never straddle folds), on the seed's path (halving from `largest`,
+/// lambda by `folds`-fold cross-validation, demonstration d in fold d mod folds or
+/// fold_of[d] (a demonstration's pairs never straddle folds; grouped folds keep, say, a
+/// terrain's demonstrations together), on the seed's path (halving from `largest`,
 /// stopped once the held-out loss rises), then a refit on everything with lambda_best *
 /// folds / (folds - 1), started from the folds' mean weights at lambda_best.
 inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdDemonstration>& demos, int folds = 5,
                                                      const OwlqnParameters& solver = {}, double largest = 256.0,
-                                                     double smallest = 1.0 / 1024.0) {
+                                                     double smallest = 1.0 / 1024.0,
+                                                     const std::vector<int>& fold_of = {}) {
   constexpr std::string_view where = "motif::cross_validate_ranking";
   detail::check_demonstrations(where, demos);
   detail::check_lambda_search(where, demos.size(), folds, largest, smallest);
+  detail::check_folds(where, fold_of, demos.size(), folds);
   const Index f = demos.front().candidates.cols();
   RankingCrossValidation cv;
   const Index n = detail::largest_candidate_set(demos);
@@ -229,7 +232,7 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
         const double loss = detail::ranking_loss(demos, fit.weights, nullptr, test, scores, u);
         return std::pair{std::move(fit.weights), loss};
       },
-      cv.lambdas, cv.held_out_loss, cv.lambda, &refit_start);
+      cv.lambdas, cv.held_out_loss, cv.lambda, &refit_start, fold_of);
   close_lambda();
   const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
   cv.fit = detail::fit_ranking_subset(demos, refit, solver, refit_start, [](std::size_t) { return true; });

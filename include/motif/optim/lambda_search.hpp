@@ -38,24 +38,42 @@ inline void check_lambda_search(std::string_view where, std::size_t examples, in
   if (smallest > largest) fail_argument(where, "smallest", "exceeds largest");
 }
 
+// Grouped folds: one per example, each in [0, folds), every fold used.
+inline void check_folds(std::string_view where, const std::vector<int>& fold_of, std::size_t examples, int folds) {
+  if (fold_of.empty()) return;
+  require_size(where, "fold_of", static_cast<Index>(fold_of.size()), static_cast<Index>(examples));
+  std::vector<char> used(static_cast<std::size_t>(folds), 0);
+  for (int f : fold_of) {
+    if (f < 0 || f >= folds)
+      fail_argument(where, "fold_of", "holds fold " + describe(f) + " outside [0, " + describe(folds) + ")");
+    used[static_cast<std::size_t>(f)] = 1;
+  }
+  for (int f = 0; f < folds; ++f)
+    if (!used[static_cast<std::size_t>(f)]) fail_argument(where, "fold_of", "leaves fold " + describe(f) + " empty");
+}
+
 // The seed's lambda search, for any L1-regularised fit: lambda from `largest` down to
 // `smallest` (halving), fold of example i = i mod folds, each fold's fit warm-started from its
 // fit at the previous lambda; stops once the held-out loss rises (the largest lambda of the
 // lowest loss wins ties). `fit_fold(lambda, warm, train, test)` returns {weights, held-out
 // loss}; a Loss is anything ordered by < that sums with += from Loss{} (a double, or a
 // lexicographic pair). `best_mean`, if given, gets the mean of the folds' weights at the best
-// lambda: a warm start for the refit on all examples.
+// lambda: a warm start for the refit on all examples. `fold_of`, if not empty, gives each
+// example's fold instead of i mod folds (grouped folds: examples that share a source, such
+// as demonstrations on one terrain, kept together; check_folds validates it).
 template <class Loss, class FitFold>
 void search_lambda(int folds, double largest, double smallest, Index features, FitFold&& fit_fold,
                    std::vector<double>& lambdas, std::vector<Loss>& held_out_loss, double& best_lambda,
-                   Eigen::VectorXd* best_mean = nullptr) {
+                   Eigen::VectorXd* best_mean = nullptr, const std::vector<int>& fold_of = {}) {
   std::vector<Eigen::VectorXd> warm(static_cast<std::size_t>(folds), Eigen::VectorXd::Zero(features));
   std::size_t best = 0;
   best_lambda = largest;
   for (double lambda = largest; lambda >= smallest * (1.0 - 1e-12); lambda *= 0.5) {
     Loss held_out{};
     for (int k = 0; k < folds; ++k) {
-      const auto train = [&](std::size_t i) { return static_cast<int>(i % static_cast<std::size_t>(folds)) != k; };
+      const auto train = [&](std::size_t i) {
+        return (fold_of.empty() ? static_cast<int>(i % static_cast<std::size_t>(folds)) : fold_of[i]) != k;
+      };
       const auto test = [&](std::size_t i) { return !train(i); };
       auto [weights, loss] = fit_fold(lambda, warm[static_cast<std::size_t>(k)], train, test);
       warm[static_cast<std::size_t>(k)] = std::move(weights);

@@ -1,5 +1,5 @@
 # One benchmark binary; the robot benchmarks join it when Orocos KDL (their baseline) exists.
-set(motif_bench_sources bench_stomp.cpp bench_geometry.cpp bench_pi2.cpp bench_owlqn.cpp bench_irl.cpp bench_locomotion.cpp)
+set(motif_bench_sources bench_stomp.cpp bench_geometry.cpp bench_pi2.cpp bench_owlqn.cpp bench_irl.cpp bench_locomotion.cpp bench_planning.cpp)
 find_package(orocos_kdl QUIET)
 if(orocos_kdl_FOUND)
   list(APPEND motif_bench_sources bench_robot.cpp)
@@ -26,7 +26,7 @@ endif()
 
 # OWL-QN's baselines, when installed: libLBFGS (the same algorithm) and liblinear.
 target_include_directories(motif_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-foreach(ref motif_reference_lbfgs motif_reference_liblinear)
+foreach(ref motif_reference_lbfgs motif_reference_liblinear motif_reference_cgal)
   if(TARGET ${ref})
     target_link_libraries(motif_bench PRIVATE ${ref})
   endif()

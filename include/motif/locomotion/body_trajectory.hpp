@@ -230,11 +230,20 @@ inline const Eigen::Matrix<double, 6, 6>& hermite_acceleration_gram() {
 /// first phase's first sample is the start's own ZMP and is left out). A triangle whose
 /// in-radius is below the margin, or a start too close to an edge, gives Infeasible.
 /// `warm`: a previous result's active set.
-inline BodyTrajectoryResult plan_body_trajectory(const PlanarState& start, const std::vector<SupportPhase>& phases,
-                                                 const BodyTrajectoryParameters& params = {},
-                                                 const std::vector<Index>& warm = {}) {
+namespace detail {
+
+// The body trajectory's QP: minimise 1/2 x'Hx + g'x + constant subject to C x <= d, x the
+// knot states (knot k >= 1, axis a, derivative j) at var(k, a, j), scaled (p, v tref, a tref^2).
+struct BodyQp {
+  Eigen::MatrixXd H, C;
+  Eigen::VectorXd g, d;
+  double constant = 0.0, tref = 0.0, zmp_factor = 0.0;
+  static Index var(Index k, int a, int j) { return ((k - 1) * 2 + a) * 3 + j; }
+};
+
+inline BodyQp body_trajectory_qp(const PlanarState& start, const std::vector<SupportPhase>& phases,
+                                 const BodyTrajectoryParameters& params) {
   constexpr std::string_view where = "motif::plan_body_trajectory";
-  const auto t0 = std::chrono::steady_clock::now();
   params.validate(where);
   if (phases.empty()) detail::fail_argument(where, "phases", "is empty");
   detail::require_finite(where, "start.position", start.position);
@@ -249,7 +258,7 @@ inline BodyTrajectoryResult plan_body_trajectory(const PlanarState& start, const
   const Index P = static_cast<Index>(phases.size()), n = 6 * P, M = params.samples_per_phase;
   const double f = params.com_height / params.gravity;
   // Variable (knot k >= 1, axis a, derivative j): (p, v tref, a tref^2).
-  const auto var = [](Index k, int a, int j) { return ((k - 1) * 2 + a) * 3 + j; };
+  const auto var = &BodyQp::var;
   const std::array<Eigen::Vector2d, 3> start_y = {start.position, start.velocity * tref,
                                                   start.acceleration * tref * tref};
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
@@ -324,11 +333,32 @@ inline BodyTrajectoryResult plan_body_trajectory(const PlanarState& start, const
       }
     }
   }
+  BodyQp qp;
+  qp.H = std::move(H);
+  qp.g = std::move(g);
+  qp.C = std::move(C);
+  qp.d = std::move(d);
+  qp.constant = constant;
+  qp.tref = tref;
+  qp.zmp_factor = f;
+  return qp;
+}
+
+}  // namespace detail
+
+inline BodyTrajectoryResult plan_body_trajectory(const PlanarState& start, const std::vector<SupportPhase>& phases,
+                                                 const BodyTrajectoryParameters& params = {},
+                                                 const std::vector<Index>& warm = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const detail::BodyQp qp = detail::body_trajectory_qp(start, phases, params);
+  const auto var = &detail::BodyQp::var;
+  const Index P = static_cast<Index>(phases.size()), n = qp.H.rows();
+  const double tref = qp.tref;
   BodyTrajectoryResult res;
   res.variables = n;
-  res.constraints = rows;
-  QpSolver qp(H);
-  const QpResult sol = qp.solve(g, Eigen::MatrixXd(0, n), Eigen::VectorXd(0), C, d, params.qp, warm);
+  res.constraints = qp.C.rows();
+  QpSolver solver(qp.H);
+  const QpResult sol = solver.solve(qp.g, Eigen::MatrixXd(0, n), Eigen::VectorXd(0), qp.C, qp.d, params.qp, warm);
   res.status = sol.status;
   res.qp_iterations = sol.iterations;
   res.active = sol.active;
@@ -343,8 +373,8 @@ inline BodyTrajectoryResult plan_body_trajectory(const PlanarState& start, const
       }
     std::vector<double> durations;
     for (const auto& ph : phases) durations.push_back(ph.duration);
-    res.trajectory = BodyTrajectory(std::move(knots), std::move(durations), f);
-    res.cost = 0.5 * sol.x.dot(H * sol.x) + g.dot(sol.x) + constant;
+    res.trajectory = BodyTrajectory(std::move(knots), std::move(durations), qp.zmp_factor);
+    res.cost = 0.5 * sol.x.dot(qp.H * sol.x) + qp.g.dot(sol.x) + qp.constant;
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -28,6 +28,7 @@
 #include "motif/irl/path_integral_irl.hpp"
 #include "motif/irl/pi_opt.hpp"
 #include "motif/irl/relative_entropy_irl.hpp"
+#include "motif/locomotion/body_path.hpp"
 #include "motif/locomotion/body_trajectory.hpp"
 #include "motif/locomotion/foothold_features.hpp"
 #include "motif/locomotion/foothold_ranking.hpp"

@@ -6,6 +6,7 @@
 
 #include <motif/core/random.hpp>
 #include <motif/geometry/terrain.hpp>
+#include <motif/locomotion/body_path.hpp>
 #include <motif/locomotion/body_trajectory.hpp>
 #include <motif/locomotion/swing_trajectory.hpp>
 #include <motif/optim/graph_search.hpp>
@@ -189,5 +190,44 @@ void InitialSwing(benchmark::State& state) {
   }
 }
 BENCHMARK(InitialSwing)->Unit(benchmark::kMicrosecond);
+
+// The body path's per-trial work on a rough course (0.61 x 2.44 m: flat, rocks, rocks, flat)
+// with the hand-tuned scorer: the reward map at 1 cm (four legs, 27 terrain features each)
+// and the path itself (cell rewards, Dijkstra from the goal).
+const motif::HeightMap& course() {
+  static const motif::HeightMap map = [] {
+    motif::TerrainScene s;
+    motif::Xoshiro256 rng(4);
+    for (int m = 0; m < 4; ++m) {
+      const Eigen::AlignedBox2d region(Eigen::Vector2d(0.61 * m, -0.305), Eigen::Vector2d(0.61 * (m + 1), 0.305));
+      if (m == 0 || m == 3)
+        motif::add_board(s, region);
+      else
+        motif::add_rock_field(s, region, {}, rng);
+    }
+    return motif::rasterise(s, Eigen::AlignedBox2d(Eigen::Vector2d(0.0, -0.305), Eigen::Vector2d(2.44, 0.305)), 0.001);
+  }();
+  return map;
+}
+const Eigen::AlignedBox2d course_area(Eigen::Vector2d(0.0, -0.305), Eigen::Vector2d(2.44, 0.305));
+
+void CourseRewardMap(benchmark::State& state) {
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(motif::foothold_reward_map(scorer, course(), course_area, 0.01).reward[0](100, 30));
+}
+BENCHMARK(CourseRewardMap)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void CourseBodyPath(benchmark::State& state) {
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
+  const auto rewards = motif::foothold_reward_map(scorer, course(), course_area, 0.01);
+  const motif::LittleDog dog = motif::robots::littledog();
+  for (auto _ : state) {
+    const auto p = motif::plan_body_path(dog, rewards, {0.25, 0.0}, {2.2, 0.0});
+    if (p.status != motif::Status::Converged) state.SkipWithError("no path");
+    benchmark::DoNotOptimize(p.path.size());
+  }
+}
+BENCHMARK(CourseBodyPath)->Unit(benchmark::kMillisecond);
 
 }  // namespace

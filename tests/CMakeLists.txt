@@ -21,6 +21,7 @@ motif_test(test_locomotion test_terrain_templates.cpp test_foothold_ranking.cpp 
 motif_test(test_body_trajectory test_body_trajectory.cpp)
 motif_test(test_swing_trajectory test_swing_trajectory.cpp)
 motif_test(test_body_path test_body_path.cpp)
+motif_test(test_footstep_planner test_footstep_planner.cpp)
 motif_test(test_arm_costs test_arm_costs.cpp)
 motif_test(test_arm_planner test_arm_planner.cpp)
 motif_test(test_robot_models test_robot_models.cpp)

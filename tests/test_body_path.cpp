@@ -17,7 +17,7 @@ struct BlockScorer {
   }
 };
 static_assert(motif::TerrainFootholdScorer<BlockScorer>);
-static_assert(motif::TerrainFootholdScorer<motif::LinearTerrainScorer>);
+static_assert(motif::TerrainFootholdScorer<motif::LinearFootholdScorer>);
 
 motif::HeightMap flat_map(const Eigen::AlignedBox2d& area) {
   motif::TerrainScene flat;
@@ -86,7 +86,7 @@ TEST(BodyPath, DetoursAroundABadRegionAndDescendsTheValueFunction) {
 }
 
 TEST(BodyPath, HandTunedScorerOnPlanes) {
-  const auto scorer = motif::LinearTerrainScorer::hand_tuned();
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
   const auto map = flat_map(area);
   EXPECT_NEAR(scorer.terrain_reward(map, Leg::LeftFront, {0.5, 0.0}, 0.0), 0.0, 1e-9);
   // A 20% slope: -10 per unit tangent on the downhill-or-uphill half at each scale.

@@ -32,6 +32,8 @@
 #include "motif/locomotion/body_trajectory.hpp"
 #include "motif/locomotion/foothold_features.hpp"
 #include "motif/locomotion/foothold_ranking.hpp"
+#include "motif/locomotion/foothold_scorer.hpp"
+#include "motif/locomotion/footstep_planner.hpp"
 #include "motif/locomotion/pose_features.hpp"
 #include "motif/locomotion/swing_trajectory.hpp"
 #include "motif/locomotion/terrain_templates.hpp"

@@ -4,9 +4,7 @@
 // leg's nominal stance position, and Dijkstra from the goal gives the value function and the
 // path. The footstep planner is biased towards the path.
 //
-// Foothold scorers plug in through `TerrainFootholdScorer`: the learned model (a linear
-// reward over the terrain features and templates), the expert of the foothold experiment, or
-// the hand-tuned baseline here (`LinearTerrainScorer::hand_tuned`).
+// Foothold scorers plug in through `TerrainFootholdScorer` (locomotion/foothold_scorer.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -24,65 +22,10 @@
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
 #include "motif/geometry/height_map.hpp"
-#include "motif/locomotion/foothold_features.hpp"
+#include "motif/locomotion/foothold_scorer.hpp"
 #include "motif/optim/graph_search.hpp"
 
 namespace motif {
-
-/// The terrain part of a foothold's reward: leg `leg`'s foot at `xy` on `map`, the body
-/// facing `heading`; not finite where it cannot be scored (e.g. the patch leaves the map).
-template <class S>
-concept TerrainFootholdScorer = requires(const S& s, const HeightMap& map, Leg leg, const Eigen::Vector2d& xy,
-                                         double heading) {
-  { s.terrain_reward(map, leg, xy, heading) } -> std::convertible_to<double>;
-};
-
-/// A linear reward over a foothold's terrain features and templates (FootholdLayout's
-/// columns from `terrain` on; the pose columns are ignored), front and hind weights apart:
-/// the learned model's terrain part.
-class LinearTerrainScorer {
- public:
-  LinearTerrainScorer(FootholdScales scales, TemplateLibrary library, Eigen::VectorXd front, Eigen::VectorXd hind)
-      : scales_(std::move(scales)), lib_(std::move(library)), front_(std::move(front)), hind_(std::move(hind)) {
-    constexpr std::string_view where = "motif::LinearTerrainScorer";
-    const Index n = layout_of(lib_).size();
-    detail::require_size(where, "front", front_.size(), n);
-    detail::require_size(where, "hind", hind_.size(), n);
-    detail::require_finite(where, "front", front_);
-    detail::require_finite(where, "hind", hind_);
-    row_.resize(n);
-  }
-
-  /// The hand-tuned baseline: no templates; "flatter is better" at all three scales: -10 per
-  /// unit of slope (tangent), -0.05 per 1/m of curvature, -100 per metre of roughness, so a
-  /// 10% slope, a curvature of 20 /m and 1 cm of roughness cost about 1 each.
-  static LinearTerrainScorer hand_tuned(const FootholdScales& scales = {}) {
-    const FootholdLayout layout = layout_of(TemplateLibrary{});
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(layout.size());
-    for (Index s = 0; s < 3; ++s) {
-      const Index at = FootholdLayout::terrain + 9 * s;
-      w.segment(at, 4).setConstant(-10.0);      // slopes (tangent)
-      w.segment(at + 4, 4).setConstant(-0.05);  // curvatures (1/m)
-      w(at + 8) = -100.0;                       // roughness (m)
-    }
-    return LinearTerrainScorer(scales, TemplateLibrary{}, w, w);
-  }
-
-  double terrain_reward(const HeightMap& map, Leg leg, const Eigen::Vector2d& xy, double heading) const {
-    FootholdPatches p;
-    if (!sample_patches(scales_, map, xy, heading, LittleDog::left(leg) < 0.0, p))
-      return -std::numeric_limits<double>::infinity();
-    row_.setZero();
-    terrain_and_template_features(scales_, lib_, p, row_);
-    return (LittleDog::front(leg) > 0.0 ? front_ : hind_).dot(row_);
-  }
-
- private:
-  FootholdScales scales_;
-  TemplateLibrary lib_;
-  Eigen::VectorXd front_, hind_;
-  mutable Eigen::VectorXd row_;  // scratch (a scorer is used by one thread)
-};
 
 /// Terrain-only foothold rewards per leg on a grid: reward[leg](i, j) at origin +
 /// resolution (i, j); -infinity where unscorable.

@@ -1,0 +1,150 @@
+// The seed's footstep planner (sec 5.3.3), greedy: in the fixed gait order LH, LF, RH, RF,
+// the next four footholds one after another, each the best candidate of its step (the
+// coarse pose finder and the candidate features of foothold_features.hpp, rated by a
+// `FootholdScorer`), biased towards the body path (the value function at the candidate's
+// body position) and towards the previous plan's foothold for that leg (a planner replanning
+// every step should not oscillate).
+#pragma once
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "motif/core/check.hpp"
+#include "motif/core/status.hpp"
+#include "motif/core/types.hpp"
+#include "motif/locomotion/body_path.hpp"
+#include "motif/locomotion/foothold_features.hpp"
+#include "motif/locomotion/foothold_scorer.hpp"
+
+namespace motif {
+
+/// The feet's horizontal centroid (where the pose finder puts the body).
+inline Eigen::Vector2d feet_centroid(const FootSet& feet) noexcept {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& f : feet) c += 0.25 * f.head<2>();
+  return c;
+}
+
+/// The feet at the nominal stance with the body centre over `body` (heading `heading`), on
+/// the map: where a walk starts.
+inline FootSet stance_footholds(const LittleDog& dog, const HeightMap& map, const Eigen::Vector2d& body,
+                                double heading = 0.0) {
+  const double c = std::cos(heading), s = std::sin(heading);
+  FootSet f;
+  for (Leg l : robots::all_legs) {
+    const Eigen::Vector3d p = dog.foot_position(l, dog.stance(l));
+    const Eigen::Vector2d xy = body + Eigen::Vector2d(c * p.x() - s * p.y(), s * p.x() + c * p.y());
+    f[static_cast<std::size_t>(l)] = Eigen::Vector3d(xy.x(), xy.y(), map.height(xy));
+  }
+  return f;
+}
+
+struct FootstepParameters {
+  int steps = 4;                   ///< footholds planned ahead
+  CandidateGrid grid{};            ///< candidates around each swinging foot
+  PoseFinderParameters pose{};     ///< the coarse pose finder's
+  double path_weight = 1.0;        ///< reward per unit of body-path value gained by the step
+  double previous_weight = 500.0;  ///< cost per m^2 away from the previous plan's foothold for that step
+
+  void validate(std::string_view where) const {
+    detail::require_at_least(where, "params.steps", steps, 1);
+    grid.validate(where);
+    detail::require_non_negative(where, "params.path_weight", path_weight);
+    detail::require_non_negative(where, "params.previous_weight", previous_weight);
+  }
+};
+
+struct PlannedStep {
+  Leg leg = Leg::LeftHind;
+  Eigen::Vector3d foothold = Eigen::Vector3d::Zero();
+  BodyPose pose{};      ///< the coarse pose with the foot there
+  double reward = 0.0;  ///< the scorer's
+  double score = 0.0;   ///< reward plus the biases: what the planner maximised
+  int candidates = 0, unreachable = 0, off_map = 0;
+};
+
+struct FootstepPlan {
+  /// Converged, or Infeasible when some step had no candidate (`steps` holds those before it).
+  Status status = Status::NotRun;
+  std::vector<PlannedStep> steps;
+  FootSet feet_after{};  ///< the feet after the last planned step
+  double seconds = 0.0;
+};
+
+/// The next params.steps footholds from `feet`, `first` swinging first. `path` (optional)
+/// biases towards the body path; `previous` (optional) towards the last plan's footholds,
+/// step by step from its second (the first has been executed).
+template <FootholdScorer S>
+FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S& scorer, const FootSet& feet, Leg first,
+                            double heading, const BodyPath* path = nullptr, const FootstepPlan* previous = nullptr,
+                            const FootstepParameters& params = {}) {
+  constexpr std::string_view where = "motif::plan_footsteps";
+  const auto t0 = std::chrono::steady_clock::now();
+  params.validate(where);
+  detail::check_feet(where, feet);
+  if (!std::isfinite(heading)) detail::fail_argument(where, "heading", "must be finite");
+  FootstepPlan plan;
+  FootSet now = feet;
+  Leg leg = first;
+  for (int k = 0; k < params.steps; ++k) {
+    const CandidateSet set =
+        foothold_candidates(dog, map, now, leg, heading, scorer.scales(), scorer.library(), params.grid, params.pose);
+    const std::size_t li = static_cast<std::size_t>(leg);
+    // The previous plan's foothold for this step (its step k + 1), if it is for this leg.
+    const Eigen::Vector3d* before = nullptr;
+    if (previous && static_cast<std::size_t>(k + 1) < previous->steps.size() &&
+        previous->steps[static_cast<std::size_t>(k + 1)].leg == leg)
+      before = &previous->steps[static_cast<std::size_t>(k + 1)].foothold;
+    const double value_now = path ? path->value(feet_centroid(now)) : 0.0;
+    Index best = -1;
+    double best_score = -std::numeric_limits<double>::infinity(), best_reward = 0.0;
+    for (Index i = 0; i < static_cast<Index>(set.positions.size()); ++i) {
+      const FootholdContext c{map,
+                              now,
+                              leg,
+                              set.positions[static_cast<std::size_t>(i)],
+                              set.poses[static_cast<std::size_t>(i)],
+                              set.features.row(i),
+                              heading};
+      const double reward = static_cast<double>(scorer.reward(c));
+      double score = reward;
+      if (path && params.path_weight > 0.0) {
+        FootSet after = now;
+        after[li] = set.positions[static_cast<std::size_t>(i)];
+        const double v = path->value(feet_centroid(after));
+        if (!std::isfinite(v)) continue;  // off the body path's reachable cells
+        if (std::isfinite(value_now)) score += params.path_weight * (value_now - v);
+      }
+      if (before)
+        score -= params.previous_weight * (set.positions[static_cast<std::size_t>(i)] - *before).squaredNorm();
+      if (score > best_score) best_score = score, best_reward = reward, best = i;
+    }
+    if (best < 0) {
+      plan.status = Status::Infeasible;
+      break;
+    }
+    PlannedStep step;
+    step.leg = leg;
+    step.foothold = set.positions[static_cast<std::size_t>(best)];
+    step.pose = set.poses[static_cast<std::size_t>(best)];
+    step.reward = best_reward;
+    step.score = best_score;
+    step.candidates = static_cast<int>(set.positions.size());
+    step.unreachable = set.unreachable;
+    step.off_map = set.off_map;
+    plan.steps.push_back(step);
+    now[li] = step.foothold;
+    leg = next_in_gait(leg);
+  }
+  if (plan.status == Status::NotRun) plan.status = Status::Converged;
+  plan.feet_after = now;
+  plan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+}  // namespace motif

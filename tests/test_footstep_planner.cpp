@@ -1,0 +1,127 @@
+// The greedy footstep planner (locomotion/footstep_planner.hpp): each step the argmax of its
+// candidates' scores (recomputed here), the gait order, progress on flat ground, the pull of
+// the previous plan and of the body path, bad input.
+#include <gtest/gtest.h>
+
+#include <motif/core/random.hpp>
+#include <motif/geometry/terrain.hpp>
+#include <motif/locomotion/footstep_planner.hpp>
+
+namespace {
+
+using motif::Index;
+using motif::Leg;
+
+const Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(1.2, 0.3));
+
+motif::HeightMap rough_map() {
+  motif::TerrainScene s;
+  motif::Xoshiro256 rng(9);
+  motif::add_board(s, Eigen::AlignedBox2d(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(0.3, 0.3)));
+  motif::add_rock_field(s, Eigen::AlignedBox2d(Eigen::Vector2d(0.3, -0.3), Eigen::Vector2d(1.2, 0.3)), {}, rng);
+  return motif::rasterise(s, area, 0.002);
+}
+
+TEST(FootstepPlanner, EachStepIsItsCandidatesArgmax) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  const motif::HeightMap map = rough_map();
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
+  const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
+  const auto plan = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0);
+  ASSERT_EQ(plan.status, motif::Status::Converged);
+  ASSERT_EQ(plan.steps.size(), 4u);
+  const Leg order[4] = {Leg::LeftHind, Leg::LeftFront, Leg::RightHind, Leg::RightFront};
+  motif::FootSet now = feet;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto& s = plan.steps[k];
+    EXPECT_EQ(s.leg, order[k]);
+    // Brute force over the same candidate set.
+    const auto set = motif::foothold_candidates(dog, map, now, s.leg, 0.0, scorer.scales(), scorer.library());
+    ASSERT_GT(set.positions.size(), 0u);
+    double best = -std::numeric_limits<double>::infinity();
+    Eigen::Vector3d at = Eigen::Vector3d::Zero();
+    for (Index i = 0; i < static_cast<Index>(set.positions.size()); ++i) {
+      const double r = set.features.row(i).dot(scorer.weights(s.leg));
+      if (r > best) best = r, at = set.positions[std::size_t(i)];
+    }
+    EXPECT_DOUBLE_EQ(s.reward, best);
+    EXPECT_LE((s.foothold - at).norm(), 1e-12);
+    EXPECT_EQ(s.candidates, static_cast<int>(set.positions.size()));
+    // A step forward, on the terrain.
+    EXPECT_GT(s.foothold.x(), now[static_cast<std::size_t>(s.leg)].x());
+    EXPECT_NEAR(s.foothold.z(), map.height(s.foothold.head<2>()), 1e-12);
+    now[static_cast<std::size_t>(s.leg)] = s.foothold;
+  }
+  for (int l = 0; l < 4; ++l) EXPECT_LE((plan.feet_after[std::size_t(l)] - now[std::size_t(l)]).norm(), 1e-12);
+}
+
+TEST(FootstepPlanner, PreviousPlanAndBodyPathPull) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  const motif::HeightMap map = rough_map();
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
+  const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
+  const auto first = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0);
+  ASSERT_EQ(first.status, motif::Status::Converged);
+  // Execute its first step; a replan with a strong pull keeps the rest of the old plan.
+  motif::FootSet moved = feet;
+  moved[static_cast<std::size_t>(first.steps[0].leg)] = first.steps[0].foothold;
+  motif::FootstepParameters sticky;
+  sticky.previous_weight = 1e6;
+  const auto again = motif::plan_footsteps(dog, map, scorer, moved, Leg::LeftFront, 0.0, nullptr, &first, sticky);
+  ASSERT_EQ(again.status, motif::Status::Converged);
+  for (std::size_t k = 0; k + 1 < first.steps.size(); ++k)
+    EXPECT_LE((again.steps[k].foothold - first.steps[k + 1].foothold).norm(), 1e-12) << k;
+  // A body path that only reaches a corridor at y > 0.1 (other cells unscorable) pulls the
+  // body there: every foot centroid the plan passes stays on reachable cells.
+  struct Corridor {
+    double terrain_reward(const motif::HeightMap&, Leg, const Eigen::Vector2d& xy, double) const {
+      return xy.x() > 0.3 && std::abs(xy.y() - 0.05) > 0.2 ? std::nan("") : 0.0;
+    }
+  };
+  const auto rewards = motif::foothold_reward_map(Corridor{}, map, area, 0.01);
+  const auto path = motif::plan_body_path(dog, rewards, {0.3, 0.0}, {1.0, 0.05});
+  ASSERT_EQ(path.status, motif::Status::Converged);
+  motif::FootstepParameters along;
+  along.path_weight = 5.0;
+  const auto guided = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, &path, nullptr, along);
+  ASSERT_EQ(guided.status, motif::Status::Converged);
+  motif::FootSet now = feet;
+  for (const auto& s : guided.steps) {
+    now[static_cast<std::size_t>(s.leg)] = s.foothold;
+    EXPECT_TRUE(std::isfinite(path.value(motif::feet_centroid(now))));
+  }
+  EXPECT_LT(path.value(motif::feet_centroid(now)), path.value(motif::feet_centroid(feet)));
+}
+
+TEST(FootstepPlanner, BadInputNamesTheArgument) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  const motif::HeightMap map = rough_map();
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
+  const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
+  const auto message = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  motif::FootstepParameters p;
+  p.steps = 0;
+  EXPECT_NE(message([&] {
+              motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+            }).find("params.steps"),
+            std::string::npos);
+  motif::FootSet bad = feet;
+  bad[2].x() = std::nan("");
+  EXPECT_NE(message([&] { motif::plan_footsteps(dog, map, scorer, bad, Leg::LeftHind, 0.0); }).find("feet"),
+            std::string::npos);
+  EXPECT_NE(
+      message([&] { motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, std::nan("")); }).find("heading"),
+      std::string::npos);
+  // Feet off the map: no candidates, reported.
+  const motif::FootSet away = motif::stance_footholds(dog, map, {5.0, 0.0});
+  EXPECT_EQ(motif::plan_footsteps(dog, map, scorer, away, Leg::LeftHind, 0.0).status, motif::Status::Infeasible);
+}
+
+}  // namespace

@@ -20,6 +20,14 @@ add_executable(motif_littledog_model littledog_model.cpp)
 target_link_libraries(motif_littledog_model PRIVATE motif::motif motif_warnings)
 
 # The terrain classes of the seed's chapter 5 (Table 5.3), drawn at 1 mm.
+# The quadruped planner walking a course kinematically (chapter 5, sec 5.3).
+add_executable(motif_quadruped_plan quadruped_plan.cpp)
+target_link_libraries(motif_quadruped_plan PRIVATE motif::motif motif_warnings)
+if(MOTIF_BUILD_TESTS)
+  add_test(NAME example_quadruped_plan
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_quadruped_plan> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_quadruped
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_quadruped_plan.cmake)
+endif()
 add_executable(motif_terrains terrains.cpp)
 target_link_libraries(motif_terrains PRIVATE motif::motif motif_warnings)
 if(MOTIF_BUILD_TESTS)

@@ -25,6 +25,7 @@
 #include <cstring>
 #include <limits>
 #include <motif/core/random.hpp>
+#include <motif/locomotion/foothold_scorer.hpp>
 #include <motif/locomotion/pose_features.hpp>
 #include <numbers>
 #include <string>
@@ -218,6 +219,49 @@ inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map,
   j.utility = u;
   return j;
 }
+
+/// The expert's terrain terms alone (slip, pockets, drop-off edges) at xy: its reward map.
+inline double terrain_utility(const motif::HeightMap& map, const Eigen::Vector2d& xy, const Parameters& p) {
+  if (!map.contains(xy)) return -std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d f(xy.x(), xy.y(), map.height(xy));
+  const double tilt = contact_tilt(map, xy);
+  double u = -p.slip_weight / (1.0 + std::exp(-(tilt - p.slip_tilt) / p.slip_width));
+  const auto r = rim(map, f);
+  int high = 0;
+  double mean = 0.0;
+  for (double h : r) {
+    high += h > p.pocket_depth;
+    mean += h / 16.0;
+  }
+  const double frac = high / 16.0;
+  if (frac > p.pocket_fraction) u -= p.pocket_weight * (frac - p.pocket_fraction) / (1.0 - p.pocket_fraction);
+  if (mean >= p.mild_lo && mean <= p.mild_hi && frac <= p.pocket_fraction) u += p.mild_bonus;
+  const double e = edge_distance(map, f, p);
+  if (std::isfinite(e)) u -= p.edge_weight * std::exp(-e / p.edge_scale);
+  return u;
+}
+
+/// The expert as the planner's foothold scorer (motif::FootholdScorer), without its noise:
+/// the whole utility for a step's candidates, the terrain terms for the reward map.
+class Scorer {
+ public:
+  explicit Scorer(Parameters p = {}) : p_(p), dog_(motif::robots::littledog()) {}
+  double terrain_reward(const motif::HeightMap& map, motif::Leg, const Eigen::Vector2d& xy, double) const {
+    return terrain_utility(map, xy, p_);
+  }
+  double reward(const motif::FootholdContext& c) const {
+    return judge(dog_, c.map, c.feet, c.swing, c.foothold, c.pose, c.heading, p_).utility;
+  }
+  const motif::TemplateLibrary& library() const noexcept { return lib_; }
+  const motif::FootholdScales& scales() const noexcept { return scales_; }
+  const Parameters& parameters() const noexcept { return p_; }
+
+ private:
+  Parameters p_;
+  motif::LittleDog dog_;
+  motif::TemplateLibrary lib_;
+  motif::FootholdScales scales_;
+};
 
 /// A standard Gumbel variate (the noise of a soft-max choice).
 inline double gumbel(motif::Xoshiro256& rng) {

@@ -16,7 +16,7 @@ done
 jobs=$(nproc)
 cmake --preset release >/dev/null
 targets="motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_custom_robot motif_chomp_analytic
-         motif_dynamic_dof motif_terrains"
+         motif_dynamic_dof motif_terrains motif_quadruped_plan"
 # The examples that need an optional dependency (FCL, urdfdom, MuJoCo) exist only when it was found.
 for t in motif_wam_shelf motif_urdf_robot motif_pi2_tasks motif_irl_fig4_3 motif_foothold_learning; do
   cmake --build --preset release --target help | grep -q " $t\$" && targets="$targets $t"
@@ -83,6 +83,12 @@ if [ -x $bin/motif_foothold_learning ]; then
   $bin/motif_foothold_learning --out out --threads "$jobs" "${fl[@]}" | tee out/foothold_learning.txt
   "$py" examples/plot_foothold_learning.py out
 fi
+# The quadruped planner (kinematic, the hand-tuned scorer) over every terrain class.
+for t in flat gap barrier rocks sloped_rocks round_rocks logs large_steps wavy_dunes small_steps mixed_steps; do
+  mkdir -p out/quadruped_$t
+  $bin/motif_quadruped_plan --terrain $t --seed 3 --out out/quadruped_$t | tee out/quadruped_$t/plan.txt || true
+  "$py" examples/plot_quadruped_plan.py out/quadruped_$t
+done
 
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
-echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/wam_model.png, out/littledog_model.png"
+echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/quadruped_*/quadruped_plan.png, out/wam_model.png, out/littledog_model.png"

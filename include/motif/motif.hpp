@@ -43,6 +43,7 @@
 #include "motif/optim/qp.hpp"
 #include "motif/planning/arm_planner.hpp"
 #include "motif/planning/plan.hpp"
+#include "motif/planning/quadruped_planner.hpp"
 #include "motif/policy/pi2.hpp"
 #include "motif/robot/body.hpp"
 #include "motif/robot/chain.hpp"

@@ -50,12 +50,16 @@ struct FootstepParameters {
   PoseFinderParameters pose{};     ///< the coarse pose finder's
   double path_weight = 1.0;        ///< reward per unit of body-path value gained by the step
   double previous_weight = 500.0;  ///< cost per m^2 away from the previous plan's foothold for that step
+  /// A candidate is dropped when the support triangle of the next swing (its foot down) has
+  /// a smaller in-radius: the body trajectory's ZMP margin cannot hold in a thinner one.
+  double min_inradius = 0.0;
 
   void validate(std::string_view where) const {
     detail::require_at_least(where, "params.steps", steps, 1);
     grid.validate(where);
     detail::require_non_negative(where, "params.path_weight", path_weight);
     detail::require_non_negative(where, "params.previous_weight", previous_weight);
+    detail::require_non_negative(where, "params.min_inradius", min_inradius);
   }
 };
 
@@ -65,7 +69,7 @@ struct PlannedStep {
   BodyPose pose{};      ///< the coarse pose with the foot there
   double reward = 0.0;  ///< the scorer's
   double score = 0.0;   ///< reward plus the biases: what the planner maximised
-  int candidates = 0, unreachable = 0, off_map = 0;
+  int candidates = 0, unreachable = 0, off_map = 0, too_thin = 0;  ///< too_thin: dropped by params.min_inradius
 };
 
 struct FootstepPlan {
@@ -102,6 +106,7 @@ FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S&
       before = &previous->steps[static_cast<std::size_t>(k + 1)].foothold;
     const double value_now = path ? path->value(feet_centroid(now)) : 0.0;
     Index best = -1;
+    int thin = 0;
     double best_score = -std::numeric_limits<double>::infinity(), best_reward = 0.0;
     for (Index i = 0; i < static_cast<Index>(set.positions.size()); ++i) {
       const FootholdContext c{map,
@@ -111,11 +116,18 @@ FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S&
                               set.poses[static_cast<std::size_t>(i)],
                               set.features.row(i),
                               heading};
+      FootSet after = now;
+      after[li] = set.positions[static_cast<std::size_t>(i)];
+      if (params.min_inradius > 0.0) {
+        const auto t = detail::support_without(after, next_in_gait(leg));
+        if (detail::inradius(t[0], t[1], t[2]) < params.min_inradius) {
+          ++thin;
+          continue;
+        }
+      }
       const double reward = static_cast<double>(scorer.reward(c));
       double score = reward;
       if (path && params.path_weight > 0.0) {
-        FootSet after = now;
-        after[li] = set.positions[static_cast<std::size_t>(i)];
         const double v = path->value(feet_centroid(after));
         if (!std::isfinite(v)) continue;  // off the body path's reachable cells
         if (std::isfinite(value_now)) score += params.path_weight * (value_now - v);
@@ -137,6 +149,7 @@ FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S&
     step.candidates = static_cast<int>(set.positions.size());
     step.unreachable = set.unreachable;
     step.off_map = set.off_map;
+    step.too_thin = thin;
     plan.steps.push_back(step);
     now[li] = step.foothold;
     leg = next_in_gait(leg);

@@ -24,6 +24,12 @@ namespace motif::robots {
 enum class Leg { LeftFront = 0, RightFront = 1, LeftHind = 2, RightHind = 3 };
 inline constexpr std::array<Leg, 4> all_legs = {Leg::LeftFront, Leg::RightFront, Leg::LeftHind, Leg::RightHind};
 
+/// "LF", "RF", "LH", "RH".
+inline constexpr const char* leg_name(Leg l) noexcept {
+  constexpr const char* names[4] = {"LF", "RF", "LH", "RH"};
+  return names[static_cast<int>(l)];
+}
+
 struct LittleDog {
   static constexpr double body_mass = 1.8;
   static constexpr double hip_mass = 0.0623, upper_leg_mass = 0.1279, lower_leg_mass = 0.0464;

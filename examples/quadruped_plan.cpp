@@ -1,0 +1,257 @@
+// The seed's quadruped planner (sec 5.3) walking LittleDog kinematically over a course of one
+// terrain class (flat start, two modules of the class, flat goal): per trial the reward map
+// and the body path, per footstep the next four footholds, the ZMP body trajectory and the
+// next swing, replanned from the state the last step left; the feet land where planned.
+//
+//   motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S] [--scorer hand|expert]
+//                        [--max-steps N]
+//
+// CLASS as Table 5.3 names it (rocks, sloped_rocks, gap, ...; default rocks); S below
+// 1,000,000 is a training terrain, from it a held-out one. Writes DIR/plan.json;
+// examples/plot_quadruped_plan.py DIR draws the top view and the stage timings.
+// Not yet (issue 13): the learned scorer (`--scorer learned`), ARA* footsteps, the swing
+// CHOMP and the fine IK.
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <motif/planning/quadruped_planner.hpp>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "foothold_expert.hpp"
+#include "terrain_classes.hpp"
+
+namespace {
+
+using motif::Index;
+using motif::Leg;
+
+struct Options {
+  std::filesystem::path out = "out";
+  std::string terrain = "rocks", scorer = "hand";
+  std::uint64_t seed = 1;
+  int max_steps = 80;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "motif_quadruped_plan: " << why
+            << "\nusage: motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S] [--scorer hand|expert] "
+               "[--max-steps N]\n";
+  std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--out") {
+      o.out = value();
+    } else if (a == "--terrain") {
+      o.terrain = value();
+    } else if (a == "--seed") {
+      o.seed = std::stoull(value());
+    } else if (a == "--scorer") {
+      o.scorer = value();
+      if (o.scorer == "learned") usage("--scorer learned is not available yet (issue 13: the foothold model's export)");
+      if (o.scorer != "hand" && o.scorer != "expert") usage("--scorer must be hand or expert");
+    } else if (a == "--max-steps") {
+      o.max_steps = std::stoi(value());
+      if (o.max_steps < 1) usage("--max-steps must be at least 1");
+    } else {
+      usage("unknown argument " + a);
+    }
+  }
+  return o;
+}
+
+terrains::TerrainClass class_named(const std::string& n) {
+  for (auto c : terrains::rough_classes)
+    if (terrains::name(c) == n) return c;
+  if (n == "flat") return terrains::TerrainClass::Flat;
+  usage("unknown terrain class " + n);
+}
+
+// The lowest clearance of the swing foot's sphere over the terrain under it (every 10 ms).
+double swing_clearance(const motif::HeightMap& map, const motif::SwingPath& swing) {
+  const double r = motif::LittleDog::foot_radius;
+  double worst = std::numeric_limits<double>::infinity();
+  const auto samples = swing.sample(0.01);
+  for (std::size_t k = 1; k + 1 < samples.size(); ++k) {  // the ends stand on the ground
+    const Eigen::Vector3d& p = samples[k];
+    double top = -std::numeric_limits<double>::infinity();
+    for (int i = -5; i <= 5; ++i)
+      for (int j = -5; j <= 5; ++j) {
+        const Eigen::Vector2d d(0.002 * i, 0.002 * j);
+        if (d.norm() > r) continue;
+        top = std::max(top, map.height(p.head<2>() + d) + std::sqrt(r * r - d.squaredNorm()) - r);
+      }
+    worst = std::min(worst, p.z() - r - top);
+  }
+  return worst;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(double(v.size() - 1), std::ceil(q * double(v.size())) - 1))];
+}
+
+template <class Scorer>
+int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
+  const terrains::TerrainClass cls = class_named(o.terrain);
+  const terrains::Split split =
+      o.seed < terrains::held_out_seed_base ? terrains::Split::Training : terrains::Split::HeldOut;
+  const terrains::Course course = terrains::make_course(cls, cls, split, o.seed);
+  const auto t_map = std::chrono::steady_clock::now();
+  const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.001);
+  const double map_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_map).count();
+  const motif::LittleDog dog = motif::robots::littledog();
+  motif::QuadrupedPlannerParameters params;
+  params.body.end_weight = 20.0;
+  motif::QuadrupedPlanner<Scorer> planner(dog, std::move(scorer), params);
+  motif::WalkState state;
+  state.feet = motif::stance_footholds(dog, map, {0.22, 0.0});
+  state.next = Leg::LeftHind;
+  // Start-up: the body shifts over the first support triangle's centroid (the walk's only
+  // four-leg phase), at rest.
+  const auto first = motif::detail::support_without(state.feet, state.next);
+  state.body.position = (first[0] + first[1] + first[2]) / 3.0;
+  const Eigen::Vector2d goal(course.area.max().x() - 0.25, 0.0);
+  const motif::Status prep = planner.prepare(map, course.area, state.feet, goal);
+  std::cout << "terrain " << o.terrain << " (" << (split == terrains::Split::Training ? "training" : "held-out")
+            << ", seed " << o.seed << "), scorer " << o.scorer << ": reward map "
+            << planner.preparation().rewards.rows() << " x " << planner.preparation().rewards.cols() << " in "
+            << planner.preparation().reward_seconds << " s, body path " << planner.preparation().path.path.size()
+            << " cells in " << planner.preparation().path_seconds * 1000 << " ms (" << motif::to_string(prep) << ")\n";
+  std::ofstream json(o.out / "plan.json");
+  json.precision(9);
+  json << "{\n  \"terrain\": \"" << o.terrain << "\", \"split\": \""
+       << (split == terrains::Split::Training ? "training" : "held_out") << "\", \"seed\": " << o.seed
+       << ", \"scorer\": " << scorer_json << ",\n  \"setup\": {\"swing_duration_s\": " << params.swing_duration
+       << ", \"zmp_margin_m\": " << params.body.margin << ", \"zmp_transition_s\": " << params.body.transition
+       << ", \"com_height_m\": " << params.body.com_height
+       << ", \"samples_per_phase\": " << params.body.samples_per_phase
+       << ", \"swing_clearance_m\": " << params.swing.clearance
+       << ", \"map_resolution_m\": 0.001, \"reward_resolution_m\": " << params.reward_resolution
+       << ", \"path_cell_m\": " << params.path.cell << ", \"kinematic\": true},\n";
+  json << "  \"preparation\": {\"map_s\": " << map_seconds
+       << ", \"reward_map_s\": " << planner.preparation().reward_seconds
+       << ", \"body_path_s\": " << planner.preparation().path_seconds << ", \"status\": \"" << motif::to_string(prep)
+       << "\"},\n";
+  json << "  \"body_path\": [";
+  const auto& path = planner.preparation().path.path;
+  for (std::size_t k = 0; k < path.size(); ++k)
+    json << (k ? ", " : "") << "[" << path[k].x() << ", " << path[k].y() << "]";
+  json << "],\n  \"steps\": [";
+  std::vector<double> total_ms, fs_ms, body_ms, swing_ms;
+  int infeasible = 0, colliding = 0, steps = 0;
+  double planned_time = 0.0, min_margin = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector2d> cog, zmp;
+  const Eigen::Vector2d start_centroid = motif::feet_centroid(state.feet);
+  std::string outcome = "max_steps";
+  if (prep != motif::Status::Converged) outcome = "no_body_path";
+  while (prep == motif::Status::Converged && steps < o.max_steps) {
+    const motif::StepPlan plan = planner.plan_step(state);
+    if (plan.status != motif::Status::Converged) {
+      ++infeasible;
+      outcome = plan.footsteps.status != motif::Status::Converged ? "no_footholds" : "body_qp_infeasible";
+      for (const auto& ph : plan.phases) {
+        const double ir = motif::detail::inradius(ph.support[0], ph.support[1], ph.support[2]);
+        const auto h = motif::support_half_planes(ph.support, 0.0);
+        double m = 1e9;
+        for (const auto& [n, off] : h) m = std::min(m, off - n.dot(state.body.position));
+        std::cerr << "phase in-radius " << ir * 1000 << " mm, start COG margin " << m * 1000 << " mm, v "
+                  << state.body.velocity.transpose() << "\n";
+      }
+      break;
+    }
+    const auto& s = plan.footsteps.steps.front();
+    const double clearance = swing_clearance(map, plan.swing);
+    colliding += clearance < 0.0;
+    min_margin = std::min(min_margin, plan.min_zmp_margin);
+    const double T = plan.phases.front().duration;
+    for (double t = 0.0; t < T; t += 0.01) {
+      cog.push_back(plan.body.trajectory.at(t).position);
+      zmp.push_back(plan.body.trajectory.zmp(t));
+    }
+    planned_time += T;
+    total_ms.push_back(1000 * plan.seconds.total);
+    fs_ms.push_back(1000 * plan.seconds.footsteps);
+    body_ms.push_back(1000 * plan.seconds.body);
+    swing_ms.push_back(1000 * plan.seconds.swing);
+    json << (steps ? ",\n    " : "\n    ") << "{\"leg\": \"" << motif::robots::leg_name(s.leg) << "\", \"foothold\": ["
+         << s.foothold.x() << ", " << s.foothold.y() << ", " << s.foothold.z() << "], \"reward\": " << s.reward
+         << ", \"candidates\": " << s.candidates << ", \"unreachable\": " << s.unreachable
+         << ", \"pose\": {\"z\": " << s.pose.position.z() << ", \"roll\": " << s.pose.roll
+         << ", \"pitch\": " << s.pose.pitch << ", \"yaw\": " << s.pose.yaw << "}, \"swing_s\": " << T
+         << ", \"lengthened\": " << plan.lengthened << ", \"min_zmp_margin_m\": " << plan.min_zmp_margin
+         << ", \"qp_iterations\": " << plan.body.qp_iterations << ", \"swing_clearance_m\": " << clearance
+         << ", \"swing_waypoints\": " << plan.swing.waypoints.size() << ", \"support\": [";
+    for (int k = 0; k < 3; ++k)
+      json << (k ? ", " : "") << "[" << plan.phases.front().support[std::size_t(k)].x() << ", "
+           << plan.phases.front().support[std::size_t(k)].y() << "]";
+    json << "], \"ms\": {\"footsteps\": " << fs_ms.back() << ", \"body\": " << body_ms.back()
+         << ", \"swing\": " << swing_ms.back() << ", \"total\": " << total_ms.back() << "}}";
+    state = motif::QuadrupedPlanner<Scorer>::advance(state, plan);
+    ++steps;
+    if (motif::feet_centroid(state.feet).x() >= goal.x() - 0.05) {
+      outcome = "goal";
+      break;
+    }
+  }
+  const double distance = motif::feet_centroid(state.feet).x() - start_centroid.x();
+  const double mean_ms =
+      total_ms.empty() ? 0.0 : std::accumulate(total_ms.begin(), total_ms.end(), 0.0) / total_ms.size();
+  json << "\n  ],\n  \"cog\": [";
+  for (std::size_t k = 0; k < cog.size(); ++k)
+    json << (k ? ", " : "") << "[" << cog[k].x() << ", " << cog[k].y() << "]";
+  json << "],\n  \"zmp\": [";
+  for (std::size_t k = 0; k < zmp.size(); ++k)
+    json << (k ? ", " : "") << "[" << zmp[k].x() << ", " << zmp[k].y() << "]";
+  json << "],\n  \"summary\": {\"outcome\": \"" << outcome << "\", \"steps\": " << steps
+       << ", \"planning_ms_per_step\": {\"mean\": " << mean_ms << ", \"p95\": " << percentile(total_ms, 0.95)
+       << ", \"max\": " << (total_ms.empty() ? 0.0 : *std::max_element(total_ms.begin(), total_ms.end()))
+       << "}, \"stage_ms_p95\": {\"footsteps\": " << percentile(fs_ms, 0.95)
+       << ", \"body\": " << percentile(body_ms, 0.95) << ", \"swing\": " << percentile(swing_ms, 0.95)
+       << "}, \"min_zmp_margin_m\": " << (std::isfinite(min_margin) ? min_margin : 0.0)
+       << ", \"swings_colliding\": " << colliding << ", \"swings_colliding_after_chomp\": null"
+       << ", \"infeasible_qps\": " << infeasible << ", \"distance_m\": " << distance
+       << ", \"planned_speed_m_s\": " << (planned_time > 0.0 ? distance / planned_time : 0.0) << "},\n";
+  // The reward map of the left front leg, every 2 cm, for the top view.
+  const auto& rw = planner.preparation().rewards;
+  json << "  \"reward_map\": {\"leg\": \"LF\", \"origin\": [" << rw.origin.x() << ", " << rw.origin.y()
+       << "], \"step\": " << 2 * rw.resolution << ", \"values\": [";
+  for (Index i = 0; i < rw.rows(); i += 2) {
+    json << (i ? ",\n    [" : "\n    [");
+    for (Index j = 0; j < rw.cols(); j += 2) {
+      const double v = rw.reward[0](i, j);
+      json << (j ? ", " : "") << (std::isfinite(v) ? v : -1e9);
+    }
+    json << "]";
+  }
+  json << "]}\n}\n";
+  std::cout << outcome << " after " << steps << " steps, " << distance << " m; planning per step mean " << mean_ms
+            << " ms, p95 " << percentile(total_ms, 0.95) << " ms; min ZMP margin " << min_margin * 1000
+            << " mm; swings colliding (foot, before CHOMP) " << colliding << "; wrote " << (o.out / "plan.json")
+            << "\n";
+  return outcome == "goal" ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::filesystem::create_directories(o.out);
+  if (o.scorer == "expert") {
+    const foothold_expert::Parameters p;  // defaults (the foothold experiment calibrates the slip constants)
+    return run(o, foothold_expert::Scorer(p), "{\"name\": \"expert\", \"hash\": " + std::to_string(p.hash()) + "}");
+  }
+  return run(o, motif::LinearFootholdScorer::hand_tuned(), "{\"name\": \"hand\"}");
+}

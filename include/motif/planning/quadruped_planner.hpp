@@ -1,0 +1,196 @@
+// The seed's quadruped planner (sec 5.3, Fig 5.3), assembled: per trial, the terrain-only
+// foothold reward map and the body path; per footstep, replanned from the current state, the
+// next four footholds (greedy), the body trajectory over their swing phases (the ZMP QP) and
+// the next swing's first trajectory (hull and minimum-acceleration spline), each stage
+// timed. Kinematic: the caller executes the first phase (feet land where planned).
+//
+// The scorer is a template parameter (`FootholdScorer`: the learned model, the hand-tuned
+// baseline, or the foothold experiment's expert). Not yet: ARA* footsteps over long gaps,
+// the fine floating-base IK, the swing CHOMP, and a QuadrupedModel concept (the pose finder
+// and features are LittleDog's).
+#pragma once
+
+#include <Eigen/Core>
+#include <chrono>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "motif/core/check.hpp"
+#include "motif/core/status.hpp"
+#include "motif/geometry/height_map.hpp"
+#include "motif/locomotion/body_path.hpp"
+#include "motif/locomotion/body_trajectory.hpp"
+#include "motif/locomotion/foothold_scorer.hpp"
+#include "motif/locomotion/footstep_planner.hpp"
+#include "motif/locomotion/swing_trajectory.hpp"
+
+namespace motif {
+
+struct QuadrupedPlannerParameters {
+  double reward_resolution = 0.01;  ///< m: the reward map's grid
+  double heading = 0.0;             ///< the course's direction
+  BodyPathParameters path{};
+  FootstepParameters footsteps{};
+  BodyTrajectoryParameters body{};
+  SwingParameters swing{};
+  double swing_duration = 0.35;  ///< s per phase (the seed's floor: 0.3)
+  int lengthen_retries = 3;      ///< an infeasible body QP: phases lengthened by 1.25 this often
+  /// Footholds whose next support triangle's in-radius is below the ZMP margin plus this are
+  /// no candidates: the ZMP needs room to move within the shrunk triangle.
+  static constexpr double inradius_slack = 0.005;
+
+  void validate(std::string_view where) const {
+    detail::require_positive(where, "params.reward_resolution", reward_resolution);
+    if (!std::isfinite(heading)) detail::fail_argument(where, "params.heading", "must be finite");
+    path.validate(where);
+    footsteps.validate(where);
+    body.validate(where);
+    swing.validate(where);
+    if (!(swing_duration >= 0.3) || !std::isfinite(swing_duration))
+      detail::fail_argument(where, "params.swing_duration",
+                            "must be at least the swing floor of 0.3 s, got " + detail::describe(swing_duration));
+    detail::require_at_least(where, "params.lengthen_retries", lengthen_retries, 0);
+  }
+};
+
+/// Where the walk is: the feet, the leg to swing next, the COG's horizontal state.
+struct WalkState {
+  FootSet feet{};
+  Leg next = Leg::LeftHind;
+  PlanarState body{};
+};
+
+struct StepTimings {
+  double footsteps = 0.0, body = 0.0, swing = 0.0, total = 0.0;  ///< s
+};
+
+struct StepPlan {
+  /// Converged; Infeasible (no footholds, or the body QP infeasible after lengthening).
+  Status status = Status::NotRun;
+  FootstepPlan footsteps;
+  std::vector<SupportPhase> phases;  ///< one per planned step, durations as planned
+  BodyTrajectoryResult body;
+  int lengthened = 0;
+  SwingPath swing;              ///< the next leg's, over the first phase
+  double min_zmp_margin = 0.0;  ///< at 1 ms against the unshrunk triangles, switch windows left out
+  StepTimings seconds;
+};
+
+template <FootholdScorer Scorer>
+class QuadrupedPlanner {
+ public:
+  QuadrupedPlanner(LittleDog dog, Scorer scorer, QuadrupedPlannerParameters params = {})
+      : dog_(std::move(dog)), scorer_(std::move(scorer)), params_(std::move(params)) {
+    params_.validate("motif::QuadrupedPlanner");
+    // Footholds whose next support triangle cannot hold the ZMP margin are no candidates.
+    params_.footsteps.min_inradius =
+        std::max(params_.footsteps.min_inradius, params_.body.margin + QuadrupedPlannerParameters::inradius_slack);
+  }
+
+  struct Preparation {
+    FootholdRewardMap rewards;
+    BodyPath path;
+    double reward_seconds = 0.0, path_seconds = 0.0;
+  };
+
+  /// Per trial: the reward map over `area` and the body path from the feet's centroid to
+  /// `goal`. Returns the body path's status (Infeasible: the goal cannot be reached).
+  Status prepare(const HeightMap& map, const Eigen::AlignedBox2d& area, const FootSet& start,
+                 const Eigen::Vector2d& goal) {
+    constexpr std::string_view where = "motif::QuadrupedPlanner::prepare";
+    detail::check_feet(where, start);
+    detail::require_finite(where, "goal", goal);
+    map_ = &map;
+    const auto t0 = std::chrono::steady_clock::now();
+    prep_.rewards = foothold_reward_map(scorer_, map, area, params_.reward_resolution, params_.heading);
+    const auto t1 = std::chrono::steady_clock::now();
+    prep_.path = plan_body_path(dog_, prep_.rewards, feet_centroid(start), goal, params_.path);
+    prep_.reward_seconds = std::chrono::duration<double>(t1 - t0).count();
+    prep_.path_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    previous_.reset();
+    return prep_.path.status;
+  }
+
+  const Preparation& preparation() const noexcept { return prep_; }
+
+  /// Per footstep, from `state`: the next footholds, the body trajectory, the next swing.
+  StepPlan plan_step(const WalkState& state) {
+    constexpr std::string_view where = "motif::QuadrupedPlanner::plan_step";
+    if (!map_) detail::fail_argument(where, "state", "comes before prepare()");
+    detail::check_feet(where, state.feet);
+    const auto t0 = std::chrono::steady_clock::now();
+    StepPlan out;
+    out.footsteps = plan_footsteps(dog_, *map_, scorer_, state.feet, state.next, params_.heading, &prep_.path,
+                                   previous_ ? &*previous_ : nullptr, params_.footsteps);
+    const auto t1 = std::chrono::steady_clock::now();
+    out.seconds.footsteps = std::chrono::duration<double>(t1 - t0).count();
+    if (out.footsteps.status != Status::Converged) {
+      out.status = Status::Infeasible;
+      out.seconds.total = out.seconds.footsteps;
+      return out;
+    }
+    // Phase k: steps[k]'s leg swings; the other three feet (as planned so far) support.
+    FootSet feet = state.feet;
+    for (const auto& s : out.footsteps.steps) {
+      SupportPhase ph;
+      ph.duration = params_.swing_duration;
+      ph.support = detail::support_without(feet, s.leg);
+      out.phases.push_back(ph);
+      feet[static_cast<std::size_t>(s.leg)] = s.foothold;
+    }
+    BodyTrajectoryParameters body = params_.body;
+    if (body.end_weight > 0.0) body.end_target = feet_centroid(out.footsteps.feet_after);
+    auto lengthened = plan_body_trajectory_lengthening(state.body, out.phases, body, params_.lengthen_retries, 1.25);
+    out.body = std::move(lengthened.result);
+    out.phases = std::move(lengthened.phases);
+    out.lengthened = lengthened.lengthened;
+    const auto t2 = std::chrono::steady_clock::now();
+    out.seconds.body = std::chrono::duration<double>(t2 - t1).count();
+    if (out.body.status != Status::Converged) {
+      out.status = Status::Infeasible;
+      out.seconds.total = std::chrono::duration<double>(t2 - t0).count();
+      return out;
+    }
+    out.min_zmp_margin = min_zmp_margin(out.body.trajectory, out.phases, 0.001, params_.body.transition);
+    const PlannedStep& first = out.footsteps.steps.front();
+    out.swing = initial_swing(*map_, with_foot_centre(state.feet[static_cast<std::size_t>(first.leg)]),
+                              with_foot_centre(first.foothold), out.phases.front().duration, params_.swing);
+    const auto t3 = std::chrono::steady_clock::now();
+    out.seconds.swing = std::chrono::duration<double>(t3 - t2).count();
+    out.seconds.total = std::chrono::duration<double>(t3 - t0).count();
+    out.status = Status::Converged;
+    previous_ = out.footsteps;
+    return out;
+  }
+
+  /// The state after executing a plan's first phase: its foot down, the COG where the body
+  /// trajectory has it at the phase's end, the next leg.
+  static WalkState advance(const WalkState& state, const StepPlan& plan) {
+    WalkState next = state;
+    const PlannedStep& first = plan.footsteps.steps.front();
+    next.feet[static_cast<std::size_t>(first.leg)] = first.foothold;
+    next.body = plan.body.trajectory.at(plan.phases.front().duration);
+    next.next = next_in_gait(first.leg);
+    return next;
+  }
+
+  const LittleDog& robot() const noexcept { return dog_; }
+  const Scorer& scorer() const noexcept { return scorer_; }
+  const QuadrupedPlannerParameters& parameters() const noexcept { return params_; }
+
+ private:
+  // Footholds are terrain points; the swing moves the foot sphere's centre.
+  static Eigen::Vector3d with_foot_centre(const Eigen::Vector3d& f) {
+    return f + Eigen::Vector3d(0.0, 0.0, LittleDog::foot_radius);
+  }
+
+  LittleDog dog_;
+  Scorer scorer_;
+  QuadrupedPlannerParameters params_;
+  const HeightMap* map_ = nullptr;
+  Preparation prep_;
+  std::optional<FootstepPlan> previous_;
+};
+
+}  // namespace motif

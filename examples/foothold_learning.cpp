@@ -21,6 +21,7 @@
 #include <map>
 #include <motif/core/executor.hpp>
 #include <motif/locomotion/foothold_features.hpp>
+#include <motif/locomotion/foothold_model.hpp>
 #include <motif/locomotion/foothold_ranking.hpp>
 #include <numeric>
 #include <sstream>
@@ -746,6 +747,13 @@ int main(int argc, char** argv) {
     json << "}}" << (mi + 1 < models.size() ? "," : "") << "\n";
   }
   json << "  },\n";
+
+  // The templates + features model on disk, for the planner (motif_quadruped_plan --scorer learned).
+  {
+    std::ofstream model(o.out / "foothold_model.txt");
+    motif::save_foothold_model(model, scales, lib, weights["templates_features"]["front"],
+                               weights["templates_features"]["hind"]);
+  }
 
   // Table 5.1 beside the seed's: templates kept per scale (front legs; hind in the JSON above).
   json << "  \"table_5_1\": {\"seed\": {\"templates_features\": [1, 19, 23], \"templates_only\": [10, 24, 28], \"of\": "

@@ -3,19 +3,20 @@
 // and the body path, per footstep the next four footholds, the ZMP body trajectory and the
 // next swing, replanned from the state the last step left; the feet land where planned.
 //
-//   motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S] [--scorer hand|expert]
-//                        [--max-steps N]
+//   motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S]
+//                        [--scorer hand|expert|learned] [--model FILE] [--max-steps N]
 //
 // CLASS as Table 5.3 names it (rocks, sloped_rocks, gap, ...; default rocks); S below
 // 1,000,000 is a training terrain, from it a held-out one. Writes DIR/plan.json;
-// examples/plot_quadruped_plan.py DIR draws the top view and the stage timings.
-// Not yet (issue 13): the learned scorer (`--scorer learned`), ARA* footsteps, the swing
-// CHOMP and the fine IK.
+// examples/plot_quadruped_plan.py DIR draws the top view and the stage timings. The learned
+// scorer reads the model motif_foothold_learning writes (DIR/foothold_model.txt; --model).
+// Not yet (issue 13): ARA* footsteps, the swing CHOMP and the fine IK.
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <motif/locomotion/foothold_model.hpp>
 #include <motif/planning/quadruped_planner.hpp>
 #include <numeric>
 #include <string>
@@ -31,15 +32,15 @@ using motif::Leg;
 
 struct Options {
   std::filesystem::path out = "out";
-  std::string terrain = "rocks", scorer = "hand";
+  std::string terrain = "rocks", scorer = "hand", model;
   std::uint64_t seed = 1;
   int max_steps = 80;
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_quadruped_plan: " << why
-            << "\nusage: motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S] [--scorer hand|expert] "
-               "[--max-steps N]\n";
+            << "\nusage: motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S] [--scorer hand|expert|learned] "
+               "[--model FILE] [--max-steps N]\n";
   std::exit(2);
 }
 
@@ -59,8 +60,10 @@ Options parse(int argc, char** argv) {
       o.seed = std::stoull(value());
     } else if (a == "--scorer") {
       o.scorer = value();
-      if (o.scorer == "learned") usage("--scorer learned is not available yet (issue 13: the foothold model's export)");
-      if (o.scorer != "hand" && o.scorer != "expert") usage("--scorer must be hand or expert");
+      if (o.scorer != "hand" && o.scorer != "expert" && o.scorer != "learned")
+        usage("--scorer must be hand, expert or learned");
+    } else if (a == "--model") {
+      o.model = value();
     } else if (a == "--max-steps") {
       o.max_steps = std::stoi(value());
       if (o.max_steps < 1) usage("--max-steps must be at least 1");
@@ -68,6 +71,8 @@ Options parse(int argc, char** argv) {
       usage("unknown argument " + a);
     }
   }
+  if (o.scorer == "learned" && o.model.empty())
+    usage("--scorer learned needs --model FILE (motif_foothold_learning's)");
   return o;
 }
 
@@ -252,6 +257,14 @@ int main(int argc, char** argv) {
   if (o.scorer == "expert") {
     const foothold_expert::Parameters p;  // defaults (the foothold experiment calibrates the slip constants)
     return run(o, foothold_expert::Scorer(p), "{\"name\": \"expert\", \"hash\": " + std::to_string(p.hash()) + "}");
+  }
+  if (o.scorer == "learned") {
+    std::ifstream in(o.model);
+    if (!in) usage("cannot read the model " + o.model);
+    motif::LinearFootholdScorer model = motif::load_foothold_model(in);
+    const std::string about = "{\"name\": \"learned\", \"model\": \"" + o.model +
+                              "\", \"templates\": " + std::to_string(model.library().size()) + "}";
+    return run(o, std::move(model), about);
   }
   return run(o, motif::LinearFootholdScorer::hand_tuned(), "{\"name\": \"hand\"}");
 }

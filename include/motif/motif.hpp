@@ -31,6 +31,7 @@
 #include "motif/locomotion/body_path.hpp"
 #include "motif/locomotion/body_trajectory.hpp"
 #include "motif/locomotion/foothold_features.hpp"
+#include "motif/locomotion/foothold_model.hpp"
 #include "motif/locomotion/foothold_ranking.hpp"
 #include "motif/locomotion/foothold_scorer.hpp"
 #include "motif/locomotion/footstep_planner.hpp"

@@ -29,7 +29,7 @@ namespace motif {
 template <int Nx, int Ny>
 class TemplateGrid {
  public:
-  static constexpr int points = Nx * Ny;
+  static constexpr int nx = Nx, ny = Ny, points = Nx * Ny;
   static constexpr int terrain_feature_count = 9;
   using Patch = Eigen::Matrix<double, points, 1>;
   using TerrainFeatures = Eigen::Matrix<double, terrain_feature_count, 1>;

@@ -173,11 +173,9 @@ struct Judgement {
   double slip_risk = 0.0, tilt = 0.0;  // for the probe's rank correlation and the JSON
 };
 
-/// The expert's utility of placing `swing` at candidate `f`, with the robot at `pose`.
-inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map, const motif::FootSet& current,
-                       motif::Leg swing, const Eigen::Vector3d& f, const motif::BodyPose& pose, double heading,
-                       const Parameters& p) {
-  Judgement j;
+/// The terrain terms (slip on the contact's tilt, pockets and mild concavity, drop-off
+/// edges) at foothold f; `j` gets the tilt and slip risk.
+inline double terrain_terms(const motif::HeightMap& map, const Eigen::Vector3d& f, const Parameters& p, Judgement& j) {
   j.tilt = contact_tilt(map, f.head<2>());
   j.slip_risk = 1.0 / (1.0 + std::exp(-(j.tilt - p.slip_tilt) / p.slip_width));
   double u = -p.slip_weight * j.slip_risk;
@@ -193,6 +191,15 @@ inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map,
   if (mean >= p.mild_lo && mean <= p.mild_hi && frac <= p.pocket_fraction) u += p.mild_bonus;
   const double e = edge_distance(map, f, p);
   if (std::isfinite(e)) u -= p.edge_weight * std::exp(-e / p.edge_scale);
+  return u;
+}
+
+/// The expert's utility of placing `swing` at candidate `f`, with the robot at `pose`.
+inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map, const motif::FootSet& current,
+                       motif::Leg swing, const Eigen::Vector3d& f, const motif::BodyPose& pose, double heading,
+                       const Parameters& p) {
+  Judgement j;
+  double u = terrain_terms(map, f, p, j);
   // Shin and knee of the swinging leg at the pose.
   const auto i = static_cast<Index>(swing);
   motif::ChainData<3> d;
@@ -223,22 +230,8 @@ inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map,
 /// The expert's terrain terms alone (slip, pockets, drop-off edges) at xy: its reward map.
 inline double terrain_utility(const motif::HeightMap& map, const Eigen::Vector2d& xy, const Parameters& p) {
   if (!map.contains(xy)) return -std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d f(xy.x(), xy.y(), map.height(xy));
-  const double tilt = contact_tilt(map, xy);
-  double u = -p.slip_weight / (1.0 + std::exp(-(tilt - p.slip_tilt) / p.slip_width));
-  const auto r = rim(map, f);
-  int high = 0;
-  double mean = 0.0;
-  for (double h : r) {
-    high += h > p.pocket_depth;
-    mean += h / 16.0;
-  }
-  const double frac = high / 16.0;
-  if (frac > p.pocket_fraction) u -= p.pocket_weight * (frac - p.pocket_fraction) / (1.0 - p.pocket_fraction);
-  if (mean >= p.mild_lo && mean <= p.mild_hi && frac <= p.pocket_fraction) u += p.mild_bonus;
-  const double e = edge_distance(map, f, p);
-  if (std::isfinite(e)) u -= p.edge_weight * std::exp(-e / p.edge_scale);
-  return u;
+  Judgement j;
+  return terrain_terms(map, Eigen::Vector3d(xy.x(), xy.y(), map.height(xy)), p, j);
 }
 
 /// The expert as the planner's foothold scorer (motif::FootholdScorer), without its noise:

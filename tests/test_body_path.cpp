@@ -5,6 +5,8 @@
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/body_path.hpp>
 
+#include "message_of.hpp"
+
 namespace {
 
 using motif::Index;
@@ -105,14 +107,7 @@ TEST(BodyPath, HandTunedScorerOnPlanes) {
 TEST(BodyPath, UnreachableAndBadInput) {
   const motif::LittleDog dog = motif::robots::littledog();
   const auto map = flat_map(area);
-  const auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto message = [](auto&& f) { return motif::test::message_of(f); };
   const auto rewards = motif::foothold_reward_map(BlockScorer{}, map, area, 0.01);
   EXPECT_NE(message([&] {
               motif::plan_body_path(dog, rewards, {-1.0, 0.0}, {0.9, 0.0});

@@ -5,6 +5,8 @@
 
 #include <motif/locomotion/body_trajectory.hpp>
 
+#include "message_of.hpp"
+
 namespace {
 
 using motif::Index;
@@ -171,14 +173,7 @@ TEST(BodyTrajectory, WarmStartGivesTheSameTrajectory) {
 }
 
 TEST(BodyTrajectory, BadInputNamesTheArgument) {
-  const auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto message = [](auto&& f) { return motif::test::message_of(f); };
   const auto phases = crawl(2, 0.05, 0.3);
   EXPECT_NE(message([&] { motif::plan_body_trajectory(PlanarState{}, {}); }).find("'phases'"), std::string::npos);
   auto bad = phases;

@@ -7,6 +7,8 @@
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/footstep_planner.hpp>
 
+#include "message_of.hpp"
+
 namespace {
 
 using motif::Index;
@@ -98,14 +100,7 @@ TEST(FootstepPlanner, BadInputNamesTheArgument) {
   const motif::HeightMap map = rough_map();
   const auto scorer = motif::LinearFootholdScorer::hand_tuned();
   const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
-  const auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto message = [](auto&& f) { return motif::test::message_of(f); };
   motif::FootstepParameters p;
   p.steps = 0;
   EXPECT_NE(message([&] {

@@ -8,6 +8,8 @@
 #include <motif/core/random.hpp>
 #include <motif/optim/graph_search.hpp>
 
+#include "message_of.hpp"
+
 namespace {
 
 using motif::Index;
@@ -186,14 +188,7 @@ struct NegativeEdge {
 };
 
 TEST(GraphSearch, BadInputNamesTheArgument) {
-  const auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto message = [](auto&& f) { return motif::test::message_of(f); };
   const NegativeEdge neg;
   EXPECT_NE(message([&] { motif::dijkstra(neg, 2, {0}); }).find("'graph'"), std::string::npos);
   EXPECT_NE(message([&] { motif::astar(neg, 0); }).find("'graph'"), std::string::npos);

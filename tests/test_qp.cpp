@@ -6,6 +6,8 @@
 #include <motif/core/random.hpp>
 #include <motif/optim/qp.hpp>
 
+#include "message_of.hpp"
+
 #ifdef MOTIF_HAVE_CGAL
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
@@ -170,14 +172,7 @@ TEST(Qp, IterationBudget) {
 }
 
 TEST(Qp, BadInputNamesTheArgument) {
-  const auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto message = [](auto&& f) { return motif::test::message_of(f); };
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(2, 2), none(0, 2);
   const Eigen::VectorXd z2 = Eigen::VectorXd::Zero(2), z0(0);
   EXPECT_NE(message([&] { motif::QpSolver s(Eigen::MatrixXd::Identity(2, 3)); }).find("'H'"), std::string::npos);

@@ -8,6 +8,8 @@
 #include <motif/geometry/terrain.hpp>
 #include <motif/planning/quadruped_planner.hpp>
 
+#include "message_of.hpp"
+
 namespace {
 
 using motif::Leg;
@@ -72,14 +74,7 @@ TEST(QuadrupedPlanner, AStepPlansPartsFitTogether) {
 TEST(QuadrupedPlanner, BadInputNamesTheArgument) {
   const motif::LittleDog dog = motif::robots::littledog();
   const motif::HeightMap map = course();
-  const auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto message = [](auto&& f) { return motif::test::message_of(f); };
   motif::QuadrupedPlannerParameters p;
   p.swing_duration = 0.2;
   EXPECT_NE(message([&] {

@@ -7,6 +7,8 @@
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/swing_trajectory.hpp>
 
+#include "message_of.hpp"
+
 #ifdef MOTIF_HAVE_GSL
 #include <gsl/gsl_spline.h>
 #endif
@@ -152,14 +154,7 @@ TEST(SwingTrajectory, SwingOverAStepClearsTheTerrain) {
 }
 
 TEST(SwingTrajectory, BadInputNamesTheArgument) {
-  const auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto message = [](auto&& f) { return motif::test::message_of(f); };
   EXPECT_NE(message([] { motif::upper_hull({}); }).find("'points'"), std::string::npos);
   EXPECT_NE(message([] {
               motif::upper_hull({Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 0)});

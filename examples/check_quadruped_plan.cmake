@@ -6,7 +6,8 @@ foreach(terrain flat rocks)
     message(FATAL_ERROR "motif_quadruped_plan --terrain ${terrain} did not reach the goal (exit ${rc})")
   endif()
   file(READ ${OUT}/${terrain}/plan.json json)
-  foreach(path summary,planning_ms_per_step,p95 summary,min_zmp_margin_m summary,swings_colliding summary,outcome
+  foreach(path summary,planning_ms_per_step,p95 summary,min_zmp_margin_m summary,swings_colliding summary,swings_colliding_after_chomp
+          summary,swings_with_an_end_configuration_in_contact preparation,distance_field_s steps,0,chomp,foot_after summary,outcome
           preparation,body_path_s steps,0,foothold steps,0,ms,total body_path cog zmp reward_map,values)
     string(REPLACE "," ";" keys "${path}")
     string(JSON value ERROR_VARIABLE err GET "${json}" ${keys})

@@ -148,15 +148,17 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
        << ", \"path_cell_m\": " << params.path.cell << ", \"kinematic\": true},\n";
   json << "  \"preparation\": {\"map_s\": " << map_seconds
        << ", \"reward_map_s\": " << planner.preparation().reward_seconds
-       << ", \"body_path_s\": " << planner.preparation().path_seconds << ", \"status\": \"" << motif::to_string(prep)
-       << "\"},\n";
+       << ", \"body_path_s\": " << planner.preparation().path_seconds
+       << ", \"distance_field_s\": " << planner.preparation().field_seconds << ", \"status\": \""
+       << motif::to_string(prep) << "\"},\n";
   json << "  \"body_path\": [";
   const auto& path = planner.preparation().path.path;
   for (std::size_t k = 0; k < path.size(); ++k)
     json << (k ? ", " : "") << "[" << path[k].x() << ", " << path[k].y() << "]";
   json << "],\n  \"steps\": [";
-  std::vector<double> total_ms, fs_ms, body_ms, swing_ms;
-  int infeasible = 0, colliding = 0, steps = 0;
+  std::vector<double> total_ms, fs_ms, body_ms, swing_ms, chomp_ms;
+  int infeasible = 0, colliding = 0, steps = 0, legs_colliding_before = 0, legs_colliding_after = 0,
+      chomp_unreachable = 0, end_contact = 0, free_ends_colliding_after = 0;
   double planned_time = 0.0, min_margin = std::numeric_limits<double>::infinity();
   std::vector<Eigen::Vector2d> cog, zmp;
   const Eigen::Vector2d start_centroid = motif::feet_centroid(state.feet);
@@ -180,6 +182,27 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
     const auto& s = plan.footsteps.steps.front();
     const double clearance = swing_clearance(map, plan.swing);
     colliding += clearance < 0.0;
+    // The whole swing leg (shin capsule and foot sphere), exactly against the 1 mm map, over
+    // the inner waypoints, before and after CHOMP; and at the two fixed end configurations
+    // (lift-off, touch-down), which CHOMP cannot move.
+    const bool chomped = plan.chomp.status != motif::Status::Infeasible && plan.chomp.status != motif::Status::NotRun;
+    const auto& xa = plan.chomp.trajectory;
+    const double leg_before = chomped ? motif::swing_clearance(dog, map, plan.swing_task, plan.chomp.initial) : 0.0;
+    const double leg_after = chomped ? motif::swing_clearance(dog, map, plan.swing_task, xa) : 0.0;
+    const auto column_clearance = [&](motif::Index t) {
+      const Eigen::Vector4d q = xa.block<4, 1>(4, t).normalized();
+      const Eigen::Vector3d base(plan.swing_task.body_xy(0, t), plan.swing_task.body_xy(1, t),
+                                 motif::swing_row::height_unit * xa(3, t));
+      return motif::leg_terrain_clearance(dog, map, s.leg, base,
+                                          Eigen::Quaterniond(q(0), q(1), q(2), q(3)).toRotationMatrix(),
+                                          Eigen::Vector3d(xa.block<3, 1>(0, t)));
+    };
+    const double ends = chomped ? std::min(column_clearance(0), column_clearance(xa.cols() - 1)) : 0.0;
+    chomp_unreachable += !chomped;
+    legs_colliding_before += chomped && leg_before < 0.0;
+    legs_colliding_after += !chomped || leg_after < 0.0;
+    end_contact += chomped && ends < -0.001;  // the foot stands on the map: 1 mm, its resolution
+    free_ends_colliding_after += chomped && ends >= -0.001 && leg_after < 0.0;
     min_margin = std::min(min_margin, plan.min_zmp_margin);
     const double T = plan.phases.front().duration;
     for (double t = 0.0; t < T; t += 0.01) {
@@ -191,6 +214,7 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
     fs_ms.push_back(1000 * plan.seconds.footsteps);
     body_ms.push_back(1000 * plan.seconds.body);
     swing_ms.push_back(1000 * plan.seconds.swing);
+    chomp_ms.push_back(1000 * plan.seconds.chomp);
     json << (steps ? ",\n    " : "\n    ") << "{\"leg\": \"" << motif::robots::leg_name(s.leg) << "\", \"foothold\": ["
          << s.foothold.x() << ", " << s.foothold.y() << ", " << s.foothold.z() << "], \"reward\": " << s.reward
          << ", \"candidates\": " << s.candidates << ", \"unreachable\": " << s.unreachable
@@ -198,12 +222,39 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
          << ", \"pitch\": " << s.pose.pitch << ", \"yaw\": " << s.pose.yaw << "}, \"swing_s\": " << T
          << ", \"lengthened\": " << plan.lengthened << ", \"min_zmp_margin_m\": " << plan.min_zmp_margin
          << ", \"qp_iterations\": " << plan.body.qp_iterations << ", \"swing_clearance_m\": " << clearance
-         << ", \"swing_waypoints\": " << plan.swing.waypoints.size() << ", \"support\": [";
+         << ", \"swing_waypoints\": " << plan.swing.waypoints.size() << ", \"chomp\": {\"status\": \""
+         << motif::to_string(plan.chomp.status) << "\", \"iterations\": " << plan.chomp.iterations
+         << ", \"ms\": " << chomp_ms.back() << ", \"leg_clearance_before_m\": " << leg_before
+         << ", \"leg_clearance_after_m\": " << leg_after << ", \"end_configurations_clearance_m\": " << ends
+         << ", \"collision_free_after\": " << (chomped && leg_after >= 0.0 ? "true" : "false")
+         << ", \"foot_before\": [";
+    // The foot centre and the knee every waypoint before and after CHOMP, for the side view.
+    const auto leg_points = [&](const motif::Trajectory<8>& x, bool knee) {
+      std::string out;
+      for (motif::Index t = 0; chomped && t < x.cols(); ++t) {
+        const Eigen::Vector4d q = x.block<4, 1>(4, t).normalized();
+        const Eigen::Matrix3d r = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).toRotationMatrix();
+        const Eigen::Vector3d base(plan.swing_task.body_xy(0, t), plan.swing_task.body_xy(1, t),
+                                   motif::swing_row::height_unit * x(3, t));
+        motif::ChainData<3> d;
+        motif::forward_kinematics(dog.chain(s.leg), Eigen::Vector3d(x.block<3, 1>(0, t)), d);
+        const Eigen::Vector3d local =
+            knee ? d.origin[2] : Eigen::Vector3d(d.rotation[2] * dog.foot[std::size_t(s.leg)] + d.origin[2]);
+        const Eigen::Vector3d p = base + r * local;
+        out += (t ? ", [" : "[") + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) +
+               "]";
+      }
+      return out;
+    };
+    json << leg_points(plan.chomp.initial, false) << "], \"foot_after\": [" << leg_points(xa, false)
+         << "], \"knee_before\": [" << leg_points(plan.chomp.initial, true) << "], \"knee_after\": ["
+         << leg_points(xa, true) << "]}, \"support\": [";
     for (int k = 0; k < 3; ++k)
       json << (k ? ", " : "") << "[" << plan.phases.front().support[std::size_t(k)].x() << ", "
            << plan.phases.front().support[std::size_t(k)].y() << "]";
     json << "], \"ms\": {\"footsteps\": " << fs_ms.back() << ", \"body\": " << body_ms.back()
-         << ", \"swing\": " << swing_ms.back() << ", \"total\": " << total_ms.back() << "}}";
+         << ", \"swing\": " << swing_ms.back() << ", \"chomp\": " << chomp_ms.back()
+         << ", \"total\": " << total_ms.back() << "}}";
     state = motif::QuadrupedPlanner<Scorer>::advance(state, plan);
     ++steps;
     if (motif::feet_centroid(state.feet).x() >= goal.x() - 0.05) {
@@ -225,8 +276,14 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
        << ", \"max\": " << (total_ms.empty() ? 0.0 : *std::max_element(total_ms.begin(), total_ms.end()))
        << "}, \"stage_ms_p95\": {\"footsteps\": " << percentile(fs_ms, 0.95)
        << ", \"body\": " << percentile(body_ms, 0.95) << ", \"swing\": " << percentile(swing_ms, 0.95)
+       << ", \"chomp\": " << percentile(chomp_ms, 0.95)
        << "}, \"min_zmp_margin_m\": " << (std::isfinite(min_margin) ? min_margin : 0.0)
-       << ", \"swings_colliding\": " << colliding << ", \"swings_colliding_after_chomp\": null"
+       << ", \"swings_colliding\": " << colliding
+       << ", \"swing_legs_colliding_before_chomp\": " << legs_colliding_before
+       << ", \"swings_colliding_after_chomp\": " << legs_colliding_after
+       << ", \"swings_with_an_end_configuration_in_contact\": " << end_contact
+       << ", \"swings_with_free_ends_colliding_after_chomp\": " << free_ends_colliding_after
+       << ", \"swings_without_chomp_end_configuration\": " << chomp_unreachable
        << ", \"infeasible_qps\": " << infeasible << ", \"distance_m\": " << distance
        << ", \"planned_speed_m_s\": " << (planned_time > 0.0 ? distance / planned_time : 0.0) << "},\n";
   // The reward map of the left front leg, every 2 cm, for the top view.
@@ -244,8 +301,10 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
   json << "]}\n}\n";
   std::cout << outcome << " after " << steps << " steps, " << distance << " m; planning per step mean " << mean_ms
             << " ms, p95 " << percentile(total_ms, 0.95) << " ms; min ZMP margin " << min_margin * 1000
-            << " mm; swings colliding (foot, before CHOMP) " << colliding << "; wrote " << (o.out / "plan.json")
-            << "\n";
+            << " mm; foot paths colliding before CHOMP " << colliding << "; swing legs colliding before CHOMP "
+            << legs_colliding_before << ", after " << legs_colliding_after << " of " << steps << " (" << end_contact
+            << " with an end configuration in contact; " << free_ends_colliding_after << " with free ends); CHOMP p95 "
+            << percentile(chomp_ms, 0.95) << " ms; wrote " << (o.out / "plan.json") << "\n";
   return outcome == "goal" ? 0 : 1;
 }
 

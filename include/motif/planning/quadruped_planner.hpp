@@ -1,13 +1,14 @@
 // The seed's quadruped planner (sec 5.3, Fig 5.3), assembled: per trial, the terrain-only
-// foothold reward map and the body path; per footstep, replanned from the current state, the
-// next four footholds (greedy), the body trajectory over their swing phases (the ZMP QP) and
-// the next swing's first trajectory (hull and minimum-acceleration spline), each stage
-// timed. Kinematic: the caller executes the first phase (feet land where planned).
+// foothold reward map, the body path and the terrain's distance field; per footstep,
+// replanned from the current state, the next four footholds (greedy), the body trajectory
+// over their swing phases (the ZMP QP), the next swing's first trajectory (hull and
+// minimum-acceleration spline) and its CHOMP on the 8-DOF virtual system, each stage timed.
+// Kinematic: the caller executes the first phase (feet land where planned).
 //
 // The scorer is a template parameter (`FootholdScorer`: the learned model, the hand-tuned
 // baseline, or the foothold experiment's expert). Not yet: ARA* footsteps over long gaps,
-// the fine floating-base IK, the swing CHOMP, and a QuadrupedModel concept (the pose finder
-// and features are LittleDog's).
+// the fine floating-base IK, and a QuadrupedModel concept (the pose finder and features are
+// LittleDog's).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +24,7 @@
 #include "motif/locomotion/body_trajectory.hpp"
 #include "motif/locomotion/foothold_scorer.hpp"
 #include "motif/locomotion/footstep_planner.hpp"
+#include "motif/locomotion/swing_chomp.hpp"
 #include "motif/locomotion/swing_trajectory.hpp"
 
 namespace motif {
@@ -34,8 +36,10 @@ struct QuadrupedPlannerParameters {
   FootstepParameters footsteps{};
   BodyTrajectoryParameters body{};
   SwingParameters swing{};
-  double swing_duration = 0.35;  ///< s per phase (the seed's floor: 0.3)
-  int lengthen_retries = 3;      ///< an infeasible body QP: phases lengthened by 1.25 this often
+  SwingChompParameters chomp{};          ///< its dt is the target; each swing uses the nearest divisor
+  TerrainDistanceParameters distance{};  ///< the swing CHOMP's field
+  double swing_duration = 0.35;          ///< s per phase (the seed's floor: 0.3)
+  int lengthen_retries = 3;              ///< an infeasible body QP: phases lengthened by 1.25 this often
   /// Footholds whose next support triangle's in-radius is below the ZMP margin plus this are
   /// no candidates: the ZMP needs room to move within the shrunk triangle.
   static constexpr double inradius_slack = 0.005;
@@ -47,6 +51,8 @@ struct QuadrupedPlannerParameters {
     footsteps.validate(where);
     body.validate(where);
     swing.validate(where);
+    chomp.validate(where);
+    distance.validate(where);
     if (!(swing_duration >= 0.3) || !std::isfinite(swing_duration))
       detail::fail_argument(where, "params.swing_duration",
                             "must be at least the swing floor of 0.3 s, got " + detail::describe(swing_duration));
@@ -62,7 +68,7 @@ struct WalkState {
 };
 
 struct StepTimings {
-  double footsteps = 0.0, body = 0.0, swing = 0.0, total = 0.0;  ///< s
+  double footsteps = 0.0, body = 0.0, swing = 0.0, chomp = 0.0, total = 0.0;  ///< s
 };
 
 struct StepPlan {
@@ -72,7 +78,9 @@ struct StepPlan {
   std::vector<SupportPhase> phases;  ///< one per planned step, durations as planned
   BodyTrajectoryResult body;
   int lengthened = 0;
-  SwingPath swing;              ///< the next leg's, over the first phase
+  SwingPath swing;              ///< the next leg's foot path, over the first phase
+  SwingTask swing_task;         ///< the first swing's leg, stance feet and body xy per waypoint
+  SwingChompResult chomp;       ///< its 8-DOF trajectory before and after CHOMP
   double min_zmp_margin = 0.0;  ///< at 1 ms against the unshrunk triangles, switch windows left out
   StepTimings seconds;
 };
@@ -91,7 +99,8 @@ class QuadrupedPlanner {
   struct Preparation {
     FootholdRewardMap rewards;
     BodyPath path;
-    double reward_seconds = 0.0, path_seconds = 0.0;
+    std::optional<SignedDistanceField> field;  ///< the terrain's, for the swing CHOMP
+    double reward_seconds = 0.0, path_seconds = 0.0, field_seconds = 0.0;
   };
 
   /// Per trial: the reward map over `area` and the body path from the feet's centroid to
@@ -107,7 +116,10 @@ class QuadrupedPlanner {
     const auto t1 = std::chrono::steady_clock::now();
     prep_.path = plan_body_path(dog_, prep_.rewards, feet_centroid(start), goal, params_.path);
     prep_.reward_seconds = std::chrono::duration<double>(t1 - t0).count();
-    prep_.path_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    const auto t2 = std::chrono::steady_clock::now();
+    prep_.path_seconds = std::chrono::duration<double>(t2 - t1).count();
+    prep_.field.emplace(terrain_distance_field(map, area, params_.distance));
+    prep_.field_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
     previous_.reset();
     return prep_.path.status;
   }
@@ -158,7 +170,22 @@ class QuadrupedPlanner {
                               with_foot_centre(first.foothold), out.phases.front().duration, params_.swing);
     const auto t3 = std::chrono::steady_clock::now();
     out.seconds.swing = std::chrono::duration<double>(t3 - t2).count();
-    out.seconds.total = std::chrono::duration<double>(t3 - t0).count();
+    // The swing CHOMP: the body's xy from the COG plan at every waypoint, its height and
+    // orientation from the poses at lift-off (found here) and touch-down (the footstep's).
+    const double T = out.phases.front().duration;
+    const Index cols = std::max<Index>(5, static_cast<Index>(std::lround(T / params_.chomp.dt)) + 1);
+    SwingChompParameters chomp = params_.chomp;
+    chomp.dt = T / static_cast<double>(cols - 1);
+    out.swing_task.leg = first.leg;
+    out.swing_task.feet = state.feet;
+    out.swing_task.body_xy.resize(2, cols);
+    for (Index t = 0; t < cols; ++t)
+      out.swing_task.body_xy.col(t) = out.body.trajectory.at(chomp.dt * static_cast<double>(t)).position;
+    const BodyPose lift_off = find_pose(dog_, *map_, state.feet, params_.heading, params_.footsteps.pose);
+    out.chomp = optimize_swing(dog_, *prep_.field, out.swing_task, out.swing, lift_off, first.pose, chomp);
+    const auto t4 = std::chrono::steady_clock::now();
+    out.seconds.chomp = std::chrono::duration<double>(t4 - t3).count();
+    out.seconds.total = std::chrono::duration<double>(t4 - t0).count();
     out.status = Status::Converged;
     previous_ = out.footsteps;
     return out;

@@ -55,11 +55,13 @@ struct LittleDog {
     return d.rotation[2] * foot[static_cast<std::size_t>(l)] + d.origin[2];
   }
 
-  /// Collision geometry of one leg in its own link frames: the shin (knee to foot, a
-  /// capsule of radius 0.012) and the foot (a sphere of radius 0.0103, a zero-length capsule).
+  /// Collision geometry of one leg in its own link frames: the shin (a capsule of radius
+  /// 0.012 whose axis runs 0.09 m from the knee towards the foot centre, so that its cap ends
+  /// at the foot centre) and the foot (a sphere of radius 0.0103, a zero-length capsule).
   std::vector<LinkCapsule> capsules(Leg l) const {
     const Eigen::Vector3d f = foot[static_cast<std::size_t>(l)];
-    return {LinkCapsule{3, Eigen::Vector3d::Zero(), f, shin_radius}, LinkCapsule{3, f, f, foot_radius}};
+    return {LinkCapsule{3, Eigen::Vector3d::Zero(), f.normalized() * shin_length, shin_radius},
+            LinkCapsule{3, f, f, foot_radius}};
   }
 
   /// The nominal stance: roll 0.1 outward, pitch and knee bent (front +1.0 / -1.55, hind

@@ -219,7 +219,10 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
          << s.foothold.x() << ", " << s.foothold.y() << ", " << s.foothold.z() << "], \"reward\": " << s.reward
          << ", \"candidates\": " << s.candidates << ", \"unreachable\": " << s.unreachable
          << ", \"pose\": {\"z\": " << s.pose.position.z() << ", \"roll\": " << s.pose.roll
-         << ", \"pitch\": " << s.pose.pitch << ", \"yaw\": " << s.pose.yaw << "}, \"swing_s\": " << T
+         << ", \"pitch\": " << s.pose.pitch << ", \"yaw\": " << s.pose.yaw
+         << "}, \"fine_pose\": {\"z\": " << plan.touch_down.position.z() << ", \"roll\": " << plan.touch_down.roll
+         << ", \"pitch\": " << plan.touch_down.pitch << ", \"yaw\": " << plan.touch_down.yaw
+         << ", \"cost\": " << plan.touch_down.cost << ", \"coarse_cost\": " << s.pose.cost << "}, \"swing_s\": " << T
          << ", \"lengthened\": " << plan.lengthened << ", \"min_zmp_margin_m\": " << plan.min_zmp_margin
          << ", \"qp_iterations\": " << plan.body.qp_iterations << ", \"swing_clearance_m\": " << clearance
          << ", \"swing_waypoints\": " << plan.swing.waypoints.size() << ", \"chomp\": {\"status\": \""

@@ -6,9 +6,8 @@
 // Kinematic: the caller executes the first phase (feet land where planned).
 //
 // The scorer is a template parameter (`FootholdScorer`: the learned model, the hand-tuned
-// baseline, or the foothold experiment's expert). Not yet: ARA* footsteps over long gaps,
-// the fine floating-base IK, and a QuadrupedModel concept (the pose finder and features are
-// LittleDog's).
+// baseline, or the foothold experiment's expert). Not yet: ARA* footsteps over long gaps and
+// a QuadrupedModel concept (the pose finders and features are LittleDog's).
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +21,7 @@
 #include "motif/geometry/height_map.hpp"
 #include "motif/locomotion/body_path.hpp"
 #include "motif/locomotion/body_trajectory.hpp"
+#include "motif/locomotion/fine_pose.hpp"
 #include "motif/locomotion/foothold_scorer.hpp"
 #include "motif/locomotion/footstep_planner.hpp"
 #include "motif/locomotion/swing_chomp.hpp"
@@ -78,12 +78,20 @@ struct StepPlan {
   std::vector<SupportPhase> phases;  ///< one per planned step, durations as planned
   BodyTrajectoryResult body;
   int lengthened = 0;
-  SwingPath swing;              ///< the next leg's foot path, over the first phase
-  SwingTask swing_task;         ///< the first swing's leg, stance feet and body xy per waypoint
-  SwingChompResult chomp;       ///< its 8-DOF trajectory before and after CHOMP
-  double min_zmp_margin = 0.0;  ///< at 1 ms against the unshrunk triangles, switch windows left out
+  SwingPath swing;                ///< the next leg's foot path, over the first phase
+  SwingTask swing_task;           ///< the first swing's leg, stance feet and body xy per waypoint
+  SwingChompResult chomp;         ///< its 8-DOF trajectory before and after CHOMP
+  BodyPose lift_off, touch_down;  ///< the fine poses at the first swing's ends
+  double min_zmp_margin = 0.0;    ///< at 1 ms against the unshrunk triangles, switch windows left out
   StepTimings seconds;
 };
+
+namespace detail {
+inline FootSet feet_after_first(FootSet feet, const PlannedStep& step) {
+  feet[static_cast<std::size_t>(step.leg)] = step.foothold;
+  return feet;
+}
+}  // namespace detail
 
 template <FootholdScorer Scorer>
 class QuadrupedPlanner {
@@ -181,8 +189,13 @@ class QuadrupedPlanner {
     out.swing_task.body_xy.resize(2, cols);
     for (Index t = 0; t < cols; ++t)
       out.swing_task.body_xy.col(t) = out.body.trajectory.at(chomp.dt * static_cast<double>(t)).position;
-    const BodyPose lift_off = find_pose(dog_, *map_, state.feet, params_.heading, params_.footsteps.pose);
-    out.chomp = optimize_swing(dog_, *prep_.field, out.swing_task, out.swing, lift_off, first.pose, chomp);
+    // Both poses refined by the fine pose finder (feet exact, posture and clearance optimal).
+    out.lift_off = refine_pose(dog_, *map_, state.feet,
+                               find_pose(dog_, *map_, state.feet, params_.heading, params_.footsteps.pose),
+                               params_.footsteps.pose);
+    out.touch_down =
+        refine_pose(dog_, *map_, detail::feet_after_first(state.feet, first), first.pose, params_.footsteps.pose);
+    out.chomp = optimize_swing(dog_, *prep_.field, out.swing_task, out.swing, out.lift_off, out.touch_down, chomp);
     const auto t4 = std::chrono::steady_clock::now();
     out.seconds.chomp = std::chrono::duration<double>(t4 - t3).count();
     out.seconds.total = std::chrono::duration<double>(t4 - t0).count();

@@ -1,0 +1,121 @@
+// The pose finder's fine stage (seed sec 5.3.4): for chosen footholds, LittleDog's
+// floating-base pose with the feet exactly on them and, in the remaining freedom, the joints
+// nearest the default posture and the body clear of the terrain.
+//
+// The feet are equality constraints that LittleDog's analytic leg IK meets in closed form for
+// any body pose (to rounding), so the null space is the body pose itself: its height, roll,
+// pitch and yaw (x and y stay where balance put them: the caller's). Levenberg-Marquardt on
+// the residuals (q_leg - q_stance for the 12 joints, and sqrt(weight) times the clearance
+// shortfall of the body's bottom), Jacobian by central differences, from the coarse
+// grid search's pose (find_pose).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cmath>
+#include <string_view>
+
+#include "motif/core/check.hpp"
+#include "motif/geometry/height_map.hpp"
+#include "motif/locomotion/pose_features.hpp"
+
+namespace motif {
+
+struct FinePoseParameters {
+  int max_iterations = 30;
+  double step_tolerance = 1e-9;  ///< stop when a step moves the pose by less (m or rad)
+  void validate(std::string_view where) const {
+    detail::require_at_least(where, "params.max_iterations", max_iterations, 0);
+    detail::require_positive(where, "params.step_tolerance", step_tolerance);
+  }
+};
+
+namespace detail {
+
+// The 13 residuals at (z, roll, pitch, yaw); false if a foot is out of reach there.
+inline bool fine_pose_residuals(const LittleDog& dog, const HeightMap& map, const FootSet& feet, BodyPose& pose,
+                                const PoseFinderParameters& coarse, Eigen::Matrix<double, 13, 1>& r) {
+  const Eigen::Matrix3d rot = pose.rotation();
+  for (Leg l : robots::all_legs) {
+    const auto i = static_cast<Index>(l);
+    const Eigen::Vector3d centre = feet[static_cast<std::size_t>(i)] + Eigen::Vector3d(0, 0, LittleDog::foot_radius);
+    Eigen::Vector3d q;
+    if (!robots::nearest_leg_solution(dog, l, rot.transpose() * (centre - pose.position), dog.stance(l), q))
+      return false;
+    pose.joints.segment<3>(3 * i) = q;
+    r.segment<3>(3 * i) = q - dog.stance(l);
+  }
+  r(12) = std::sqrt(coarse.clearance_weight) *
+          std::max(0.0, coarse.body_clearance - body_clearance(map, pose.position, rot));
+  return true;
+}
+
+inline double* pose_coordinate(BodyPose& p, int k) {
+  double* c[4] = {&p.position.z(), &p.roll, &p.pitch, &p.yaw};
+  return c[k];
+}
+
+}  // namespace detail
+
+/// The fine pose from `start` (a reachable pose, e.g. find_pose's): the feet exactly on
+/// `feet`, the pose's objective (sum |q - stance|^2 plus the clearance penalty, the coarse
+/// finder's) at a local minimum over height, roll, pitch and yaw. `cost` is that objective;
+/// `reachable` false (and the pose `start`'s) if `start` does not reach the feet.
+inline BodyPose refine_pose(const LittleDog& dog, const HeightMap& map, const FootSet& feet, const BodyPose& start,
+                            const PoseFinderParameters& coarse = {}, const FinePoseParameters& params = {}) {
+  constexpr std::string_view where = "motif::refine_pose";
+  detail::check_feet(where, feet);
+  detail::require_finite(where, "start.position", start.position);
+  if (!std::isfinite(start.roll) || !std::isfinite(start.pitch) || !std::isfinite(start.yaw))
+    detail::fail_argument(where, "start", "angles must be finite");
+  coarse.validate(where);
+  params.validate(where);
+  BodyPose pose = start;
+  Eigen::Matrix<double, 13, 1> r, up, down;
+  if (!detail::fine_pose_residuals(dog, map, feet, pose, coarse, r)) {
+    pose.reachable = false;
+    return pose;
+  }
+  double cost = r.squaredNorm(), mu = 1e-3;
+  for (int it = 0; it < params.max_iterations; ++it) {
+    Eigen::Matrix<double, 13, 4> J;
+    bool ok = true;
+    for (int k = 0; k < 4 && ok; ++k) {
+      const double h = 1e-6;
+      BodyPose a = pose, b = pose;
+      *detail::pose_coordinate(a, k) += h;
+      *detail::pose_coordinate(b, k) -= h;
+      ok = detail::fine_pose_residuals(dog, map, feet, a, coarse, up) &&
+           detail::fine_pose_residuals(dog, map, feet, b, coarse, down);
+      J.col(k) = (up - down) / (2 * h);
+    }
+    if (!ok) break;  // at the edge of reach: keep the pose
+    const Eigen::Matrix4d jtj = J.transpose() * J;
+    const Eigen::Vector4d g = J.transpose() * r;
+    bool accepted = false;
+    Eigen::Vector4d delta = Eigen::Vector4d::Zero();
+    for (int tries = 0; tries < 10 && !accepted; ++tries) {
+      delta = -(jtj + mu * Eigen::Matrix4d(jtj.diagonal().asDiagonal()) + 1e-12 * Eigen::Matrix4d::Identity())
+                   .ldlt()
+                   .solve(g);
+      BodyPose trial = pose;
+      for (int k = 0; k < 4; ++k) *detail::pose_coordinate(trial, k) += delta(k);
+      Eigen::Matrix<double, 13, 1> rt;
+      if (detail::fine_pose_residuals(dog, map, feet, trial, coarse, rt) && rt.squaredNorm() < cost) {
+        pose = trial;
+        r = rt;
+        cost = rt.squaredNorm();
+        mu = std::max(1e-9, mu * 0.3);
+        accepted = true;
+      } else {
+        mu *= 10.0;
+      }
+    }
+    if (!accepted || delta.norm() < params.step_tolerance) break;
+  }
+  pose.cost = cost;
+  pose.reachable = true;
+  return pose;
+}
+
+}  // namespace motif

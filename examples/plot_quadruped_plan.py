@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Draws motif_quadruped_plan's DIR/plan.json: a top view (the left front leg's terrain reward
 map, the body path, the footholds per leg, a few support triangles, the COG and ZMP traces)
-and the per-stage planning times per step. Usage: plot_quadruped_plan.py DIR [DIR ...]"""
+and the per-stage planning times per step (quadruped_plan.png); and a side view of the swings
+that CHOMP changed most, before and after, with the shin drawn (quadruped_swings.png).
+Usage: plot_quadruped_plan.py DIR [DIR ...]"""
 import json
 import pathlib
 import sys
@@ -44,11 +46,49 @@ for d in map(pathlib.Path, sys.argv[1:] or ["out"]):
     ax[0].set_xlabel("x (m)")
     ax[0].set_ylabel("y (m)")
     ax[0].legend(loc="upper right", fontsize=7, ncol=4)
-    stages = ["footsteps", "body", "swing", "total"]
-    data = [[st["ms"][k] for st in j["steps"]] for k in stages]
+    stages = ["footsteps", "body", "swing", "chomp", "total"]
+    data = [[st["ms"].get(k, np.nan) for st in j["steps"]] for k in stages]
     ax[1].boxplot(data, labels=stages, vert=False)
     ax[1].set_xlabel("planning time per step (ms)")
     ax[1].set_xscale("log")
     fig.tight_layout()
     fig.savefig(d / "quadruped_plan.png", dpi=120)
     print("wrote", d / "quadruped_plan.png")
+
+    # Side view: the six swings whose leg clearance CHOMP changed most, in the plane of the swing.
+    steps = [st for st in j["steps"] if st.get("chomp", {}).get("foot_after")]
+    if not steps:
+        continue
+    steps.sort(key=lambda st: -abs(st["chomp"]["leg_clearance_after_m"] - st["chomp"]["leg_clearance_before_m"]))
+    fig, axes = plt.subplots(2, 3, figsize=(13, 6))
+    for ax, st in zip(axes.flat, steps[:6]):
+        c = st["chomp"]
+        start = np.array(c["foot_before"][0][:2])
+        end = np.array(c["foot_before"][-1][:2])
+        u = end - start
+        u = u / max(np.linalg.norm(u), 1e-9)
+        prof = np.array(c["terrain_profile"])
+        ax.fill_between(prof[:, 0], prof[:, 1], prof[:, 1].min() - 0.02, color="0.8", label="terrain (max across 2 cm)")
+        for key, style, name in (("before", "--", "before CHOMP"), ("after", "-", "after CHOMP")):
+            foot, knee = np.array(c["foot_" + key]), np.array(c["knee_" + key])
+            along = (foot[:, :2] - start) @ u
+            ax.plot(along, foot[:, 2], style, color="tab:blue" if key == "after" else "tab:red", lw=1.2, label="foot " + name)
+            kal = (knee[:, :2] - start) @ u
+            for t in range(0, len(foot), 4):  # the shin's axis: knee to 0.09 m towards the foot
+                dv = foot[t] - knee[t]
+                e = knee[t] + dv / np.linalg.norm(dv) * 0.09
+                ax.plot([kal[t], (e[:2] - start) @ u], [knee[t][2], e[2]], style,
+                        color="tab:blue" if key == "after" else "tab:red", lw=0.6, alpha=0.6)
+        ax.set_title(f"{st['leg']}: clearance {1000 * c['leg_clearance_before_m']:.1f} -> "
+                     f"{1000 * c['leg_clearance_after_m']:.1f} mm, {c['iterations']} it, {c['ms']:.1f} ms", fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlabel("along the swing (m)")
+        ax.set_ylabel("z (m)")
+    axes.flat[0].legend(fontsize=7, loc="upper left")
+    sm = j["summary"]
+    fig.suptitle(f"{j['terrain']} seed {j['seed']}, {j['scorer']['name']}: swing legs colliding "
+                 f"{sm['swing_legs_colliding_before_chomp']} before CHOMP, {sm['swings_colliding_after_chomp']} after, "
+                 f"of {sm['steps']} (exact capsule check on the 1 mm map)")
+    fig.tight_layout()
+    fig.savefig(d / "quadruped_swings.png", dpi=110)
+    print("wrote", d / "quadruped_swings.png")

@@ -251,7 +251,20 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
     };
     json << leg_points(plan.chomp.initial, false) << "], \"foot_after\": [" << leg_points(xa, false)
          << "], \"knee_before\": [" << leg_points(plan.chomp.initial, true) << "], \"knee_after\": ["
-         << leg_points(xa, true) << "]}, \"support\": [";
+         << leg_points(xa, true) << "], \"terrain_profile\": [";
+    // The terrain along the swing's line (every 2 mm, the highest point within 2 cm across),
+    // for the side view: [distance along, height].
+    {
+      const Eigen::Vector2d a0 = state.feet[std::size_t(s.leg)].head<2>(), b0 = s.foothold.head<2>();
+      const double len = (b0 - a0).norm();
+      const Eigen::Vector2d u = len > 0 ? Eigen::Vector2d((b0 - a0) / len) : Eigen::Vector2d(1, 0), n(-u.y(), u.x());
+      for (int k = -10; k <= static_cast<int>(len / 0.002) + 10; ++k) {
+        double top = -1e9;
+        for (int j = -10; j <= 10; ++j) top = std::max(top, map.height(a0 + 0.002 * k * u + 0.002 * j * n));
+        json << (k > -10 ? ", [" : "[") << 0.002 * k << ", " << top << "]";
+      }
+    }
+    json << "]}, \"support\": [";
     for (int k = 0; k < 3; ++k)
       json << (k ? ", " : "") << "[" << plan.phases.front().support[std::size_t(k)].x() << ", "
            << plan.phases.front().support[std::size_t(k)].y() << "]";

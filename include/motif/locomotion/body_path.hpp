@@ -163,29 +163,49 @@ inline BodyPath plan_body_path(const LittleDog& dog, const FootholdRewardMap& re
     const Eigen::Vector2d b = dog.foot_position(l, dog.stance(l)).head<2>();
     nominal[static_cast<std::size_t>(l)] = Eigen::Vector2d(c * b.x() - s * b.y(), s * b.x() + c * b.y());
   }
+  // The disc's offsets on the reward grid, once; per cell and leg the disc is centred on the
+  // reward sample nearest the nominal foot, read straight from the leg's matrix, and the best
+  // few kept by insertion (the hot loop of the preparation: about 29 samples per leg and cell).
   const int reach = static_cast<int>(std::ceil(params.radius / rewards.resolution));
-  std::vector<double> near;
+  std::vector<std::pair<Index, Index>> disc;
+  for (int di = -reach; di <= reach; ++di)
+    for (int dj = -reach; dj <= reach; ++dj)
+      if ((di * di + dj * dj) * rewards.resolution * rewards.resolution <= params.radius * params.radius)
+        disc.emplace_back(di, dj);
+  const auto best = static_cast<std::size_t>(params.best);
+  std::vector<double> kept(best);
   out.cell_reward.resize(nx, ny);
   double top = -std::numeric_limits<double>::infinity();
+  const Index rx = rewards.rows(), ry = rewards.cols();
   for (Index j = 0; j < ny; ++j)
     for (Index i = 0; i < nx; ++i) {
       const Eigen::Vector2d centre = out.origin + params.cell * Eigen::Vector2d(double(i), double(j));
       double total = 0.0;
       for (Leg l : robots::all_legs) {
-        near.clear();
-        const Eigen::Vector2d f = centre + nominal[static_cast<std::size_t>(l)];
-        for (int di = -reach; di <= reach; ++di)
-          for (int dj = -reach; dj <= reach; ++dj) {
-            if ((di * di + dj * dj) * rewards.resolution * rewards.resolution > params.radius * params.radius) continue;
-            const double v = rewards.at(l, f + rewards.resolution * Eigen::Vector2d(di, dj));
-            if (std::isfinite(v)) near.push_back(v);
+        const Eigen::MatrixXd& r = rewards.reward[static_cast<std::size_t>(l)];
+        const Eigen::Vector2d g = (centre + nominal[static_cast<std::size_t>(l)] - rewards.origin) / rewards.resolution;
+        const Index bi = static_cast<Index>(std::lround(g.x())), bj = static_cast<Index>(std::lround(g.y()));
+        std::size_t count = 0;  // kept[0 .. min(count, best)) sorted, largest first
+        for (const auto& [di, dj] : disc) {
+          const Index a = bi + di, b = bj + dj;
+          if (a < 0 || b < 0 || a >= rx || b >= ry) continue;
+          const double v = r(a, b);
+          if (!std::isfinite(v)) continue;
+          std::size_t k = std::min(count, best);
+          if (k == best && v <= kept[best - 1]) {
+            ++count;
+            continue;
           }
-        if (static_cast<int>(near.size()) < params.best) {
+          if (k == best) --k;
+          for (; k > 0 && kept[k - 1] < v; --k) kept[k] = kept[k - 1];
+          kept[k] = v;
+          ++count;
+        }
+        if (count < best) {
           total = -std::numeric_limits<double>::infinity();
           break;
         }
-        std::nth_element(near.begin(), near.begin() + (params.best - 1), near.end(), std::greater<double>());
-        for (int k = 0; k < params.best; ++k) total += near[static_cast<std::size_t>(k)];
+        for (std::size_t k = 0; k < best; ++k) total += kept[k];
       }
       out.cell_reward(i, j) = total;
       top = std::max(top, total);

@@ -92,3 +92,33 @@ for d in map(pathlib.Path, sys.argv[1:] or ["out"]):
     fig.tight_layout()
     fig.savefig(d / "quadruped_swings.png", dpi=110)
     print("wrote", d / "quadruped_swings.png")
+
+# ARA*'s published solutions per step (a run with --footsteps ara): cost against time.
+for d in map(pathlib.Path, sys.argv[1:] or ["out"]):
+    j = json.loads((d / "plan.json").read_text())
+    runs = [(k, st["foothold"][0], st["ara_solutions"]) for k, st in enumerate(j["steps"]) if st.get("ara_solutions")]
+    if not runs:
+        continue
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
+    cmap = plt.get_cmap("viridis")
+    xs = [x for _, x, _ in runs]
+    for k, x, sols in runs:
+        t = [1000 * s["s"] for s in sols]
+        c = [s["cost"] for s in sols]
+        colour = cmap((x - min(xs)) / max(1e-9, max(xs) - min(xs)))
+        ax[0].step(t + [t[-1] * 1.05], c + [c[-1]], where="post", color=colour, lw=0.8, alpha=0.8)
+        ax[0].plot(t, c, "o", ms=2.5, color=colour)
+        for s in sols:
+            ax[1].plot(x, s["inflation"], "o", ms=3, color=colour)
+    ax[0].set_xscale("log")
+    ax[0].set_xlabel("time since the search began (ms)")
+    ax[0].set_ylabel("published cost")
+    ax[0].set_title("ARA* per step: each line one step's published solutions (colour: foothold x)", fontsize=9)
+    ax[1].set_xlabel("foothold x (m)")
+    ax[1].set_ylabel("inflation of each published solution")
+    sm = j["summary"]
+    fig.suptitle(f"{j['terrain']} seed {j['seed']}, {j['scorer']['name']}, footsteps by ARA*: {sm['outcome']} after "
+                 f"{sm['steps']} steps, {sm['distance_m']:.2f} m")
+    fig.tight_layout()
+    fig.savefig(d / "quadruped_ara.png", dpi=110)
+    print("wrote", d / "quadruped_ara.png")

@@ -4,7 +4,7 @@
 // next swing, replanned from the state the last step left; the feet land where planned.
 //
 //   motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S]
-//                        [--scorer hand|expert|learned] [--model FILE] [--max-steps N]
+//                        [--scorer hand|expert|learned] [--model FILE] [--footsteps greedy|ara] [--max-steps N]
 //
 // CLASS as Table 5.3 names it (rocks, sloped_rocks, gap, ...; default rocks); S below
 // 1,000,000 is a training terrain, from it a held-out one. Writes DIR/plan.json;
@@ -32,7 +32,7 @@ using motif::Leg;
 
 struct Options {
   std::filesystem::path out = "out";
-  std::string terrain = "rocks", scorer = "hand", model;
+  std::string terrain = "rocks", scorer = "hand", model, footsteps = "greedy";
   std::uint64_t seed = 1;
   int max_steps = 80;
 };
@@ -40,7 +40,7 @@ struct Options {
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_quadruped_plan: " << why
             << "\nusage: motif_quadruped_plan [--out DIR] [--terrain CLASS] [--seed S] [--scorer hand|expert|learned] "
-               "[--model FILE] [--max-steps N]\n";
+               "[--model FILE] [--footsteps greedy|ara] [--max-steps N]\n";
   std::exit(2);
 }
 
@@ -64,6 +64,9 @@ Options parse(int argc, char** argv) {
         usage("--scorer must be hand, expert or learned");
     } else if (a == "--model") {
       o.model = value();
+    } else if (a == "--footsteps") {
+      o.footsteps = value();
+      if (o.footsteps != "greedy" && o.footsteps != "ara") usage("--footsteps must be greedy or ara");
     } else if (a == "--max-steps") {
       o.max_steps = std::stoi(value());
       if (o.max_steps < 1) usage("--max-steps must be at least 1");
@@ -120,6 +123,7 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
   const motif::LittleDog dog = motif::robots::littledog();
   motif::QuadrupedPlannerParameters params;
   params.body.end_weight = 20.0;
+  if (o.footsteps == "ara") params.footstep_method = motif::FootstepMethod::AraStar;
   motif::QuadrupedPlanner<Scorer> planner(dog, std::move(scorer), params);
   motif::WalkState state;
   state.feet = motif::stance_footholds(dog, map, {0.22, 0.0});
@@ -145,6 +149,10 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
        << ", \"samples_per_phase\": " << params.body.samples_per_phase
        << ", \"swing_clearance_m\": " << params.swing.clearance
        << ", \"map_resolution_m\": 0.001, \"reward_resolution_m\": " << params.reward_resolution
+       << ", \"footsteps\": \"" << o.footsteps << "\", \"ara\": {\"lookahead_m\": " << params.footstep_search.lookahead
+       << ", \"branching\": " << params.footstep_search.branching
+       << ", \"first_inflation\": " << params.footstep_search.search.inflation
+       << ", \"time_budget_s\": " << params.footstep_search.search.time_budget << "}"
        << ", \"path_cell_m\": " << params.path.cell << ", \"kinematic\": true},\n";
   json << "  \"preparation\": {\"map_s\": " << map_seconds
        << ", \"reward_map_s\": " << planner.preparation().reward_seconds
@@ -270,7 +278,14 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
            << plan.phases.front().support[std::size_t(k)].y() << "]";
     json << "], \"ms\": {\"footsteps\": " << fs_ms.back() << ", \"body\": " << body_ms.back()
          << ", \"swing\": " << swing_ms.back() << ", \"chomp\": " << chomp_ms.back()
-         << ", \"total\": " << total_ms.back() << "}}";
+         << ", \"total\": " << total_ms.back() << "}, \"ara_solutions\": [";
+    for (std::size_t k = 0; k < plan.footstep_solutions.size(); ++k) {
+      const auto& sol = plan.footstep_solutions[k];
+      json << (k ? ", " : "") << "{\"s\": " << sol.seconds << ", \"cost\": " << sol.cost
+           << ", \"inflation\": " << sol.inflation << ", \"bound\": " << sol.bound
+           << ", \"expansions\": " << sol.expansions << "}";
+    }
+    json << "]}";
     state = motif::QuadrupedPlanner<Scorer>::advance(state, plan);
     ++steps;
     if (motif::feet_centroid(state.feet).x() >= goal.x() - 0.05) {

@@ -6,8 +6,9 @@
 // Kinematic: the caller executes the first phase (feet land where planned).
 //
 // The scorer is a template parameter (`FootholdScorer`: the learned model, the hand-tuned
-// baseline, or the foothold experiment's expert). Not yet: ARA* footsteps over long gaps and
-// a QuadrupedModel concept (the pose finders and features are LittleDog's).
+// baseline, or the foothold experiment's expert). Footsteps greedy (the default) or by ARA*
+// over foothold sequences (footstep_search.hpp, for gaps). Not yet: a QuadrupedModel concept
+// (the pose finders and features are LittleDog's).
 #pragma once
 
 #include <Eigen/Core>
@@ -24,16 +25,21 @@
 #include "motif/locomotion/fine_pose.hpp"
 #include "motif/locomotion/foothold_scorer.hpp"
 #include "motif/locomotion/footstep_planner.hpp"
+#include "motif/locomotion/footstep_search.hpp"
 #include "motif/locomotion/swing_chomp.hpp"
 #include "motif/locomotion/swing_trajectory.hpp"
 
 namespace motif {
+
+enum class FootstepMethod { Greedy, AraStar };
 
 struct QuadrupedPlannerParameters {
   double reward_resolution = 0.01;  ///< m: the reward map's grid
   double heading = 0.0;             ///< the course's direction
   BodyPathParameters path{};
   FootstepParameters footsteps{};
+  FootstepMethod footstep_method = FootstepMethod::Greedy;  ///< AraStar: search_footsteps (gaps)
+  FootstepSearchParameters footstep_search{};
   BodyTrajectoryParameters body{};
   SwingParameters swing{};
   SwingChompParameters chomp{};          ///< its dt is the target; each swing uses the nearest divisor
@@ -49,6 +55,7 @@ struct QuadrupedPlannerParameters {
     if (!std::isfinite(heading)) detail::fail_argument(where, "params.heading", "must be finite");
     path.validate(where);
     footsteps.validate(where);
+    footstep_search.validate(where);
     body.validate(where);
     swing.validate(where);
     chomp.validate(where);
@@ -75,7 +82,8 @@ struct StepPlan {
   /// Converged; Infeasible (no footholds, or the body QP infeasible after lengthening).
   Status status = Status::NotRun;
   FootstepPlan footsteps;
-  std::vector<SupportPhase> phases;  ///< one per planned step, durations as planned
+  std::vector<SearchSolution> footstep_solutions;  ///< ARA*'s published ones (AraStar only)
+  std::vector<SupportPhase> phases;                ///< one per planned step, durations as planned
   BodyTrajectoryResult body;
   int lengthened = 0;
   SwingPath swing;                ///< the next leg's foot path, over the first phase
@@ -141,8 +149,15 @@ class QuadrupedPlanner {
     detail::check_feet(where, state.feet);
     const auto t0 = std::chrono::steady_clock::now();
     StepPlan out;
-    out.footsteps = plan_footsteps(dog_, *map_, scorer_, state.feet, state.next, params_.heading, &prep_.path,
-                                   previous_ ? &*previous_ : nullptr, params_.footsteps);
+    if (params_.footstep_method == FootstepMethod::AraStar) {
+      FootstepSearchResult found = search_footsteps(dog_, *map_, scorer_, state.feet, state.next, params_.heading,
+                                                    params_.footsteps, params_.footstep_search);
+      out.footsteps = std::move(found.plan);
+      out.footstep_solutions = std::move(found.solutions);
+    } else {
+      out.footsteps = plan_footsteps(dog_, *map_, scorer_, state.feet, state.next, params_.heading, &prep_.path,
+                                     previous_ ? &*previous_ : nullptr, params_.footsteps);
+    }
     const auto t1 = std::chrono::steady_clock::now();
     out.seconds.footsteps = std::chrono::duration<double>(t1 - t0).count();
     if (out.footsteps.status != Status::Converged) {

@@ -89,6 +89,15 @@ for t in flat gap barrier rocks sloped_rocks round_rocks logs large_steps wavy_d
   $bin/motif_quadruped_plan --terrain $t --seed 3 --out out/quadruped_$t | tee out/quadruped_$t/plan.txt || true
   "$py" examples/plot_quadruped_plan.py out/quadruped_$t
 done
+# Footsteps by ARA* over the gap with the learned model (the full foothold run's), and the
+# walk table over every class (expert and learned, greedy and ARA*): out/walk_table.json.
+if [ -f docs/figures/foothold_model.txt ]; then
+  mkdir -p out/quadruped_gap_ara
+  $bin/motif_quadruped_plan --terrain gap --seed 3 --scorer learned --model docs/figures/foothold_model.txt \
+    --footsteps ara --out out/quadruped_gap_ara | tee out/quadruped_gap_ara/plan.txt || true
+  "$py" examples/plot_quadruped_plan.py out/quadruped_gap_ara
+  "$py" examples/quadruped_walk_table.py $bin/motif_quadruped_plan out | tee out/walk_table.txt
+fi
 
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
-echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/quadruped_*/quadruped_plan.png, out/wam_model.png, out/littledog_model.png"
+echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/quadruped_*/quadruped_{plan,swings,ara}.png, out/walk_table.txt, out/wam_model.png, out/littledog_model.png"

@@ -1,5 +1,7 @@
-# ctest: motif_quadruped_plan walks a flat and a rock course to the goal with the hand-tuned
-# scorer and writes the fields the plotting script and the issue read; bad flags exit 2.
+# ctest: motif_quadruped_plan walks a flat and a rock course (training terrains) to the goal
+# with the hand-tuned scorer, at least 95% of its swings collision-free after CHOMP (exact
+# capsules against the 1 mm map), and writes the fields the plotting script and the issue
+# read; bad flags exit 2.
 foreach(terrain flat rocks)
   execute_process(COMMAND ${EXE} --terrain ${terrain} --seed 3 --out ${OUT}/${terrain} RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
@@ -18,6 +20,12 @@ foreach(terrain flat rocks)
   string(JSON outcome GET "${json}" summary outcome)
   if(NOT outcome STREQUAL "goal")
     message(FATAL_ERROR "plan.json (${terrain}): outcome ${outcome}")
+  endif()
+  string(JSON steps GET "${json}" summary steps)
+  string(JSON colliding GET "${json}" summary swings_colliding_after_chomp)
+  math(EXPR twenty_times "20 * ${colliding}")
+  if(twenty_times GREATER steps)
+    message(FATAL_ERROR "plan.json (${terrain}): ${colliding} of ${steps} swings collide after CHOMP (over 5%)")
   endif()
 endforeach()
 # Footsteps by ARA* on a gap: ten steps, each with its published solutions.

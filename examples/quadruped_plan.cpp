@@ -205,7 +205,9 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
                                           Eigen::Quaterniond(q(0), q(1), q(2), q(3)).toRotationMatrix(),
                                           Eigen::Vector3d(xa.block<3, 1>(0, t)));
     };
-    const double ends = chomped ? std::min(column_clearance(0), column_clearance(xa.cols() - 1)) : 0.0;
+    const double lift_off_clearance = chomped ? column_clearance(0) : 0.0;
+    const double touch_down_clearance = chomped ? column_clearance(xa.cols() - 1) : 0.0;
+    const double ends = std::min(lift_off_clearance, touch_down_clearance);
     chomp_unreachable += !chomped;
     legs_colliding_before += chomped && leg_before < 0.0;
     legs_colliding_after += !chomped || leg_after < 0.0;
@@ -237,6 +239,8 @@ int run(const Options& o, Scorer scorer, const std::string& scorer_json) {
          << motif::to_string(plan.chomp.status) << "\", \"iterations\": " << plan.chomp.iterations
          << ", \"ms\": " << chomp_ms.back() << ", \"leg_clearance_before_m\": " << leg_before
          << ", \"leg_clearance_after_m\": " << leg_after << ", \"end_configurations_clearance_m\": " << ends
+         << ", \"lift_off_clearance_m\": " << lift_off_clearance
+         << ", \"touch_down_clearance_m\": " << touch_down_clearance
          << ", \"collision_free_after\": " << (chomped && leg_after >= 0.0 ? "true" : "false")
          << ", \"foot_before\": [";
     // The foot centre and the knee every waypoint before and after CHOMP, for the side view.

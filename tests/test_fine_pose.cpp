@@ -1,13 +1,15 @@
 // The fine pose (locomotion/fine_pose.hpp): from the coarse grid's pose, the feet stay
 // exactly on their footholds (forward kinematics to 1e-6 m and better), the objective never
-// rises and ends at a local minimum (no small move of height, roll, pitch or yaw lowers it),
-// and bad input is named.
+// rises and ends at a local minimum (no small move of height, roll, pitch or yaw lowers it);
+// given the terrain's field it keeps a shin off a block beside it; bad input is named.
 #include <gtest/gtest.h>
 
 #include <motif/core/random.hpp>
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/fine_pose.hpp>
 #include <motif/locomotion/footstep_planner.hpp>
+#include <motif/locomotion/leg_clearance.hpp>
+#include <motif/locomotion/swing_chomp.hpp>
 
 #include "message_of.hpp"
 
@@ -58,12 +60,62 @@ TEST(FinePose, FeetExactObjectiveAtALocalMinimumNoWorseThanTheGrid) {
       for (double s : {-1e-3, 1e-3}) {
         motif::BodyPose moved = fine;
         *motif::detail::pose_coordinate(moved, k) += s;
-        Eigen::Matrix<double, 13, 1> res;
+        motif::detail::FinePoseResiduals res;
         if (!motif::detail::fine_pose_residuals(dog, map, feet, moved, {}, res)) continue;
         EXPECT_GE(res.squaredNorm(), fine.cost - 1e-9) << trial << " coordinate " << k;
       }
   }
   EXPECT_GE(checked, 20);
+}
+
+// A block beside the left hind shin at the nominal pose, penetrating it by 2 mm: given the
+// terrain's distance field the fine pose moves the body until the shin is clear (exactly,
+// against the 1 mm map), the feet still exact; without the field it leaves the shin in.
+TEST(FinePose, TheFieldKeepsAShinOffABlockBesideIt) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  const Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(0.8, 0.3));
+  motif::TerrainScene flat;
+  motif::add_board(flat, area);
+  const motif::FootSet feet = motif::stance_footholds(dog, motif::rasterise(flat, area, 0.001), {0.4, 0.0});
+  const motif::BodyPose nominal = motif::find_pose(dog, motif::rasterise(flat, area, 0.001), feet, 0.0);
+  ASSERT_TRUE(nominal.reachable);
+  const Leg leg = Leg::LeftHind;
+  const Eigen::Vector3d q = nominal.joints.segment<3>(3 * static_cast<Index>(leg));
+  motif::ChainData<3> d;
+  motif::forward_kinematics(dog.chain(leg), q, d);
+  const Eigen::Matrix3d r = nominal.rotation();
+  const Eigen::Vector3d knee = nominal.position + r * d.origin[2];
+  const Eigen::Vector3d foot =
+      nominal.position + r * (d.rotation[2] * dog.foot[static_cast<std::size_t>(leg)] + d.origin[2]);
+  const Eigen::Vector3d mid = knee + 0.5 * motif::LittleDog::shin_length * (foot - knee).normalized();
+  // The block on the knee's side of the foot along x, its face 2 mm inside the shin at mid-shin
+  // height, its top at that height.
+  const double side = knee.x() > foot.x() ? 1.0 : -1.0;
+  const double face = mid.x() + side * (motif::LittleDog::shin_radius - 0.002);
+  motif::TerrainScene scene = flat;
+  motif::TerrainBox block;
+  block.centre = Eigen::Vector3d(face + side * 0.01, foot.y(), 0.5 * mid.z());
+  block.half_extents = Eigen::Vector3d(0.01, 0.02, 0.5 * mid.z());
+  scene.boxes.push_back(block);
+  const motif::HeightMap map = motif::rasterise(scene, area, 0.001);
+  const motif::SignedDistanceField field = motif::terrain_distance_field(map, area);
+  const auto shin = [&](const motif::BodyPose& p) {
+    return motif::leg_terrain_clearance(dog, map, leg, p.position, p.rotation(),
+                                        p.joints.segment<3>(3 * static_cast<Index>(leg)));
+  };
+  const motif::BodyPose coarse = motif::find_pose(dog, map, feet, 0.0);
+  ASSERT_TRUE(coarse.reachable);
+  const motif::BodyPose blind = motif::refine_pose(dog, map, feet, coarse);
+  const motif::BodyPose seeing = motif::refine_pose(dog, map, feet, coarse, {}, {}, &field);
+  ASSERT_TRUE(seeing.reachable);
+  EXPECT_LT(shin(blind), -0.001);
+  EXPECT_GE(shin(seeing), 0.0);
+  for (Leg l : motif::robots::all_legs) {
+    const auto i = static_cast<Index>(l);
+    const Eigen::Vector3d f =
+        seeing.position + seeing.rotation() * dog.foot_position(l, seeing.joints.segment<3>(3 * i));
+    EXPECT_LE((f - (feet[std::size_t(i)] + Eigen::Vector3d(0, 0, motif::LittleDog::foot_radius))).norm(), 1e-6);
+  }
 }
 
 TEST(FinePose, UnreachableStartAndBadInput) {
@@ -86,6 +138,24 @@ TEST(FinePose, UnreachableStartAndBadInput) {
   EXPECT_NE(motif::test::message_of([&] {
               (void)motif::refine_pose(dog, map, feet, far, {}, p);
             }).find("params.max_iterations"),
+            std::string::npos);
+  p = {};
+  p.shin_weight = -1.0;
+  EXPECT_NE(
+      motif::test::message_of([&] { (void)motif::refine_pose(dog, map, feet, far, {}, p); }).find("params.shin_weight"),
+      std::string::npos);
+  // find_pose is find_pose_at the feet's centroid; a NaN xy is named.
+  const Eigen::Vector2d centroid = motif::feet_centroid(feet);
+  const motif::BodyPose a = motif::find_pose(dog, map, feet, 0.0),
+                        b = motif::find_pose_at(dog, map, feet, centroid, 0.0);
+  EXPECT_EQ(a.position, b.position);
+  EXPECT_EQ(a.joints, b.joints);
+  const motif::BodyPose shifted = motif::find_pose_at(dog, map, feet, centroid + Eigen::Vector2d(0.01, -0.005), 0.0);
+  EXPECT_TRUE(shifted.reachable);
+  EXPECT_EQ(shifted.position.head<2>(), centroid + Eigen::Vector2d(0.01, -0.005));
+  EXPECT_NE(motif::test::message_of([&] {
+              (void)motif::find_pose_at(dog, map, feet, Eigen::Vector2d(std::nan(""), 0.0), 0.0);
+            }).find("xy"),
             std::string::npos);
 }
 

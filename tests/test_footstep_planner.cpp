@@ -1,6 +1,7 @@
 // The greedy footstep planner (locomotion/footstep_planner.hpp): each step the argmax of its
-// candidates' scores (recomputed here), the gait order, progress on flat ground, the pull of
-// the previous plan and of the body path, bad input.
+// candidates' scores among those whose leg clears the terrain (both recomputed here), the
+// gait order, progress on flat ground, the pull of the previous plan and of the body path,
+// the leg clearance filter against a wall the scorer wants the foot in, bad input.
 #include <gtest/gtest.h>
 
 #include <motif/core/random.hpp>
@@ -44,7 +45,11 @@ TEST(FootstepPlanner, EachStepIsItsCandidatesArgmax) {
     Eigen::Vector3d at = Eigen::Vector3d::Zero();
     for (Index i = 0; i < static_cast<Index>(set.positions.size()); ++i) {
       const double r = set.features.row(i).dot(scorer.weights(s.leg));
-      if (r > best) best = r, at = set.positions[std::size_t(i)];
+      const auto& pose = set.poses[std::size_t(i)];
+      const Eigen::Vector3d q = pose.joints.segment<3>(3 * static_cast<Index>(s.leg));
+      const bool clear = motif::leg_terrain_clearance(dog, map, s.leg, pose.position, pose.rotation(), q, 0.005) >=
+                         motif::FootstepParameters{}.min_leg_clearance;
+      if (clear && r > best) best = r, at = set.positions[std::size_t(i)];
     }
     EXPECT_DOUBLE_EQ(s.reward, best);
     EXPECT_LE((s.foothold - at).norm(), 1e-12);
@@ -95,6 +100,61 @@ TEST(FootstepPlanner, PreviousPlanAndBodyPathPull) {
   EXPECT_LT(path.value(motif::feet_centroid(now)), path.value(motif::feet_centroid(feet)));
 }
 
+// A scorer that wants the swinging foot 4 mm in front of a wall's face: there the foot sphere
+// (1 cm radius) is inside the wall.
+struct WallHugger {
+  double target_x;
+  motif::LinearFootholdScorer base = motif::LinearFootholdScorer::hand_tuned();
+  double terrain_reward(const motif::HeightMap&, Leg, const Eigen::Vector2d& xy, double) const {
+    return -std::abs(xy.x() - target_x);
+  }
+  double reward(const motif::FootholdContext& c) const {
+    const double d = c.foothold.x() - target_x;
+    return d > 0.0 ? -10.0 * d : d;  // past the face (on the wall) is worse still
+  }
+  const motif::TemplateLibrary& library() const { return base.library(); }
+  const motif::FootholdScales& scales() const { return base.scales(); }
+};
+
+TEST(FootstepPlanner, LegClearanceFilterKeepsTheLegOutOfAWall) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  // The wall's face 4 mm ahead of a candidate's x (the candidates on flat ground).
+  const double face = [&] {
+    motif::TerrainScene s;
+    motif::add_board(s, area);
+    const motif::HeightMap flat = motif::rasterise(s, area, 0.001);
+    const motif::FootSet at = motif::stance_footholds(dog, flat, {0.3, 0.0});
+    const auto set = motif::foothold_candidates(dog, flat, at, Leg::LeftHind, 0.0, motif::FootholdScales{},
+                                                motif::LinearFootholdScorer::hand_tuned().library());
+    double x = -1.0;
+    for (const auto& c : set.positions)
+      if (c.x() < at[static_cast<std::size_t>(Leg::LeftHind)].x() + 0.06) x = std::max(x, c.x());
+    return x + 0.004;
+  }();
+  motif::TerrainScene s;
+  motif::add_barrier(s, area, face + 0.01, 0.02, 0.08);
+  const motif::HeightMap map = motif::rasterise(s, area, 0.001);
+  const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
+  const WallHugger scorer{face - 0.004};
+  motif::FootstepParameters one;
+  one.steps = 1;
+  const auto exact = [&](const motif::PlannedStep& st) {
+    const Eigen::Vector3d q = st.pose.joints.segment<3>(3 * static_cast<Index>(st.leg));
+    return motif::leg_terrain_clearance(dog, map, st.leg, st.pose.position, st.pose.rotation(), q);
+  };
+  motif::FootstepParameters unchecked = one;
+  unchecked.min_leg_clearance = -std::numeric_limits<double>::infinity();
+  const auto into = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, unchecked);
+  ASSERT_EQ(into.status, motif::Status::Converged);
+  EXPECT_LT(exact(into.steps[0]), -0.005);  // the scorer's choice: the foot in the wall
+  EXPECT_EQ(into.steps[0].in_collision, 0);
+  const auto clear = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, one);
+  ASSERT_EQ(clear.status, motif::Status::Converged);
+  EXPECT_GE(exact(clear.steps[0]), one.min_leg_clearance - 0.0005);  // 5 mm axis sampling vs 0.25 mm
+  EXPECT_GT(clear.steps[0].in_collision, 0);
+  EXPECT_LT(clear.steps[0].foothold.x(), face);
+}
+
 TEST(FootstepPlanner, BadInputNamesTheArgument) {
   const motif::LittleDog dog = motif::robots::littledog();
   const motif::HeightMap map = rough_map();
@@ -106,6 +166,12 @@ TEST(FootstepPlanner, BadInputNamesTheArgument) {
   EXPECT_NE(message([&] {
               motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
             }).find("params.steps"),
+            std::string::npos);
+  p = {};
+  p.min_leg_clearance = std::nan("");
+  EXPECT_NE(message([&] {
+              motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+            }).find("params.min_leg_clearance"),
             std::string::npos);
   motif::FootSet bad = feet;
   bad[2].x() = std::nan("");

@@ -154,8 +154,6 @@ TEST(SwingChomp, LiftsASwingThroughABarrierClearOfIt) {
   ASSERT_TRUE(r.status == motif::Status::Converged || r.status == motif::Status::MaxIterations)
       << motif::to_string(r.status);
   const double before = motif::swing_clearance(dog, map, s.task, r.initial);
-  std::cerr << motif::to_string(r.status) << " it " << r.iterations << " cost " << r.initial_cost << " -> " << r.cost
-            << " foot x " << s.task.feet[0].transpose() << "\n";
   const double after = motif::swing_clearance(dog, map, s.task, r.trajectory);
   EXPECT_LT(before, -0.005);  // the straight path runs through the barrier
   EXPECT_GT(after, 0.0) << "before " << before;

@@ -5,9 +5,11 @@
 // The feet are equality constraints that LittleDog's analytic leg IK meets in closed form for
 // any body pose (to rounding), so the null space is the body pose itself: its height, roll,
 // pitch and yaw (x and y stay where balance put them: the caller's). Levenberg-Marquardt on
-// the residuals (q_leg - q_stance for the 12 joints, and sqrt(weight) times the clearance
-// shortfall of the body's bottom), Jacobian by central differences, from the coarse
-// grid search's pose (find_pose).
+// the residuals (q_leg - q_stance for the 12 joints, sqrt(weight) times the clearance
+// shortfall of the body's bottom and, given the terrain's distance field, of points along
+// each shin), Jacobian by central differences, from the coarse grid search's pose (find_pose).
+// The shin term is what keeps a stance leg's shin off a rock beside its foot: the swing that
+// later lifts that foot starts from this configuration, and CHOMP cannot move its ends.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -16,6 +18,7 @@
 #include <string_view>
 
 #include "motif/core/check.hpp"
+#include "motif/geometry/distance_field.hpp"
 #include "motif/geometry/height_map.hpp"
 #include "motif/locomotion/pose_features.hpp"
 
@@ -23,19 +26,32 @@ namespace motif {
 
 struct FinePoseParameters {
   int max_iterations = 30;
-  double step_tolerance = 1e-9;  ///< stop when a step moves the pose by less (m or rad)
+  double step_tolerance = 1e-9;   ///< stop when a step moves the pose by less (m or rad)
+  double shin_clearance = 0.005;  ///< m wanted between a shin's surface and the terrain (with a field)
+  double shin_weight = 1e5;       ///< times (shortfall)^2 per shin point
   void validate(std::string_view where) const {
     detail::require_at_least(where, "params.max_iterations", max_iterations, 0);
     detail::require_positive(where, "params.step_tolerance", step_tolerance);
+    detail::require_non_negative(where, "params.shin_clearance", shin_clearance);
+    detail::require_non_negative(where, "params.shin_weight", shin_weight);
   }
 };
 
 namespace detail {
 
-// The 13 residuals at (z, roll, pitch, yaw); false if a foot is out of reach there.
+// Points along each shin's axis, knee to shin end, 1.5 cm apart: closer than the shin's
+// diameter, so a rock edge cannot slip between them unseen by more than a few millimetres.
+inline constexpr int fine_shin_points = 7;
+using FinePoseResiduals = Eigen::Matrix<double, 13 + 4 * fine_shin_points, 1>;
+
+// The residuals at (z, roll, pitch, yaw); false if a foot is out of reach there. Without a
+// field the shin residuals are zero.
 inline bool fine_pose_residuals(const LittleDog& dog, const HeightMap& map, const FootSet& feet, BodyPose& pose,
-                                const PoseFinderParameters& coarse, Eigen::Matrix<double, 13, 1>& r) {
+                                const PoseFinderParameters& coarse, FinePoseResiduals& r,
+                                const SignedDistanceField* field = nullptr, const FinePoseParameters& params = {}) {
   const Eigen::Matrix3d rot = pose.rotation();
+  r.setZero();
+  const double shin_scale = std::sqrt(params.shin_weight);
   for (Leg l : robots::all_legs) {
     const auto i = static_cast<Index>(l);
     const Eigen::Vector3d centre = feet[static_cast<std::size_t>(i)] + Eigen::Vector3d(0, 0, LittleDog::foot_radius);
@@ -44,6 +60,17 @@ inline bool fine_pose_residuals(const LittleDog& dog, const HeightMap& map, cons
       return false;
     pose.joints.segment<3>(3 * i) = q;
     r.segment<3>(3 * i) = q - dog.stance(l);
+    if (!field) continue;
+    ChainData<3> d;
+    forward_kinematics(dog.chain(l), q, d);
+    const Eigen::Vector3d knee = d.origin[2];
+    const Eigen::Vector3d axis = (d.rotation[2] * dog.foot[static_cast<std::size_t>(l)]).normalized();
+    for (int k = 0; k < fine_shin_points; ++k) {
+      const Eigen::Vector3d p =
+          pose.position + rot * (knee + axis * (LittleDog::shin_length * k / (fine_shin_points - 1)));
+      const double gap = field->distance(p) - LittleDog::shin_radius;
+      r(13 + fine_shin_points * i + k) = shin_scale * std::max(0.0, params.shin_clearance - gap);
+    }
   }
   r(12) = std::sqrt(coarse.clearance_weight) *
           std::max(0.0, coarse.body_clearance - body_clearance(map, pose.position, rot));
@@ -60,9 +87,12 @@ inline double* pose_coordinate(BodyPose& p, int k) {
 /// The fine pose from `start` (a reachable pose, e.g. find_pose's): the feet exactly on
 /// `feet`, the pose's objective (sum |q - stance|^2 plus the clearance penalty, the coarse
 /// finder's) at a local minimum over height, roll, pitch and yaw. `cost` is that objective;
-/// `reachable` false (and the pose `start`'s) if `start` does not reach the feet.
+/// `reachable` false (and the pose `start`'s) if `start` does not reach the feet. With the
+/// terrain's distance `field`, the objective also keeps every shin params.shin_clearance
+/// off the terrain where the body's freedom allows.
 inline BodyPose refine_pose(const LittleDog& dog, const HeightMap& map, const FootSet& feet, const BodyPose& start,
-                            const PoseFinderParameters& coarse = {}, const FinePoseParameters& params = {}) {
+                            const PoseFinderParameters& coarse = {}, const FinePoseParameters& params = {},
+                            const SignedDistanceField* field = nullptr) {
   constexpr std::string_view where = "motif::refine_pose";
   detail::check_feet(where, feet);
   detail::require_finite(where, "start.position", start.position);
@@ -71,22 +101,22 @@ inline BodyPose refine_pose(const LittleDog& dog, const HeightMap& map, const Fo
   coarse.validate(where);
   params.validate(where);
   BodyPose pose = start;
-  Eigen::Matrix<double, 13, 1> r, up, down;
-  if (!detail::fine_pose_residuals(dog, map, feet, pose, coarse, r)) {
+  detail::FinePoseResiduals r, up, down;
+  if (!detail::fine_pose_residuals(dog, map, feet, pose, coarse, r, field, params)) {
     pose.reachable = false;
     return pose;
   }
   double cost = r.squaredNorm(), mu = 1e-3;
   for (int it = 0; it < params.max_iterations; ++it) {
-    Eigen::Matrix<double, 13, 4> J;
+    Eigen::Matrix<double, detail::FinePoseResiduals::RowsAtCompileTime, 4> J;
     bool ok = true;
     for (int k = 0; k < 4 && ok; ++k) {
       const double h = 1e-6;
       BodyPose a = pose, b = pose;
       *detail::pose_coordinate(a, k) += h;
       *detail::pose_coordinate(b, k) -= h;
-      ok = detail::fine_pose_residuals(dog, map, feet, a, coarse, up) &&
-           detail::fine_pose_residuals(dog, map, feet, b, coarse, down);
+      ok = detail::fine_pose_residuals(dog, map, feet, a, coarse, up, field, params) &&
+           detail::fine_pose_residuals(dog, map, feet, b, coarse, down, field, params);
       J.col(k) = (up - down) / (2 * h);
     }
     if (!ok) break;  // at the edge of reach: keep the pose
@@ -100,8 +130,8 @@ inline BodyPose refine_pose(const LittleDog& dog, const HeightMap& map, const Fo
                    .solve(g);
       BodyPose trial = pose;
       for (int k = 0; k < 4; ++k) *detail::pose_coordinate(trial, k) += delta(k);
-      Eigen::Matrix<double, 13, 1> rt;
-      if (detail::fine_pose_residuals(dog, map, feet, trial, coarse, rt) && rt.squaredNorm() < cost) {
+      detail::FinePoseResiduals rt;
+      if (detail::fine_pose_residuals(dog, map, feet, trial, coarse, rt, field, params) && rt.squaredNorm() < cost) {
         pose = trial;
         r = rt;
         cost = rt.squaredNorm();

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -20,6 +21,7 @@
 #include "motif/locomotion/body_path.hpp"
 #include "motif/locomotion/foothold_features.hpp"
 #include "motif/locomotion/foothold_scorer.hpp"
+#include "motif/locomotion/leg_clearance.hpp"
 
 namespace motif {
 
@@ -53,6 +55,11 @@ struct FootstepParameters {
   /// A candidate is dropped when the support triangle of the next swing (its foot down) has
   /// a smaller in-radius: the body trajectory's ZMP margin cannot hold in a thinner one.
   double min_inradius = 0.0;
+  /// A candidate is dropped when its leg at the candidate's pose penetrates the terrain by
+  /// more than this (leg_clearance.hpp's exact check, axis every 5 mm; the 1 mm map's own
+  /// resolution by default): the swing could not end there collision-free, nor the next one
+  /// start. -infinity: no check.
+  double min_leg_clearance = -0.001;
 
   void validate(std::string_view where) const {
     detail::require_at_least(where, "params.steps", steps, 1);
@@ -60,6 +67,9 @@ struct FootstepParameters {
     detail::require_non_negative(where, "params.path_weight", path_weight);
     detail::require_non_negative(where, "params.previous_weight", previous_weight);
     detail::require_non_negative(where, "params.min_inradius", min_inradius);
+    if (std::isnan(min_leg_clearance) || min_leg_clearance > 0.01)
+      detail::fail_argument(where, "params.min_leg_clearance",
+                            "must be at most 0.01 m (or -infinity), got " + detail::describe(min_leg_clearance));
   }
 };
 
@@ -70,7 +80,19 @@ struct PlannedStep {
   double reward = 0.0;  ///< the scorer's
   double score = 0.0;   ///< reward plus the biases: what the planner maximised
   int candidates = 0, unreachable = 0, off_map = 0, too_thin = 0;  ///< too_thin: dropped by params.min_inradius
+  int in_collision = 0;  ///< better-scored candidates dropped by params.min_leg_clearance
 };
+
+namespace detail {
+// Whether `leg`, with its foot on a candidate at the candidate's pose, clears the terrain
+// to within `min_clearance`.
+inline bool leg_clear_at(const LittleDog& dog, const HeightMap& map, Leg leg, const BodyPose& pose,
+                         double min_clearance) {
+  if (min_clearance == -std::numeric_limits<double>::infinity()) return true;
+  const Eigen::Vector3d q = pose.joints.segment<3>(3 * static_cast<Index>(leg));
+  return leg_terrain_clearance(dog, map, leg, pose.position, pose.rotation(), q, 0.005, min_clearance) >= min_clearance;
+}
+}  // namespace detail
 
 struct FootstepPlan {
   /// Converged, or Infeasible when some step had no candidate (`steps` holds those before it).
@@ -105,9 +127,12 @@ FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S&
         previous->steps[static_cast<std::size_t>(k + 1)].leg == leg)
       before = &previous->steps[static_cast<std::size_t>(k + 1)].foothold;
     const double value_now = path ? path->value(feet_centroid(now)) : 0.0;
-    Index best = -1;
     int thin = 0;
-    double best_score = -std::numeric_limits<double>::infinity(), best_reward = 0.0;
+    struct Scored {
+      double score, reward;
+      Index i;
+    };
+    std::vector<Scored> scored;
     for (Index i = 0; i < static_cast<Index>(set.positions.size()); ++i) {
       const FootholdContext c{map,
                               now,
@@ -134,7 +159,21 @@ FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S&
       }
       if (before)
         score -= params.previous_weight * (set.positions[static_cast<std::size_t>(i)] - *before).squaredNorm();
-      if (score > best_score) best_score = score, best_reward = reward, best = i;
+      scored.push_back({score, reward, i});
+    }
+    // The best by score whose leg clears the terrain (checked lazily, best first; ties in
+    // grid order).
+    std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.score > b.score; });
+    Index best = -1;
+    int colliding = 0;
+    double best_score = 0.0, best_reward = 0.0;
+    for (const Scored& c : scored) {
+      if (!detail::leg_clear_at(dog, map, leg, set.poses[static_cast<std::size_t>(c.i)], params.min_leg_clearance)) {
+        ++colliding;
+        continue;
+      }
+      best = c.i, best_score = c.score, best_reward = c.reward;
+      break;
     }
     if (best < 0) {
       plan.status = Status::Infeasible;
@@ -150,6 +189,7 @@ FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S&
     step.unreachable = set.unreachable;
     step.off_map = set.off_map;
     step.too_thin = thin;
+    step.in_collision = colliding;
     plan.steps.push_back(step);
     now[li] = step.foothold;
     leg = next_in_gait(leg);

@@ -144,18 +144,21 @@ class FootstepGraph {
     }
     double best = -std::numeric_limits<double>::infinity(), worst = std::numeric_limits<double>::infinity();
     for (const PlannedStep& k : kept) best = std::max(best, k.reward), worst = std::min(worst, k.reward);
-    // Per band ahead the best by reward (the first in grid order on ties: deterministic),
-    // then the farthest `branching` bands.
+    // Per band ahead the best by reward (the first in grid order on ties: deterministic), if
+    // its leg clears the terrain, then the farthest `branching` bands. One clearance check per
+    // band, not a fallback through the band: the check is the expansion's dearest part.
     const Eigen::Vector2d from = feet[static_cast<std::size_t>(leg)].head<2>();
-    std::map<long, PlannedStep, std::greater<long>> bands;
-    for (const PlannedStep& k : kept) {
-      const long band = std::lround(forward_.dot(k.foothold.head<2>() - from) / steps_.grid.spacing);
-      const auto it = bands.find(band);
-      if (it == bands.end() || k.reward > it->second.reward) bands[band] = k;
-    }
+    std::map<long, std::vector<PlannedStep>, std::greater<long>> bands;
+    for (const PlannedStep& k : kept)
+      bands[std::lround(forward_.dot(k.foothold.head<2>() - from) / steps_.grid.spacing)].push_back(k);
     kept.clear();
-    for (const auto& [band, k] : bands)
-      if (kept.size() < static_cast<std::size_t>(params_.branching)) kept.push_back(k);
+    for (auto& [band, members] : bands) {
+      if (kept.size() >= static_cast<std::size_t>(params_.branching)) break;
+      const PlannedStep* top = &members.front();
+      for (const PlannedStep& k : members)
+        if (k.reward > top->reward) top = &k;
+      if (leg_clear_at(dog_, map_, leg, top->pose, steps_.min_leg_clearance)) kept.push_back(*top);
+    }
     std::vector<Edge> edges;
     const double spread = kept.empty() ? 0.0 : best - worst;
     for (const PlannedStep& step : kept) {

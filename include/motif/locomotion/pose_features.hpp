@@ -128,21 +128,22 @@ inline double pose_cost(const LittleDog& dog, const HeightMap& map, const FootSe
 
 }  // namespace detail
 
-/// The body pose for four footholds: x, y at the feet's centroid; z, roll, pitch, yaw by
-/// coordinate descent from (mean foothold height + nominal height, 0, 0, heading), each
-/// coordinate trying its grid of +-steps around its current value, cyclically, until four
-/// coordinates in a row leave the pose where it is (or `sweeps` rounds). `reachable` is false
-/// when no pose of the search reaches all four feet.
-inline BodyPose find_pose(const LittleDog& dog, const HeightMap& map, const FootSet& feet, double heading,
-                          const PoseFinderParameters& params = {}) {
-  constexpr std::string_view where = "motif::find_pose";
+/// The body pose for four footholds with the body's x, y at `xy` (where balance wants it):
+/// z, roll, pitch, yaw by coordinate descent from (mean foothold height + nominal height, 0,
+/// 0, heading), each coordinate trying its grid of +-steps around its current value,
+/// cyclically, until four coordinates in a row leave the pose where it is (or `sweeps`
+/// rounds). `reachable` is false when no pose of the search reaches all four feet.
+inline BodyPose find_pose_at(const LittleDog& dog, const HeightMap& map, const FootSet& feet, const Eigen::Vector2d& xy,
+                             double heading, const PoseFinderParameters& params = {}) {
+  constexpr std::string_view where = "motif::find_pose_at";
   detail::check_feet(where, feet);
+  detail::require_finite(where, "xy", xy);
   if (!std::isfinite(heading)) detail::fail_argument(where, "heading", "must be finite");
   params.validate(where);
   BodyPose pose;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& f : feet) mean += 0.25 * f;
-  pose.position = Eigen::Vector3d(mean.x(), mean.y(), mean.z() + LittleDog::nominal_height);
+  pose.position = Eigen::Vector3d(xy.x(), xy.y(), mean.z() + LittleDog::nominal_height);
   pose.yaw = heading;
   pose.cost = detail::pose_cost(dog, map, feet, pose, params);
   pose.evaluations = 1;
@@ -174,6 +175,15 @@ inline BodyPose find_pose(const LittleDog& dog, const HeightMap& map, const Foot
   }
   pose.reachable = std::isfinite(pose.cost);
   return pose;
+}
+
+/// The body pose for four footholds with x, y at the feet's centroid (find_pose_at's search).
+inline BodyPose find_pose(const LittleDog& dog, const HeightMap& map, const FootSet& feet, double heading,
+                          const PoseFinderParameters& params = {}) {
+  detail::check_feet("motif::find_pose", feet);
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const auto& f : feet) centroid += 0.25 * f.head<2>();
+  return find_pose_at(dog, map, feet, centroid, heading, params);
 }
 
 inline constexpr int pose_feature_count = 26;

@@ -28,6 +28,7 @@
 #include "motif/core/status.hpp"
 #include "motif/geometry/distance_field.hpp"
 #include "motif/geometry/height_map.hpp"
+#include "motif/locomotion/leg_clearance.hpp"
 #include "motif/locomotion/pose_features.hpp"
 #include "motif/locomotion/swing_trajectory.hpp"
 #include "motif/robots/littledog.hpp"
@@ -431,50 +432,6 @@ inline SwingChompResult optimize_swing(const LittleDog& dog, const SignedDistanc
   out.cost = chomp.cost();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
-}
-
-/// The exact clearance of the swing leg over a height map: the shin capsule and the foot
-/// sphere against the map's cells taken as columns (each grid sample the top of a square
-/// column of the map's resolution), the capsule's axis sampled every `step` m (so the answer
-/// is exact to `step` / 2). Negative: penetration depth.
-inline double leg_terrain_clearance(const LittleDog& dog, const HeightMap& map, robots::Leg leg,
-                                    const Eigen::Vector3d& body_position, const Eigen::Matrix3d& body_rotation,
-                                    const Eigen::Vector3d& joints, double step = 0.00025) {
-  ChainData<3> d;
-  forward_kinematics(dog.chain(leg), joints, d);
-  const Eigen::Vector3d knee = body_position + body_rotation * d.origin[2];
-  const Eigen::Vector3d foot =
-      body_position + body_rotation * (d.rotation[2] * dog.foot[static_cast<std::size_t>(leg)] + d.origin[2]);
-  const Eigen::Vector3d shin_end = knee + (foot - knee).normalized() * LittleDog::shin_length;
-  const double res = map.resolution(), half = 0.5 * res;
-  const Eigen::MatrixXd& h = map.heights();
-  double worst = std::numeric_limits<double>::infinity();
-  const auto point_clearance = [&](const Eigen::Vector3d& p, double radius) {
-    const Eigen::Vector2d u = (p.head<2>() - map.origin()) / res;
-    const int reach = static_cast<int>(std::ceil(radius / res)) + 1;
-    const int ci = static_cast<int>(std::lround(u.x())), cj = static_cast<int>(std::lround(u.y()));
-    double best = std::numeric_limits<double>::infinity();
-    for (int i = std::max(0, ci - reach); i <= std::min<int>(static_cast<int>(h.rows()) - 1, ci + reach); ++i)
-      for (int j = std::max(0, cj - reach); j <= std::min<int>(static_cast<int>(h.cols()) - 1, cj + reach); ++j) {
-        const Eigen::Vector2d c = map.origin() + res * Eigen::Vector2d(i, j);
-        const double dx = std::max(0.0, std::abs(p.x() - c.x()) - half),
-                     dy = std::max(0.0, std::abs(p.y() - c.y()) - half);
-        const double dz = p.z() - h(i, j);
-        double dist;
-        if (dz >= 0.0)
-          dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-        else if (dx == 0.0 && dy == 0.0)
-          dist = dz;  // inside the column: minus the depth below its top (a bound on the true one)
-        else
-          dist = std::hypot(dx, dy);
-        best = std::min(best, dist);
-      }
-    return best - radius;
-  };
-  const int n = std::max(1, static_cast<int>(std::ceil(LittleDog::shin_length / step)));
-  for (int k = 0; k <= n; ++k)
-    worst = std::min(worst, point_clearance(knee + (shin_end - knee) * (double(k) / n), LittleDog::shin_radius));
-  return std::min(worst, point_clearance(foot, LittleDog::foot_radius));
 }
 
 /// The least clearance of a swing trajectory (8 x (N + 2), body xy per column in `task`)

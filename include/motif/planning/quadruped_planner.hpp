@@ -44,6 +44,7 @@ struct QuadrupedPlannerParameters {
   SwingParameters swing{};
   SwingChompParameters chomp{};          ///< its dt is the target; each swing uses the nearest divisor
   TerrainDistanceParameters distance{};  ///< the swing CHOMP's field
+  FinePoseParameters fine_pose{};        ///< the lift-off and touch-down poses (shins kept off the terrain)
   double swing_duration = 0.35;          ///< s per phase (the seed's floor: 0.3)
   int lengthen_retries = 3;              ///< an infeasible body QP: phases lengthened by 1.25 this often
   /// Footholds whose next support triangle's in-radius is below the ZMP margin plus this are
@@ -60,6 +61,7 @@ struct QuadrupedPlannerParameters {
     swing.validate(where);
     chomp.validate(where);
     distance.validate(where);
+    fine_pose.validate(where);
     if (!(swing_duration >= 0.3) || !std::isfinite(swing_duration))
       detail::fail_argument(where, "params.swing_duration",
                             "must be at least the swing floor of 0.3 s, got " + detail::describe(swing_duration));
@@ -204,12 +206,19 @@ class QuadrupedPlanner {
     out.swing_task.body_xy.resize(2, cols);
     for (Index t = 0; t < cols; ++t)
       out.swing_task.body_xy.col(t) = out.body.trajectory.at(chomp.dt * static_cast<double>(t)).position;
-    // Both poses refined by the fine pose finder (feet exact, posture and clearance optimal).
-    out.lift_off = refine_pose(dog_, *map_, state.feet,
-                               find_pose(dog_, *map_, state.feet, params_.heading, params_.footsteps.pose),
-                               params_.footsteps.pose);
+    // Both poses found and refined (feet exact, posture and clearance optimal) where the body
+    // will be: at the COG plan's xy at lift-off and touch-down, so that the swing's fixed ends
+    // are these very configurations. Where no pose there reaches the feet, at the feet's
+    // centroid instead (the swing's end is then out of reach, and CHOMP says Infeasible).
+    const auto pose_at = [&](const FootSet& stance, const Eigen::Vector2d& xy, const BodyPose& fallback) {
+      BodyPose coarse = find_pose_at(dog_, *map_, stance, xy, params_.heading, params_.footsteps.pose);
+      if (!coarse.reachable) coarse = fallback;
+      return refine_pose(dog_, *map_, stance, coarse, params_.footsteps.pose, params_.fine_pose, &*prep_.field);
+    };
+    out.lift_off = pose_at(state.feet, out.swing_task.body_xy.col(0),
+                           find_pose(dog_, *map_, state.feet, params_.heading, params_.footsteps.pose));
     out.touch_down =
-        refine_pose(dog_, *map_, detail::feet_after_first(state.feet, first), first.pose, params_.footsteps.pose);
+        pose_at(detail::feet_after_first(state.feet, first), out.swing_task.body_xy.col(cols - 1), first.pose);
     out.chomp = optimize_swing(dog_, *prep_.field, out.swing_task, out.swing, out.lift_off, out.touch_down, chomp);
     const auto t4 = std::chrono::steady_clock::now();
     out.seconds.chomp = std::chrono::duration<double>(t4 - t3).count();

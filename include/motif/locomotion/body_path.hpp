@@ -133,8 +133,9 @@ struct BodyCellGraph {
 }  // namespace detail
 
 /// The body path from `start` to `goal` (body centres) over the reward map's area.
-inline BodyPath plan_body_path(const LittleDog& dog, const FootholdRewardMap& rewards, const Eigen::Vector2d& start,
-                               const Eigen::Vector2d& goal, const BodyPathParameters& params = {}) {
+template <QuadrupedModel Robot>
+BodyPath plan_body_path(const Robot& dog, const FootholdRewardMap& rewards, const Eigen::Vector2d& start,
+                        const Eigen::Vector2d& goal, const BodyPathParameters& params = {}) {
   constexpr std::string_view where = "motif::plan_body_path";
   const auto t0 = std::chrono::steady_clock::now();
   params.validate(where);
@@ -160,7 +161,7 @@ inline BodyPath plan_body_path(const LittleDog& dog, const FootholdRewardMap& re
   const double c = std::cos(rewards.heading), s = std::sin(rewards.heading);
   std::array<Eigen::Vector2d, 4> nominal;
   for (Leg l : robots::all_legs) {
-    const Eigen::Vector2d b = dog.foot_position(l, dog.stance(l)).head<2>();
+    const Eigen::Vector2d b = Eigen::Vector3d(dog.foot_position(l, dog.stance(l))).head<2>();
     nominal[static_cast<std::size_t>(l)] = Eigen::Vector2d(c * b.x() - s * b.y(), s * b.x() + c * b.y());
   }
   // The disc's offsets on the reward grid, once; per cell and leg the disc is centred on the

@@ -46,18 +46,18 @@ using FinePoseResiduals = Eigen::Matrix<double, 13 + 4 * fine_shin_points, 1>;
 
 // The residuals at (z, roll, pitch, yaw); false if a foot is out of reach there. Without a
 // field the shin residuals are zero.
-inline bool fine_pose_residuals(const LittleDog& dog, const HeightMap& map, const FootSet& feet, BodyPose& pose,
-                                const PoseFinderParameters& coarse, FinePoseResiduals& r,
-                                const SignedDistanceField* field = nullptr, const FinePoseParameters& params = {}) {
+template <QuadrupedModel Robot>
+bool fine_pose_residuals(const Robot& dog, const HeightMap& map, const FootSet& feet, BodyPose& pose,
+                         const PoseFinderParameters& coarse, FinePoseResiduals& r,
+                         const SignedDistanceField* field = nullptr, const FinePoseParameters& params = {}) {
   const Eigen::Matrix3d rot = pose.rotation();
   r.setZero();
   const double shin_scale = std::sqrt(params.shin_weight);
   for (Leg l : robots::all_legs) {
     const auto i = static_cast<Index>(l);
-    const Eigen::Vector3d centre = feet[static_cast<std::size_t>(i)] + Eigen::Vector3d(0, 0, LittleDog::foot_radius);
+    const Eigen::Vector3d centre = feet[static_cast<std::size_t>(i)] + Eigen::Vector3d(0, 0, Robot::foot_radius);
     Eigen::Vector3d q;
-    if (!robots::nearest_leg_solution(dog, l, rot.transpose() * (centre - pose.position), dog.stance(l), q))
-      return false;
+    if (!nearest_leg_solution(dog, l, rot.transpose() * (centre - pose.position), dog.stance(l), q)) return false;
     pose.joints.segment<3>(3 * i) = q;
     r.segment<3>(3 * i) = q - dog.stance(l);
     if (!field) continue;
@@ -66,9 +66,8 @@ inline bool fine_pose_residuals(const LittleDog& dog, const HeightMap& map, cons
     const Eigen::Vector3d knee = d.origin[2];
     const Eigen::Vector3d axis = (d.rotation[2] * dog.foot[static_cast<std::size_t>(l)]).normalized();
     for (int k = 0; k < fine_shin_points; ++k) {
-      const Eigen::Vector3d p =
-          pose.position + rot * (knee + axis * (LittleDog::shin_length * k / (fine_shin_points - 1)));
-      const double gap = field->distance(p) - LittleDog::shin_radius;
+      const Eigen::Vector3d p = pose.position + rot * (knee + axis * (Robot::shin_length * k / (fine_shin_points - 1)));
+      const double gap = field->distance(p) - Robot::shin_radius;
       r(13 + fine_shin_points * i + k) = shin_scale * std::max(0.0, params.shin_clearance - gap);
     }
   }
@@ -90,9 +89,10 @@ inline double* pose_coordinate(BodyPose& p, int k) {
 /// `reachable` false (and the pose `start`'s) if `start` does not reach the feet. With the
 /// terrain's distance `field`, the objective also keeps every shin params.shin_clearance
 /// off the terrain where the body's freedom allows.
-inline BodyPose refine_pose(const LittleDog& dog, const HeightMap& map, const FootSet& feet, const BodyPose& start,
-                            const PoseFinderParameters& coarse = {}, const FinePoseParameters& params = {},
-                            const SignedDistanceField* field = nullptr) {
+template <QuadrupedModel Robot>
+BodyPose refine_pose(const Robot& dog, const HeightMap& map, const FootSet& feet, const BodyPose& start,
+                     const PoseFinderParameters& coarse = {}, const FinePoseParameters& params = {},
+                     const SignedDistanceField* field = nullptr) {
   constexpr std::string_view where = "motif::refine_pose";
   detail::check_feet(where, feet);
   detail::require_finite(where, "start.position", start.position);

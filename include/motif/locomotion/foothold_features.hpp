@@ -124,9 +124,10 @@ struct CandidateSet {
 };
 
 /// F for leg `swing` stepping from current[swing] (the other feet stay), heading `heading`.
-inline CandidateSet foothold_candidates(const LittleDog& dog, const HeightMap& map, const FootSet& current, Leg swing,
-                                        double heading, const FootholdScales& scales, const TemplateLibrary& lib,
-                                        const CandidateGrid& grid = {}, const PoseFinderParameters& pose = {}) {
+template <QuadrupedModel Robot>
+CandidateSet foothold_candidates(const Robot& dog, const HeightMap& map, const FootSet& current, Leg swing,
+                                 double heading, const FootholdScales& scales, const TemplateLibrary& lib,
+                                 const CandidateGrid& grid = {}, const PoseFinderParameters& pose = {}) {
   constexpr std::string_view where = "motif::foothold_candidates";
   grid.validate(where);
   detail::check_feet(where, current);

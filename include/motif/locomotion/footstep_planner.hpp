@@ -34,8 +34,8 @@ inline Eigen::Vector2d feet_centroid(const FootSet& feet) noexcept {
 
 /// The feet at the nominal stance with the body centre over `body` (heading `heading`), on
 /// the map: where a walk starts.
-inline FootSet stance_footholds(const LittleDog& dog, const HeightMap& map, const Eigen::Vector2d& body,
-                                double heading = 0.0) {
+template <QuadrupedModel Robot>
+FootSet stance_footholds(const Robot& dog, const HeightMap& map, const Eigen::Vector2d& body, double heading = 0.0) {
   const double c = std::cos(heading), s = std::sin(heading);
   FootSet f;
   for (Leg l : robots::all_legs) {
@@ -86,8 +86,8 @@ struct PlannedStep {
 namespace detail {
 // Whether `leg`, with its foot on a candidate at the candidate's pose, clears the terrain
 // to within `min_clearance`.
-inline bool leg_clear_at(const LittleDog& dog, const HeightMap& map, Leg leg, const BodyPose& pose,
-                         double min_clearance) {
+template <QuadrupedModel Robot>
+bool leg_clear_at(const Robot& dog, const HeightMap& map, Leg leg, const BodyPose& pose, double min_clearance) {
   if (min_clearance == -std::numeric_limits<double>::infinity()) return true;
   const Eigen::Vector3d q = pose.joints.segment<3>(3 * static_cast<Index>(leg));
   return leg_terrain_clearance(dog, map, leg, pose.position, pose.rotation(), q, 0.005, min_clearance) >= min_clearance;
@@ -105,8 +105,8 @@ struct FootstepPlan {
 /// The next params.steps footholds from `feet`, `first` swinging first. `path` (optional)
 /// biases towards the body path; `previous` (optional) towards the last plan's footholds,
 /// step by step from its second (the first has been executed).
-template <FootholdScorer S>
-FootstepPlan plan_footsteps(const LittleDog& dog, const HeightMap& map, const S& scorer, const FootSet& feet, Leg first,
+template <QuadrupedModel Robot, FootholdScorer S>
+FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& scorer, const FootSet& feet, Leg first,
                             double heading, const BodyPath* path = nullptr, const FootstepPlan* previous = nullptr,
                             const FootstepParameters& params = {}) {
   constexpr std::string_view where = "motif::plan_footsteps";

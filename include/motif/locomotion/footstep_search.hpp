@@ -55,7 +55,7 @@ struct FootstepSearchResult {
 
 namespace detail {
 
-template <FootholdScorer S>
+template <QuadrupedModel Robot, FootholdScorer S>
 class FootstepGraph {
  public:
   struct Edge {
@@ -71,7 +71,7 @@ class FootstepGraph {
     std::vector<Edge> edges;
   };
 
-  FootstepGraph(const LittleDog& dog, const HeightMap& map, const S& scorer, double heading,
+  FootstepGraph(const Robot& dog, const HeightMap& map, const S& scorer, double heading,
                 const FootstepParameters& steps, const FootstepSearchParameters& params, const FootSet& start,
                 Leg first)
       : dog_(dog),
@@ -173,7 +173,7 @@ class FootstepGraph {
     n.expanded = true;
   }
 
-  const LittleDog& dog_;
+  const Robot& dog_;
   const HeightMap& map_;
   const S& scorer_;
   double heading_;
@@ -189,8 +189,8 @@ class FootstepGraph {
 }  // namespace detail
 
 /// The footsteps from `feet` (`first` moving first) by ARA* over foothold sequences.
-template <FootholdScorer S>
-FootstepSearchResult search_footsteps(const LittleDog& dog, const HeightMap& map, const S& scorer, const FootSet& feet,
+template <QuadrupedModel Robot, FootholdScorer S>
+FootstepSearchResult search_footsteps(const Robot& dog, const HeightMap& map, const S& scorer, const FootSet& feet,
                                       Leg first, double heading, const FootstepParameters& steps = {},
                                       const FootstepSearchParameters& params = {}) {
   constexpr std::string_view where = "motif::search_footsteps";
@@ -199,7 +199,7 @@ FootstepSearchResult search_footsteps(const LittleDog& dog, const HeightMap& map
   params.validate(where);
   detail::check_feet(where, feet);
   if (!std::isfinite(heading)) detail::fail_argument(where, "heading", "must be finite");
-  const detail::FootstepGraph<S> graph(dog, map, scorer, heading, steps, params, feet, first);
+  const detail::FootstepGraph<Robot, S> graph(dog, map, scorer, heading, steps, params, feet, first);
   const SearchResult r = ara_star(graph, 0, params.search);
   FootstepSearchResult out;
   out.solutions = r.solutions;

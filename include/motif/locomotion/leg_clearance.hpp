@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "motif/geometry/height_map.hpp"
+#include "motif/locomotion/quadruped_model.hpp"
 #include "motif/robot/chain.hpp"
 #include "motif/robots/littledog.hpp"
 
@@ -23,16 +24,17 @@ using robots::LittleDog;
 /// is exact to `step` / 2). Negative: penetration depth. With `stop_below`, it returns as soon
 /// as the clearance is known to be below that (the value returned then bounds the true one
 /// from above): a filter needs no more. The foot and the shin's lower end come first.
-inline double leg_terrain_clearance(const LittleDog& dog, const HeightMap& map, robots::Leg leg,
-                                    const Eigen::Vector3d& body_position, const Eigen::Matrix3d& body_rotation,
-                                    const Eigen::Vector3d& joints, double step = 0.00025,
-                                    double stop_below = -std::numeric_limits<double>::infinity()) {
+template <QuadrupedModel Robot>
+double leg_terrain_clearance(const Robot& dog, const HeightMap& map, robots::Leg leg,
+                             const Eigen::Vector3d& body_position, const Eigen::Matrix3d& body_rotation,
+                             const Eigen::Vector3d& joints, double step = 0.00025,
+                             double stop_below = -std::numeric_limits<double>::infinity()) {
   ChainData<3> d;
   forward_kinematics(dog.chain(leg), joints, d);
   const Eigen::Vector3d knee = body_position + body_rotation * d.origin[2];
   const Eigen::Vector3d foot =
       body_position + body_rotation * (d.rotation[2] * dog.foot[static_cast<std::size_t>(leg)] + d.origin[2]);
-  const Eigen::Vector3d shin_end = knee + (foot - knee).normalized() * LittleDog::shin_length;
+  const Eigen::Vector3d shin_end = knee + (foot - knee).normalized() * Robot::shin_length;
   const double res = map.resolution(), half = 0.5 * res;
   const Eigen::MatrixXd& h = map.heights();
   double worst = std::numeric_limits<double>::infinity();
@@ -58,10 +60,10 @@ inline double leg_terrain_clearance(const LittleDog& dog, const HeightMap& map, 
       }
     return best - radius;
   };
-  worst = point_clearance(foot, LittleDog::foot_radius);
-  const int n = std::max(1, static_cast<int>(std::ceil(LittleDog::shin_length / step)));
+  worst = point_clearance(foot, Robot::foot_radius);
+  const int n = std::max(1, static_cast<int>(std::ceil(Robot::shin_length / step)));
   for (int k = n; k >= 0 && worst >= stop_below; --k)
-    worst = std::min(worst, point_clearance(knee + (shin_end - knee) * (double(k) / n), LittleDog::shin_radius));
+    worst = std::min(worst, point_clearance(knee + (shin_end - knee) * (double(k) / n), Robot::shin_radius));
   return worst;
 }
 

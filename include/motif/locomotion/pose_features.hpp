@@ -21,6 +21,7 @@
 #include "motif/core/check.hpp"
 #include "motif/core/types.hpp"
 #include "motif/geometry/height_map.hpp"
+#include "motif/locomotion/quadruped_model.hpp"
 #include "motif/robots/littledog.hpp"
 
 namespace motif {
@@ -108,15 +109,16 @@ inline double body_clearance(const HeightMap& map, const Eigen::Vector3d& positi
 // The finder's objective at one pose: joints of the nearest IK solutions to the stance,
 // sum |q - stance|^2, plus the clearance penalty; infinity if a foot is out of reach, and
 // as soon as the sum passes `bound` (the search only asks whether a trial beats its best).
-inline double pose_cost(const LittleDog& dog, const HeightMap& map, const FootSet& feet, BodyPose& pose,
-                        const PoseFinderParameters& params, double bound = std::numeric_limits<double>::infinity()) {
+template <QuadrupedModel Robot>
+double pose_cost(const Robot& dog, const HeightMap& map, const FootSet& feet, BodyPose& pose,
+                 const PoseFinderParameters& params, double bound = std::numeric_limits<double>::infinity()) {
   const Eigen::Matrix3d r = pose.rotation();
   double cost = 0.0;
   for (Leg l : robots::all_legs) {
     const auto i = static_cast<Index>(l);
-    const Eigen::Vector3d centre = feet[static_cast<std::size_t>(i)] + Eigen::Vector3d(0, 0, LittleDog::foot_radius);
+    const Eigen::Vector3d centre = feet[static_cast<std::size_t>(i)] + Eigen::Vector3d(0, 0, Robot::foot_radius);
     Eigen::Vector3d q;
-    if (!robots::nearest_leg_solution(dog, l, r.transpose() * (centre - pose.position), dog.stance(l), q))
+    if (!nearest_leg_solution(dog, l, r.transpose() * (centre - pose.position), dog.stance(l), q))
       return std::numeric_limits<double>::infinity();
     pose.joints.segment<3>(3 * i) = q;
     cost += (q - dog.stance(l)).squaredNorm();
@@ -133,8 +135,9 @@ inline double pose_cost(const LittleDog& dog, const HeightMap& map, const FootSe
 /// 0, heading), each coordinate trying its grid of +-steps around its current value,
 /// cyclically, until four coordinates in a row leave the pose where it is (or `sweeps`
 /// rounds). `reachable` is false when no pose of the search reaches all four feet.
-inline BodyPose find_pose_at(const LittleDog& dog, const HeightMap& map, const FootSet& feet, const Eigen::Vector2d& xy,
-                             double heading, const PoseFinderParameters& params = {}) {
+template <QuadrupedModel Robot>
+BodyPose find_pose_at(const Robot& dog, const HeightMap& map, const FootSet& feet, const Eigen::Vector2d& xy,
+                      double heading, const PoseFinderParameters& params = {}) {
   constexpr std::string_view where = "motif::find_pose_at";
   detail::check_feet(where, feet);
   detail::require_finite(where, "xy", xy);
@@ -143,7 +146,7 @@ inline BodyPose find_pose_at(const LittleDog& dog, const HeightMap& map, const F
   BodyPose pose;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& f : feet) mean += 0.25 * f;
-  pose.position = Eigen::Vector3d(xy.x(), xy.y(), mean.z() + LittleDog::nominal_height);
+  pose.position = Eigen::Vector3d(xy.x(), xy.y(), mean.z() + Robot::nominal_height);
   pose.yaw = heading;
   pose.cost = detail::pose_cost(dog, map, feet, pose, params);
   pose.evaluations = 1;
@@ -178,8 +181,9 @@ inline BodyPose find_pose_at(const LittleDog& dog, const HeightMap& map, const F
 }
 
 /// The body pose for four footholds with x, y at the feet's centroid (find_pose_at's search).
-inline BodyPose find_pose(const LittleDog& dog, const HeightMap& map, const FootSet& feet, double heading,
-                          const PoseFinderParameters& params = {}) {
+template <QuadrupedModel Robot>
+BodyPose find_pose(const Robot& dog, const HeightMap& map, const FootSet& feet, double heading,
+                   const PoseFinderParameters& params = {}) {
   detail::check_feet("motif::find_pose", feet);
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   for (const auto& f : feet) centroid += 0.25 * f.head<2>();
@@ -284,8 +288,8 @@ inline double hull_area(const FootSet& feet) {
 /// lifted off. Finds the body pose for the new footholds (find_pose) and writes the 26
 /// features to `out`, and the pose to `pose` if given; false (and `out` untouched) if the
 /// pose finder cannot reach the footholds.
-template <class Out>
-bool pose_features(const LittleDog& dog, const HeightMap& map, const FootSet& current, Leg swing,
+template <QuadrupedModel Robot, class Out>
+bool pose_features(const Robot& dog, const HeightMap& map, const FootSet& current, Leg swing,
                    const Eigen::Vector3d& candidate, double heading, Out&& out, const PoseFinderParameters& params = {},
                    BodyPose* pose_out = nullptr) {
   constexpr std::string_view where = "motif::pose_features";
@@ -317,10 +321,11 @@ bool pose_features(const LittleDog& dog, const HeightMap& map, const FootSet& cu
          ext_min = std::numeric_limits<double>::infinity();
   double knee_min = std::numeric_limits<double>::infinity(), shin_min = std::numeric_limits<double>::infinity();
   double knee_swing = 0.0, shin_swing = 0.0, ext_swing = 0.0;
-  constexpr double reach = LittleDog::thigh + 0.1020;  // thigh + knee-to-foot
   for (Leg l : robots::all_legs) {
     const auto i = static_cast<Index>(l);
     const SerialChain<3>& c = dog.chain(l);
+    // The leg's full reach: hip pitch to knee plus knee to foot centre.
+    const double reach = c.joints[2].before.translation.norm() + dog.foot[static_cast<std::size_t>(i)].norm();
     const Eigen::Vector3d q = pose.joints.segment<3>(3 * i);
     margin = std::min(margin, std::min((q - c.lower).minCoeff(), (c.upper - q).minCoeff()));
     ChainData<3> d;
@@ -338,7 +343,7 @@ bool pose_features(const LittleDog& dog, const HeightMap& map, const FootSet& cu
     const int n = std::max(2, static_cast<int>(std::ceil((len - 0.015) / 0.005)) + 1);
     for (int k = 0; k < n; ++k) {
       const Eigen::Vector3d p = knee + (foot_world - knee) * ((len - 0.015) / len * k / (n - 1));
-      shin_clear = std::min(shin_clear, p.z() - LittleDog::shin_radius - map.height(p.head<2>()));
+      shin_clear = std::min(shin_clear, p.z() - Robot::shin_radius - map.height(p.head<2>()));
     }
     knee_min = std::min(knee_min, knee_clear);
     shin_min = std::min(shin_min, shin_clear);

@@ -166,9 +166,10 @@ struct SwingTask {
 
 /// The swing CHOMP's state cost over 8 x (N + 2) trajectories: a DifferentiableCost with a
 /// workspace and a project hook (trajectory_cost.hpp).
+template <QuadrupedModel Robot = LittleDog>
 class SwingCost {
  public:
-  SwingCost(const LittleDog& dog, const SignedDistanceField& field, SwingTask task, Trajectory<swing_dof> reference,
+  SwingCost(const Robot& dog, const SignedDistanceField& field, SwingTask task, Trajectory<swing_dof> reference,
             const SwingChompParameters& params)
       : dog_(&dog), field_(&field), task_(std::move(task)), reference_(std::move(reference)), params_(params) {
     // CHOMP weighs the obstacle cost by the workspace speed (Ratliff et al. 2009, eq 4), so
@@ -189,9 +190,9 @@ class SwingCost {
   Workspace make_workspace() const { return {}; }
 
   /// The collision spheres of the swing leg in body coordinates: three along the shin
-  /// capsule's axis (LittleDog::capsules) and the foot.
+  /// capsule's axis (LittleDog::capsules for LittleDog) and the foot.
   static constexpr int sphere_count = 4;
-  static double sphere_radius(int s) { return s < 3 ? LittleDog::shin_radius : LittleDog::foot_radius; }
+  static double sphere_radius(int s) { return s < 3 ? Robot::shin_radius : Robot::foot_radius; }
 
   void evaluate(const Trajectory<swing_dof>& x, double dt, Eigen::Ref<Eigen::VectorXd> out, Workspace& ws) const {
     out.setZero();
@@ -246,12 +247,12 @@ class SwingCost {
     const Eigen::Vector3d knee = ws.chain.origin[2];
     const Eigen::Vector3d foot = ws.chain.rotation[2] * dog_->foot[static_cast<std::size_t>(task_.leg)] + knee;
     for (int s = 0; s < sphere_count; ++s) {
-      const double f = s < 3 ? 0.5 * s * LittleDog::shin_length / (foot - knee).norm() : 1.0;
+      const double f = s < 3 ? 0.5 * s * Robot::shin_length / (foot - knee).norm() : 1.0;
       p[std::size_t(s)] = knee + f * (foot - knee);
       if (jac)
         for (int j = 0; j < 3; ++j)
-          (*jac)[std::size_t(s)].col(j) =
-              ws.chain.twist.block<3, 1>(0, j).cross(p[std::size_t(s)]) + ws.chain.twist.block<3, 1>(3, j);
+          (*jac)[std::size_t(s)].col(j) = ws.chain.twist.template block<3, 1>(0, j).cross(p[std::size_t(s)]) +
+                                          ws.chain.twist.template block<3, 1>(3, j);
     }
   }
 
@@ -296,7 +297,7 @@ class SwingCost {
       if (l == task_.leg) continue;
       const Eigen::Vector3d hip = dog_->chain(l).joints[0].before.translation;
       const Eigen::Vector3d foot =
-          task_.feet[static_cast<std::size_t>(l)] + Eigen::Vector3d(0.0, 0.0, LittleDog::foot_radius);
+          task_.feet[static_cast<std::size_t>(l)] + Eigen::Vector3d(0.0, 0.0, Robot::foot_radius);
       const Eigen::Vector3d hip_world = base + detail::quaternion_rotate(q, hip);
       const Eigen::Vector3d v = hip_world - foot;
       const double len = v.norm(), excess = len - params_.reach;
@@ -313,7 +314,7 @@ class SwingCost {
     return cost * dt;
   }
 
-  const LittleDog* dog_;
+  const Robot* dog_;
   const SignedDistanceField* field_;
   SwingTask task_;
   Trajectory<swing_dof> reference_;
@@ -342,9 +343,9 @@ inline Eigen::Matrix<double, 5, 1> swing_body_coordinates(const BodyPose& pose) 
 /// The initial 8-DOF trajectory: body height and orientation blended (quintic ease, slerp)
 /// from `start` to `goal`, the foot along `path` through the nearest IK solution to the
 /// previous waypoint's joints. Returns false if the first or last foot is out of reach.
-inline bool initial_swing_configurations(const LittleDog& dog, const SwingTask& task, const SwingPath& path,
-                                         const BodyPose& start, const BodyPose& goal, double dt,
-                                         Trajectory<swing_dof>& x, int& unreachable) {
+template <QuadrupedModel Robot>
+bool initial_swing_configurations(const Robot& dog, const SwingTask& task, const SwingPath& path, const BodyPose& start,
+                                  const BodyPose& goal, double dt, Trajectory<swing_dof>& x, int& unreachable) {
   const Index cols = task.body_xy.cols();
   x.resize(swing_dof, cols);
   const auto b0 = swing_body_coordinates(start), b1 = swing_body_coordinates(goal);
@@ -358,10 +359,9 @@ inline bool initial_swing_configurations(const LittleDog& dog, const SwingTask& 
     x.block<4, 1>(swing_row::quaternion, t) << q.w(), q.x(), q.y(), q.z();
     const Eigen::Vector3d base(task.body_xy(0, t), task.body_xy(1, t),
                                swing_row::height_unit * x(swing_row::body_z, t));
-    const Eigen::Vector3d foot = path.spline(path.spline.start() + dt * static_cast<double>(t)).head<3>();
+    const Eigen::Vector3d foot = path.spline(path.spline.start() + dt * static_cast<double>(t)).template head<3>();
     Eigen::Vector3d qj;
-    const bool ok =
-        robots::nearest_leg_solution(dog, task.leg, q.toRotationMatrix().transpose() * (foot - base), previous, qj);
+    const bool ok = nearest_leg_solution(dog, task.leg, q.toRotationMatrix().transpose() * (foot - base), previous, qj);
     if (!ok) {
       if (t == 0 || t + 1 == cols) return false;
       ++unreachable;
@@ -376,9 +376,10 @@ inline bool initial_swing_configurations(const LittleDog& dog, const SwingTask& 
 /// The seed's swing optimisation: from the initial swing `path` (foot centre, world) and the
 /// body poses at lift-off and touch-down, CHOMP on the 8-DOF virtual system against `field`.
 /// `task.body_xy` must have one column per `params.dt` over the swing, both ends included.
-inline SwingChompResult optimize_swing(const LittleDog& dog, const SignedDistanceField& field, const SwingTask& task,
-                                       const SwingPath& path, const BodyPose& start, const BodyPose& goal,
-                                       const SwingChompParameters& params = {}) {
+template <QuadrupedModel Robot>
+SwingChompResult optimize_swing(const Robot& dog, const SignedDistanceField& field, const SwingTask& task,
+                                const SwingPath& path, const BodyPose& start, const BodyPose& goal,
+                                const SwingChompParameters& params = {}) {
   constexpr std::string_view where = "motif::optimize_swing";
   params.validate(where);
   detail::check_feet(where, task.feet);
@@ -408,7 +409,7 @@ inline SwingChompResult optimize_swing(const LittleDog& dog, const SignedDistanc
   ChompParameters cp;
   cp.step_size = params.step_size / params.control_weight;
   cp.max_iterations = params.max_iterations;
-  Chomp<swing_dof, SwingCost> chomp(problem, cost, cp);
+  Chomp<swing_dof, SwingCost<Robot>> chomp(problem, cost, cp);
   chomp.reset(out.initial);
   out.initial_cost = chomp.cost();
   double previous = out.initial_cost;
@@ -436,8 +437,8 @@ inline SwingChompResult optimize_swing(const LittleDog& dog, const SignedDistanc
 
 /// The least clearance of a swing trajectory (8 x (N + 2), body xy per column in `task`)
 /// over its inner waypoints.
-inline double swing_clearance(const LittleDog& dog, const HeightMap& map, const SwingTask& task,
-                              const Trajectory<swing_dof>& x) {
+template <QuadrupedModel Robot>
+double swing_clearance(const Robot& dog, const HeightMap& map, const SwingTask& task, const Trajectory<swing_dof>& x) {
   double worst = std::numeric_limits<double>::infinity();
   for (Index t = 1; t + 1 < x.cols(); ++t) {
     const Eigen::Vector4d q = x.block<4, 1>(swing_row::quaternion, t).normalized();

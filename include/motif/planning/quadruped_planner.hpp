@@ -103,10 +103,10 @@ inline FootSet feet_after_first(FootSet feet, const PlannedStep& step) {
 }
 }  // namespace detail
 
-template <FootholdScorer Scorer>
+template <FootholdScorer Scorer, QuadrupedModel Robot = LittleDog>
 class QuadrupedPlanner {
  public:
-  QuadrupedPlanner(LittleDog dog, Scorer scorer, QuadrupedPlannerParameters params = {})
+  QuadrupedPlanner(Robot dog, Scorer scorer, QuadrupedPlannerParameters params = {})
       : dog_(std::move(dog)), scorer_(std::move(scorer)), params_(std::move(params)) {
     params_.validate("motif::QuadrupedPlanner");
     // Footholds whose next support triangle cannot hold the ZMP margin are no candidates.
@@ -239,17 +239,17 @@ class QuadrupedPlanner {
     return next;
   }
 
-  const LittleDog& robot() const noexcept { return dog_; }
+  const Robot& robot() const noexcept { return dog_; }
   const Scorer& scorer() const noexcept { return scorer_; }
   const QuadrupedPlannerParameters& parameters() const noexcept { return params_; }
 
  private:
   // Footholds are terrain points; the swing moves the foot sphere's centre.
   static Eigen::Vector3d with_foot_centre(const Eigen::Vector3d& f) {
-    return f + Eigen::Vector3d(0.0, 0.0, LittleDog::foot_radius);
+    return f + Eigen::Vector3d(0.0, 0.0, Robot::foot_radius);
   }
 
-  LittleDog dog_;
+  Robot dog_;
   Scorer scorer_;
   QuadrupedPlannerParameters params_;
   const HeightMap* map_ = nullptr;

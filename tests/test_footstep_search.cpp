@@ -40,8 +40,8 @@ TEST(FootstepSearch, MatchesBranchAndBoundOverTheSameGraph) {
   ASSERT_FALSE(r.solutions.empty());
   // Exhaustive search of the same graph, bounded by the first (inflated) solution's cost:
   // edge costs are at least step_cost, so no path longer than the bound over step_cost can win.
-  const motif::detail::FootstepGraph<motif::LinearFootholdScorer> g(dog, map, scorer, 0.0, steps, p, feet,
-                                                                    Leg::LeftHind);
+  const motif::detail::FootstepGraph<motif::LittleDog, motif::LinearFootholdScorer> g(dog, map, scorer, 0.0, steps, p,
+                                                                                      feet, Leg::LeftHind);
   double best = r.solutions.front().cost + 1e-9;
   std::function<void(Index, double)> dfs = [&](Index s, double cost) {
     if (g.is_goal(s)) {

@@ -119,7 +119,7 @@ TEST(SwingChomp, CostGradientMatchesCentralDifferences) {
     motif::SwingChompParameters p;
     p.reach = 0.14;  // so that the reach term is active
     const motif::SwingCost cost(dog, field, s.task, x, p);
-    motif::SwingCost::Workspace ws = cost.make_workspace();
+    auto ws = cost.make_workspace();
     motif::Trajectory<8> g(8, x.cols());
     const double total = cost.gradient(x, 0.01, g, ws);
     Eigen::VectorXd per(x.cols());

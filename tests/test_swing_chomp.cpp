@@ -8,6 +8,7 @@
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/footstep_planner.hpp>
 #include <motif/locomotion/swing_chomp.hpp>
+#include <motif/locomotion/swing_trajectory.hpp>
 
 #include "message_of.hpp"
 
@@ -170,6 +171,64 @@ TEST(SwingChomp, LiftsASwingThroughABarrierClearOfIt) {
       EXPECT_LE(r.trajectory(j, t), c.upper(j));
     }
   }
+}
+
+// The seed's reason for the 8-DOF virtual system: a step the leg alone cannot clear. A 10 cm
+// barrier, 1 cm thick, 1.8 cm ahead of the left front foot and so almost under its hip, on
+// a 12 cm step, with the planner's own hull path over it: with the body held to its blend
+// (3 DOF) the leg cannot get foot and shin over the barrier from where the hip is, even
+// with 20 times the iterations; the 8-DOF CHOMP raises the body about a centimetre and
+// clears it. (The whole neighbourhood, 9-11 cm barriers at 15-20% of 12-13 cm steps,
+// behaves the same; docs/quadruped_planner.md.)
+TEST(SwingChomp, ADesignedStepThatOnlyTheBodyDegreesOfFreedomClear) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  const motif::HeightMap flat = barrier_map(0.59, 0.001, 0.001);
+  const double length = 0.12;
+  Swing s = make_swing(dog, flat, Leg::LeftFront, length, 0.0);
+  const Eigen::Vector3d foot = s.task.feet[std::size_t(Leg::LeftFront)];
+  const motif::HeightMap map = barrier_map(foot.x() + 0.15 * length, 0.01, 0.10);
+  ASSERT_LT(map.height(foot.head<2>()), 1e-9);
+  ASSERT_LT(map.height(Eigen::Vector2d(foot.x() + length, foot.y())), 1e-9);
+  const motif::SignedDistanceField field = motif::terrain_distance_field(map, area);
+  const Eigen::Vector3d a = foot + Eigen::Vector3d(0, 0, motif::LittleDog::foot_radius);
+  s.path = motif::initial_swing(map, a, a + Eigen::Vector3d(length, 0, 0), 0.4);
+
+  motif::SwingChompParameters leg_only;
+  leg_only.move_body = false;
+  motif::SwingChompParameters leg_only_long = leg_only;
+  leg_only_long.max_iterations = 2000;
+  leg_only_long.cost_tolerance = 1e-12;
+  const motif::SwingChompResult eight = motif::optimize_swing(dog, field, s.task, s.path, s.start, s.goal);
+  const motif::SwingChompResult three = motif::optimize_swing(dog, field, s.task, s.path, s.start, s.goal, leg_only);
+  const motif::SwingChompResult three_long =
+      motif::optimize_swing(dog, field, s.task, s.path, s.start, s.goal, leg_only_long);
+  ASSERT_NE(eight.status, motif::Status::Infeasible);
+  ASSERT_NE(three.status, motif::Status::Infeasible);
+  EXPECT_GT(three_long.iterations, 100);
+
+  // Both ends clear: the difference lies in between.
+  for (Index t : {Index(0), eight.trajectory.cols() - 1}) {
+    const Eigen::Vector4d q = eight.trajectory.block<4, 1>(4, t);
+    const Eigen::Vector3d base(s.task.body_xy(0, t), s.task.body_xy(1, t),
+                               motif::swing_row::height_unit * eight.trajectory(3, t));
+    EXPECT_GT(motif::leg_terrain_clearance(dog, map, Leg::LeftFront, base,
+                                           Eigen::Quaterniond(q(0), q(1), q(2), q(3)).toRotationMatrix(),
+                                           eight.trajectory.block<3, 1>(0, t)),
+              0.0)
+        << "t = " << t;
+  }
+  const double with_body = motif::swing_clearance(dog, map, s.task, eight.trajectory);
+  const double leg_alone = motif::swing_clearance(dog, map, s.task, three.trajectory);
+  const double leg_alone_long = motif::swing_clearance(dog, map, s.task, three_long.trajectory);
+  EXPECT_GT(with_body, 0.0);
+  EXPECT_LT(leg_alone, -0.01);
+  EXPECT_LT(leg_alone_long, -0.01);
+  double raised = 0.0;
+  for (Index t = 0; t < eight.trajectory.cols(); ++t)
+    raised = std::max(raised, motif::swing_row::height_unit * (eight.trajectory(3, t) - eight.initial(3, t)));
+  EXPECT_GT(raised, 0.005) << "the body's height is what clears it";
+  EXPECT_EQ(three.trajectory.block(3, 0, 5, three.trajectory.cols()),
+            three.initial.block(3, 0, 5, three.initial.cols()));
 }
 
 TEST(SwingChomp, BadInputIsNamed) {

@@ -206,7 +206,7 @@ TEST(SwingChomp, ADesignedStepThatOnlyTheBodyDegreesOfFreedomClear) {
   ASSERT_NE(three.status, motif::Status::Infeasible);
   EXPECT_GT(three_long.iterations, 100);
 
-  // Both ends clear: the difference lies in between.
+  // Both ends out of the terrain (the feet on it): the difference lies in between.
   for (Index t : {Index(0), eight.trajectory.cols() - 1}) {
     const Eigen::Vector4d q = eight.trajectory.block<4, 1>(4, t);
     const Eigen::Vector3d base(s.task.body_xy(0, t), s.task.body_xy(1, t),
@@ -214,7 +214,7 @@ TEST(SwingChomp, ADesignedStepThatOnlyTheBodyDegreesOfFreedomClear) {
     EXPECT_GT(motif::leg_terrain_clearance(dog, map, Leg::LeftFront, base,
                                            Eigen::Quaterniond(q(0), q(1), q(2), q(3)).toRotationMatrix(),
                                            eight.trajectory.block<3, 1>(0, t)),
-              0.0)
+              -1e-9)
         << "t = " << t;
   }
   const double with_body = motif::swing_clearance(dog, map, s.task, eight.trajectory);

@@ -209,16 +209,17 @@ class QuadrupedPlanner {
     // Both poses found and refined (feet exact, posture and clearance optimal) where the body
     // will be: at the COG plan's xy at lift-off and touch-down, so that the swing's fixed ends
     // are these very configurations. Where no pose there reaches the feet, at the feet's
-    // centroid instead (the swing's end is then out of reach, and CHOMP says Infeasible).
-    const auto pose_at = [&](const FootSet& stance, const Eigen::Vector2d& xy, const BodyPose& fallback) {
+    // centroid instead (the swing's end is then out of reach, and CHOMP says Infeasible);
+    // `fallback` is called only then.
+    const auto pose_at = [&](const FootSet& stance, const Eigen::Vector2d& xy, const auto& fallback) {
       BodyPose coarse = find_pose_at(dog_, *map_, stance, xy, params_.heading, params_.footsteps.pose);
-      if (!coarse.reachable) coarse = fallback;
+      if (!coarse.reachable) coarse = fallback();
       return refine_pose(dog_, *map_, stance, coarse, params_.footsteps.pose, params_.fine_pose, &*prep_.field);
     };
     out.lift_off = pose_at(state.feet, out.swing_task.body_xy.col(0),
-                           find_pose(dog_, *map_, state.feet, params_.heading, params_.footsteps.pose));
-    out.touch_down =
-        pose_at(detail::feet_after_first(state.feet, first), out.swing_task.body_xy.col(cols - 1), first.pose);
+                           [&] { return find_pose(dog_, *map_, state.feet, params_.heading, params_.footsteps.pose); });
+    out.touch_down = pose_at(detail::feet_after_first(state.feet, first), out.swing_task.body_xy.col(cols - 1),
+                             [&] { return first.pose; });
     out.chomp = optimize_swing(dog_, *prep_.field, out.swing_task, out.swing, out.lift_off, out.touch_down, chomp);
     const auto t4 = std::chrono::steady_clock::now();
     out.seconds.chomp = std::chrono::duration<double>(t4 - t3).count();

@@ -75,10 +75,13 @@ if(TARGET motif::fcl)
   gtest_discover_tests(test_irl_trajectory DISCOVERY_TIMEOUT 60)
 endif()
 
-# The MuJoCo contact tasks of motif_pi2_tasks (examples/), when MuJoCo is installed.
+# The MuJoCo contact tasks of motif_pi2_tasks and the LittleDog MJCF (examples/), when MuJoCo
+# is installed.
 if(TARGET motif_mujoco)
   motif_test(test_pi2_tasks test_pi2_tasks.cpp)
   target_link_libraries(test_pi2_tasks PRIVATE motif_mujoco)
+  motif_test(test_littledog_mjcf test_littledog_mjcf.cpp)
+  target_link_libraries(test_littledog_mjcf PRIVATE motif_mujoco)
 endif()
 
 # OWL-QN, checked against libLBFGS's OWL-QN and liblinear's L1 logistic regression when

@@ -22,6 +22,7 @@ namespace motif::examples::sim {
 struct TerrainMjcfParameters {
   double field_spacing = 0.004;  ///< m: the heightfields' largest sample spacing
   double friction = 0.8;         ///< sliding friction of every terrain geom (as the robot's)
+  double contact_time = 0.005;   ///< s: MuJoCo's solref time constant (as the robot's; 10 steps)
 };
 
 /// MJCF fragments and the heightfields' samples, which MuJoCo takes after loading
@@ -57,13 +58,16 @@ inline TerrainMjcf terrain_mjcf(const TerrainScene& scene, const Eigen::AlignedB
     throw std::invalid_argument("terrain_mjcf: argument 'params.field_spacing' must be finite and positive");
   if (!(params.friction > 0.0) || !std::isfinite(params.friction))
     throw std::invalid_argument("terrain_mjcf: argument 'params.friction' must be finite and positive");
+  if (!(params.contact_time > 0.0) || !std::isfinite(params.contact_time))
+    throw std::invalid_argument("terrain_mjcf: argument 'params.contact_time' must be finite and positive");
   if (area.isEmpty() || !area.min().allFinite() || !area.max().allFinite())
     throw std::invalid_argument("terrain_mjcf: argument 'area' must be a finite, non-empty rectangle");
   TerrainMjcf out;
   std::ostringstream g;
   g.precision(17);
   const std::string common =
-      " contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" + std::to_string(params.friction) + " 0.005 0.0001\"";
+      " contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" + std::to_string(params.friction) +
+      " 0.005 0.0001\" solref=\"" + std::to_string(params.contact_time) + " 1\"";
   const Eigen::Vector2d c = area.center(), h = 0.5 * area.sizes();
   g << "<geom name=\"terrain_floor\" type=\"plane\" pos=\"" << c.x() << " " << c.y() << " " << scene.floor
     << "\" size=\"" << h.x() + 0.5 << " " << h.y() + 0.5 << " 0.05\"" << common << "/>\n";

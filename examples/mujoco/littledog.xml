@@ -20,7 +20,7 @@
   <option timestep="0.0005" gravity="0 0 -9.81" cone="elliptic" integrator="implicit"/>
   <default>
     <joint damping="0.01" armature="0.0002" limited="true"/>
-    <geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" mass="0"/>
+    <geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" solref="0.005 1" mass="0"/>
     <motor ctrlrange="-3 3" gear="1"/>
   </default>
   <worldbody>

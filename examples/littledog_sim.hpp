@@ -1,0 +1,184 @@
+// LittleDog in MuJoCo (examples/mujoco/littledog.xml) on a TerrainScene, with the seed's
+// low-level control as issue 14 words it: a 400 Hz joint PD on the planned joints and a
+// 100 Hz feed-forward of the stance legs' torques that hold the body up, from a static force
+// distribution (the least-norm foot forces that balance gravity about the measured centre of
+// mass) mapped through each stance leg's transposed foot Jacobian. That feed-forward stands
+// in for the seed's floating-base inverse dynamics (docs/robots.md). Deterministic: MuJoCo
+// with a fixed timestep and no noise. Example code: MuJoCo is an optional dependency.
+#pragma once
+
+#include <unistd.h>
+
+#include <Eigen/Dense>
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <motif/robots/littledog.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "mujoco_hand.hpp"
+#include "mujoco_terrain.hpp"
+
+namespace motif::examples::sim {
+
+using Joints12 = Eigen::Matrix<double, 12, 1>;
+
+struct LittleDogControl {
+  double kp = 8.0;         ///< N m / rad (an assumption: the reference has no gains)
+  double kd = 0.2;         ///< N m s / rad
+  double pd_rate = 400.0;  ///< Hz (the seed's joint loop)
+  double ff_rate = 100.0;  ///< Hz (the seed's planning-rate feed-forward)
+  double gravity = 9.81;   ///< m / s^2, as the model's
+  void validate() const {
+    for (const auto& [name, v] :
+         {std::pair{"kp", kp}, {"kd", kd}, {"pd_rate", pd_rate}, {"ff_rate", ff_rate}, {"gravity", gravity}})
+      if (!(v > 0.0) || !std::isfinite(v))
+        throw std::invalid_argument(std::string("LittleDogSim: argument 'control.") + name +
+                                    "' must be finite and positive");
+  }
+};
+
+class LittleDogSim {
+ public:
+  /// Loads `model_file` (littledog.xml) with `scene`'s terrain over `area` added to its world.
+  LittleDogSim(const std::string& model_file, const TerrainScene& scene, const Eigen::AlignedBox2d& area,
+               const LittleDogControl& control = {})
+      : control_(control) {
+    control_.validate();
+    std::ifstream in(model_file);
+    if (!in) throw std::invalid_argument("LittleDogSim: argument 'model_file' cannot be read: " + model_file);
+    std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const TerrainMjcf terrain = terrain_mjcf(scene, area);
+    const std::size_t world = xml.find("<worldbody>");
+    if (world == std::string::npos) throw std::invalid_argument("LittleDogSim: 'model_file' has no <worldbody>");
+    xml.insert(world + 11, "\n" + terrain.geoms);
+    xml.insert(xml.find("<worldbody>"), "<asset>\n" + terrain.assets + "</asset>\n");
+    const std::filesystem::path file =
+        std::filesystem::temp_directory_path() / ("motif_littledog_" + std::to_string(::getpid()) + ".xml");
+    std::ofstream(file) << xml;
+    try {
+      model_ = load_model(file.string());
+    } catch (...) {
+      std::filesystem::remove(file);
+      throw;
+    }
+    std::filesystem::remove(file);
+    fill_heightfields(model_.get(), terrain);
+    data_ = make_data(model_.get());
+    const double dt = model_->opt.timestep;
+    pd_every_ = static_cast<int>(std::lround(1.0 / (control_.pd_rate * dt)));
+    ff_every_ = static_cast<int>(std::lround(1.0 / (control_.ff_rate * dt)));
+    if (pd_every_ < 1 || std::abs(pd_every_ * dt * control_.pd_rate - 1.0) > 1e-9)
+      throw std::invalid_argument("LittleDogSim: argument 'control.pd_rate' must divide the model's step rate");
+    if (ff_every_ < 1 || std::abs(ff_every_ * dt * control_.ff_rate - 1.0) > 1e-9)
+      throw std::invalid_argument("LittleDogSim: argument 'control.ff_rate' must divide the model's step rate");
+    body_ = id_of(model_.get(), mjOBJ_BODY, "body");
+    for (robots::Leg l : robots::all_legs) {
+      const auto i = static_cast<std::size_t>(l);
+      foot_site_[i] = id_of(model_.get(), mjOBJ_SITE, (std::string(robots::leg_name(l)) + "_foot").c_str());
+      foot_sensor_[i] = id_of(model_.get(), mjOBJ_SENSOR, (std::string(robots::leg_name(l)) + "_foot_force").c_str());
+    }
+    target_.setZero();
+    feed_forward_.setZero();
+    stance_.fill(true);
+  }
+
+  /// Puts the robot at rest: body position, orientation and the 12 joints (leg-major).
+  void reset(const Eigen::Vector3d& body_position, const Eigen::Quaterniond& body_rotation, const Joints12& q) {
+    mj_resetData(model_.get(), data_.get());
+    for (int k = 0; k < 3; ++k) data_->qpos[k] = body_position(k);
+    const Eigen::Quaterniond r = body_rotation.normalized();
+    data_->qpos[3] = r.w(), data_->qpos[4] = r.x(), data_->qpos[5] = r.y(), data_->qpos[6] = r.z();
+    for (int i = 0; i < 12; ++i) data_->qpos[7 + i] = q(i);
+    target_ = q;
+    steps_ = 0;
+    mj_forward(model_.get(), data_.get());
+  }
+
+  /// What the joint loop tracks, and which legs carry the body (their feed-forward).
+  void command(const Joints12& target, const std::array<bool, 4>& stance) {
+    target_ = target;
+    stance_ = stance;
+  }
+
+  /// Advances by whole simulation steps, running the controller at its rates.
+  void run(double seconds) {
+    const long n = std::lround(seconds / model_->opt.timestep);
+    for (long s = 0; s < n; ++s) {
+      if (steps_ % ff_every_ == 0) update_feed_forward();
+      if (steps_ % pd_every_ == 0)
+        for (int i = 0; i < 12; ++i) {
+          const double tau =
+              control_.kp * (target_(i) - data_->qpos[7 + i]) - control_.kd * data_->qvel[6 + i] + feed_forward_(i);
+          data_->ctrl[i] = tau;
+          peak_torque_ = std::max(peak_torque_, std::abs(tau));
+        }
+      mj_step(model_.get(), data_.get());
+      ++steps_;
+    }
+  }
+
+  double time() const { return data_->time; }
+  Eigen::Vector3d body_position() const { return vec_at(data_->xpos + 3 * body_); }
+  Eigen::Quaterniond body_rotation() const { return quat_at(data_->xquat + 4 * body_); }
+  Joints12 joints() const { return Eigen::Map<const Joints12>(data_->qpos + 7); }
+  Eigen::Vector3d foot_position(robots::Leg l) const {
+    return vec_at(data_->site_xpos + 3 * foot_site_[static_cast<std::size_t>(l)]);
+  }
+  /// The terrain's force on the foot, in the world.
+  Eigen::Vector3d foot_force(robots::Leg l) const {
+    const auto i = static_cast<std::size_t>(l);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(data_->site_xmat + 9 * foot_site_[i]);
+    return -(r * vec_at(data_->sensordata + model_->sensor_adr[foot_sensor_[i]]));
+  }
+  double peak_torque() const { return peak_torque_; }
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+
+ private:
+  // Least-norm forces f (3 per stance foot) with sum f = m g z and sum (p - c) x f = 0,
+  // then tau = -J' f per stance leg (the foot pushes the ground with -f).
+  void update_feed_forward() {
+    feed_forward_.setZero();
+    int n = 0;
+    for (bool s : stance_) n += s;
+    if (n < 2) return;
+    const Eigen::Vector3d c = vec_at(data_->subtree_com + 3 * body_);
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(6, 3 * n);
+    int k = 0;
+    for (robots::Leg l : robots::all_legs) {
+      if (!stance_[static_cast<std::size_t>(l)]) continue;
+      const Eigen::Vector3d p = foot_position(l) - c;
+      a.block<3, 3>(0, 3 * k).setIdentity();
+      a.block<3, 3>(3, 3 * k) << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+      ++k;
+    }
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    b(2) = mj_getTotalmass(model_.get()) * control_.gravity;
+    const Eigen::VectorXd f = a.transpose() * (a * a.transpose()).ldlt().solve(b);
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac(3, model_->nv);
+    k = 0;
+    for (robots::Leg l : robots::all_legs) {
+      const auto i = static_cast<std::size_t>(l);
+      if (!stance_[i]) continue;
+      mj_jacSite(model_.get(), data_.get(), jac.data(), nullptr, foot_site_[i]);
+      const int leg = 3 * static_cast<int>(l);
+      feed_forward_.segment<3>(leg) = -jac.middleCols<3>(6 + leg).transpose() * f.segment<3>(3 * k);
+      ++k;
+    }
+  }
+
+  LittleDogControl control_;
+  ModelPtr model_;
+  DataPtr data_;
+  int pd_every_ = 1, ff_every_ = 1, body_ = 0;
+  long steps_ = 0;
+  std::array<int, 4> foot_site_{}, foot_sensor_{};
+  Joints12 target_, feed_forward_;
+  std::array<bool, 4> stance_{};
+  double peak_torque_ = 0.0;
+};
+
+}  // namespace motif::examples::sim

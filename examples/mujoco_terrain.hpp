@@ -65,9 +65,9 @@ inline TerrainMjcf terrain_mjcf(const TerrainScene& scene, const Eigen::AlignedB
   TerrainMjcf out;
   std::ostringstream g;
   g.precision(17);
-  const std::string common =
-      " contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" + std::to_string(params.friction) +
-      " 0.005 0.0001\" solref=\"" + std::to_string(params.contact_time) + " 1\"";
+  const std::string common = " contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" +
+                             std::to_string(params.friction) + " 0.005 0.0001\" solref=\"" +
+                             std::to_string(params.contact_time) + " 1\"";
   const Eigen::Vector2d c = area.center(), h = 0.5 * area.sizes();
   g << "<geom name=\"terrain_floor\" type=\"plane\" pos=\"" << c.x() << " " << c.y() << " " << scene.floor
     << "\" size=\"" << h.x() + 0.5 << " " << h.y() + 0.5 << " 0.05\"" << common << "/>\n";

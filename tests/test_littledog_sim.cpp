@@ -32,8 +32,7 @@ sim::Joints12 stance() {
 
 sim::LittleDogSim standing() {
   sim::LittleDogSim s(model_file, flat(), area);
-  s.reset(Eigen::Vector3d(0, 0, LittleDog::nominal_height + 0.002),
-          Eigen::Quaterniond::Identity(), stance());
+  s.reset(Eigen::Vector3d(0, 0, LittleDog::nominal_height + 0.002), Eigen::Quaterniond::Identity(), stance());
   s.command(stance(), {true, true, true, true});
   return s;
 }

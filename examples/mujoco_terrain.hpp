@@ -11,7 +11,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <motif/geometry/terrain.hpp>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -79,9 +81,9 @@ inline TerrainMjcf terrain_mjcf(const TerrainScene& scene, const Eigen::AlignedB
   n = 0;
   for (const TerrainCylinder& y : scene.cylinders) {
     // MuJoCo's cylinder runs along its local z: turn z onto x, then yaw about the vertical.
-    const Eigen::Matrix3d r =
-        (Eigen::AngleAxisd(y.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()))
-            .toRotationMatrix();
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(y.yaw, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(0.5 * std::numbers::pi, Eigen::Vector3d::UnitY()))
+                                  .toRotationMatrix();
     g << "<geom name=\"terrain_cylinder" << n++ << "\" type=\"cylinder\" pos=\"" << y.centre.x() << " " << y.centre.y()
       << " " << y.centre.z() << "\" size=\"" << y.radius << " " << y.half_length << "\" "
       << detail_terrain::quat_attribute(r) << common << "/>\n";

@@ -2,44 +2,35 @@
 // same robot to rounding. At 1,000 random joint vectors within the limits and random body
 // poses, MuJoCo's foot sites equal the model's feet, and MuJoCo's total mass and centre of
 // mass equal littledog_center_of_mass; the joint limits, the contact geometry and the
-// sensors are the ones the locomotion issue needs.
+// sensors are the ones the locomotion issue needs. (That the foot sensors carry the weight
+// is tests/test_littledog_sim.cpp's.)
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <iterator>
-#include <memory>
 #include <motif/core/random.hpp>
 #include <motif/robots/littledog.hpp>
 #include <string>
+
+#include "mujoco_hand.hpp"
 
 namespace {
 
 using motif::robots::Leg;
 using motif::robots::LittleDog;
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
-};
+namespace sim = motif::examples::sim;
 
 class LittleDogMjcf : public ::testing::Test {
  protected:
   void SetUp() override {
-    char error[1000] = "";
-    model_.reset(
-        mj_loadXML((std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml").c_str(), nullptr, error, sizeof error));
-    ASSERT_TRUE(model_) << error;
-    data_.reset(mj_makeData(model_.get()));
+    model_ = sim::load_model(std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml");
+    data_ = sim::make_data(model_.get());
   }
   int id(mjtObj type, const std::string& name) const { return mj_name2id(model_.get(), type, name.c_str()); }
-  std::unique_ptr<mjModel, ModelDeleter> model_;
-  std::unique_ptr<mjData, DataDeleter> data_;
+  sim::ModelPtr model_;
+  sim::DataPtr data_;
   const LittleDog dog_ = motif::robots::littledog();
 };
 
@@ -119,52 +110,6 @@ TEST_F(LittleDogMjcf, LimitsGeometryActuatorsAndSensorsMatch) {
     EXPECT_EQ(m->sensor_type[sensor], mjSENS_FORCE);
     EXPECT_EQ(m->sensor_dim[sensor], 3);
   }
-}
-
-// On a floor, a joint PD holding the nominal stance: once at rest the four feet's force
-// sensors, rotated into the world, carry the whole weight and nothing sideways.
-TEST(LittleDogMjcfOnAFloor, FootSensorsCarryTheWeight) {
-  std::ifstream in(std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml");
-  ASSERT_TRUE(in);
-  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t world = xml.find("<worldbody>");
-  ASSERT_NE(world, std::string::npos);
-  xml.insert(world + 11, "<geom type=\"plane\" size=\"1 1 0.1\" contype=\"0\" conaffinity=\"1\"/>");
-  const std::string file = ::testing::TempDir() + "littledog_floor.xml";
-  {
-    std::FILE* f = std::fopen(file.c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fputs(xml.c_str(), f);
-    std::fclose(f);
-  }
-  char error[1000] = "";
-  std::unique_ptr<mjModel, ModelDeleter> model(mj_loadXML(file.c_str(), nullptr, error, sizeof error));
-  std::remove(file.c_str());
-  ASSERT_TRUE(model) << error;
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model.get()));
-  const mjModel* m = model.get();
-  mjData* d = data.get();
-  const LittleDog dog = motif::robots::littledog();
-  Eigen::Matrix<double, 12, 1> stance;
-  for (Leg l : motif::robots::all_legs) stance.segment<3>(3 * static_cast<int>(l)) = dog.stance(l);
-  d->qpos[2] = LittleDog::nominal_height + LittleDog::foot_radius + 0.005;
-  for (int i = 0; i < 12; ++i) d->qpos[7 + i] = stance(i);
-  for (int step = 0; step < 4000; ++step) {  // 2 s
-    for (int i = 0; i < 12; ++i) d->ctrl[i] = 8.0 * (stance(i) - d->qpos[7 + i]) - 0.2 * d->qvel[6 + i];
-    mj_step(m, d);
-  }
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
-  for (Leg l : motif::robots::all_legs) {
-    const std::string n = motif::robots::leg_name(l);
-    const int sensor = mj_name2id(m, mjOBJ_SENSOR, (n + "_foot_force").c_str());
-    const int site = mj_name2id(m, mjOBJ_SITE, (n + "_foot").c_str());
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(d->site_xmat + 9 * site);
-    total += rotation * Eigen::Map<const Eigen::Vector3d>(d->sensordata + m->sensor_adr[sensor]);
-  }
-  const double weight = mj_getTotalmass(m) * 9.81;
-  EXPECT_NEAR(std::abs(total.z()), weight, 0.01 * weight) << total.transpose();
-  EXPECT_LT(total.head<2>().norm(), 0.01 * weight) << total.transpose();
-  EXPECT_LT(Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv).norm(), 1e-3);
 }
 
 }  // namespace

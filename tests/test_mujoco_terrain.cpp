@@ -8,12 +8,12 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <memory>
 #include <motif/core/random.hpp>
 #include <motif/geometry/terrain.hpp>
 #include <string>
 #include <vector>
 
+#include "mujoco_hand.hpp"
 #include "mujoco_terrain.hpp"
 #include "terrain_classes.hpp"
 
@@ -22,23 +22,19 @@ namespace {
 namespace sim = motif::examples::sim;
 using terrains::TerrainClass;
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
-};
-
-std::unique_ptr<mjModel, ModelDeleter> load(const sim::TerrainMjcf& t) {
+sim::ModelPtr load(const sim::TerrainMjcf& t) {
   const std::string file = ::testing::TempDir() + "motif_terrain_test.xml";
   std::FILE* f = std::fopen(file.c_str(), "w");
   if (!f) return nullptr;
   std::fprintf(f, "<mujoco><asset>%s</asset><worldbody>%s</worldbody></mujoco>", t.assets.c_str(), t.geoms.c_str());
   std::fclose(f);
-  char error[1000] = "";
-  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(file.c_str(), nullptr, error, sizeof error));
+  sim::ModelPtr m;
+  try {
+    m = sim::load_model(file);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what();
+  }
   std::remove(file.c_str());
-  if (!m) ADD_FAILURE() << error;
   return m;
 }
 
@@ -56,7 +52,7 @@ Deviation cast(TerrainClass c, int rays) {
   auto model = load(t);
   if (!model) return {};
   sim::fill_heightfields(model.get(), t);
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model.get()));
+  const sim::DataPtr data = sim::make_data(model.get());
   mj_forward(model.get(), data.get());
   const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.001);
   motif::Xoshiro256 rng(14);

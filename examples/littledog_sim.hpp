@@ -123,6 +123,16 @@ class LittleDogSim {
   double time() const { return data_->time; }
   Eigen::Vector3d body_position() const { return vec_at(data_->xpos + 3 * body_); }
   Eigen::Quaterniond body_rotation() const { return quat_at(data_->xquat + 4 * body_); }
+  /// The body's linear velocity in the world (the free joint's).
+  Eigen::Vector3d body_velocity() const { return vec_at(data_->qvel); }
+  /// True while a geom of the trunk itself (not a leg) touches the terrain.
+  bool trunk_on_ground() const {
+    for (int c = 0; c < data_->ncon; ++c)
+      if (model_->geom_bodyid[data_->contact[c].geom1] == body_ ||
+          model_->geom_bodyid[data_->contact[c].geom2] == body_)
+        return true;
+    return false;
+  }
   Joints12 joints() const { return Eigen::Map<const Joints12>(data_->qpos + 7); }
   Eigen::Vector3d foot_position(robots::Leg l) const {
     return vec_at(data_->site_xpos + 3 * foot_site_[static_cast<std::size_t>(l)]);

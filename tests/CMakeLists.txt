@@ -86,6 +86,8 @@ if(TARGET motif_mujoco)
   target_link_libraries(test_mujoco_terrain PRIVATE motif_mujoco)
   motif_test(test_littledog_sim test_littledog_sim.cpp)
   target_link_libraries(test_littledog_sim PRIVATE motif_mujoco)
+  motif_test(test_littledog_walk test_littledog_walk.cpp)
+  target_link_libraries(test_littledog_walk PRIVATE motif_mujoco)
 endif()
 
 # OWL-QN, checked against libLBFGS's OWL-QN and liblinear's L1 logistic regression when

@@ -68,6 +68,48 @@ TEST(FinePose, FeetExactObjectiveAtALocalMinimumNoWorseThanTheGrid) {
   EXPECT_GE(checked, 20);
 }
 
+// A diagonal-gait stance (the left hind foot 4 cm behind, the right front 4 cm ahead): the
+// posture term alone turns the body off the heading; params.yaw_weight pulls the yaw towards
+// params.heading (monotonically in the weight), the feet still exact, and at the optimum the
+// objective includes the yaw term (a local minimum of posture plus yaw).
+TEST(FinePose, TheYawWeightHoldsTheHeading) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  const Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(0.8, 0.3));
+  motif::TerrainScene flat;
+  motif::add_board(flat, area);
+  const motif::HeightMap map = motif::rasterise(flat, area, 0.001);
+  motif::FootSet feet = motif::stance_footholds(dog, map, {0.4, 0.0});
+  feet[std::size_t(Leg::LeftHind)].x() -= 0.04;
+  feet[std::size_t(Leg::RightFront)].x() += 0.04;
+  const motif::BodyPose coarse = motif::find_pose(dog, map, feet, 0.0);
+  ASSERT_TRUE(coarse.reachable);
+  double last = std::numeric_limits<double>::infinity();
+  for (double w : {0.0, 1.0, 10.0, 100.0}) {
+    motif::FinePoseParameters p;
+    p.yaw_weight = w;
+    const motif::BodyPose fine = motif::refine_pose(dog, map, feet, coarse, {}, p);
+    ASSERT_TRUE(fine.reachable);
+    if (w == 0.0) EXPECT_GT(std::abs(fine.yaw), 0.05);  // the twist the weight is for
+    EXPECT_LT(std::abs(fine.yaw), last) << w;
+    last = std::abs(fine.yaw);
+    for (int k = 0; k < 4; ++k)
+      for (double s : {-1e-3, 1e-3}) {
+        motif::BodyPose moved = fine;
+        *motif::detail::pose_coordinate(moved, k) += s;
+        motif::detail::FinePoseResiduals res;
+        if (!motif::detail::fine_pose_residuals(dog, map, feet, moved, {}, res, nullptr, p)) continue;
+        EXPECT_GE(res.squaredNorm(), fine.cost - 1e-9) << w << " coordinate " << k;
+      }
+  }
+  EXPECT_LT(last, 0.02);
+  motif::FinePoseParameters bad;
+  bad.yaw_weight = -1.0;
+  EXPECT_NE(motif::test::message_of([&] {
+              (void)motif::refine_pose(dog, map, feet, coarse, {}, bad);
+            }).find("params.yaw_weight"),
+            std::string::npos);
+}
+
 // A block beside the left hind shin at the nominal pose, penetrating it by 2 mm: given the
 // terrain's distance field the fine pose moves the body until the shin is clear (exactly,
 // against the 1 mm map), the feet still exact; without the field it leaves the shin in.

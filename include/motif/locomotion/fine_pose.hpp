@@ -15,6 +15,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+#include <numbers>
 #include <string_view>
 
 #include "motif/core/check.hpp"
@@ -29,7 +30,14 @@ struct FinePoseParameters {
   double step_tolerance = 1e-9;   ///< stop when a step moves the pose by less (m or rad)
   double shin_clearance = 0.005;  ///< m wanted between a shin's surface and the terrain (with a field)
   double shin_weight = 1e5;       ///< times (shortfall)^2 per shin point
+  /// Times (yaw - heading)^2: without it the posture term alone turns the body up to 0.4 rad
+  /// off the heading in three of four diagonal-gait stances, a twist a walking robot pays
+  /// for in slip (examples/littledog_walk.hpp). 0 keeps the posture-only objective.
+  double yaw_weight = 0.0;
+  double heading = 0.0;  ///< rad, what yaw_weight pulls the yaw towards
   void validate(std::string_view where) const {
+    detail::require_non_negative(where, "params.yaw_weight", yaw_weight);
+    if (!std::isfinite(heading)) detail::fail_argument(where, "params.heading", "must be finite");
     detail::require_at_least(where, "params.max_iterations", max_iterations, 0);
     detail::require_positive(where, "params.step_tolerance", step_tolerance);
     detail::require_non_negative(where, "params.shin_clearance", shin_clearance);
@@ -42,7 +50,7 @@ namespace detail {
 // Points along each shin's axis, knee to shin end, 1.5 cm apart: closer than the shin's
 // diameter, so a rock edge cannot slip between them unseen by more than a few millimetres.
 inline constexpr int fine_shin_points = 7;
-using FinePoseResiduals = Eigen::Matrix<double, 13 + 4 * fine_shin_points, 1>;
+using FinePoseResiduals = Eigen::Matrix<double, 14 + 4 * fine_shin_points, 1>;  // the yaw's last
 
 // The residuals at (z, roll, pitch, yaw); false if a foot is out of reach there. Without a
 // field the shin residuals are zero.
@@ -73,6 +81,8 @@ bool fine_pose_residuals(const Robot& dog, const HeightMap& map, const FootSet& 
   }
   r(12) = std::sqrt(coarse.clearance_weight) *
           std::max(0.0, coarse.body_clearance - body_clearance(map, pose.position, rot));
+  r(13 + 4 * fine_shin_points) =
+      std::sqrt(params.yaw_weight) * std::remainder(pose.yaw - params.heading, 2.0 * std::numbers::pi);
   return true;
 }
 
@@ -85,7 +95,8 @@ inline double* pose_coordinate(BodyPose& p, int k) {
 
 /// The fine pose from `start` (a reachable pose, e.g. find_pose's): the feet exactly on
 /// `feet`, the pose's objective (sum |q - stance|^2 plus the clearance penalty, the coarse
-/// finder's) at a local minimum over height, roll, pitch and yaw. `cost` is that objective;
+/// finder's, plus params.yaw_weight (yaw - heading)^2) at a local minimum over height, roll,
+/// pitch and yaw. `cost` is that objective;
 /// `reachable` false (and the pose `start`'s) if `start` does not reach the feet. With the
 /// terrain's distance `field`, the objective also keeps every shin params.shin_clearance
 /// off the terrain where the body's freedom allows.

@@ -1,0 +1,330 @@
+// LittleDog walking a course in MuJoCo under the seed's planner (sec 5.3), replanning every
+// footstep from the measured state as the seed insists: at each lift-off the planner gets the
+// feet where the simulation has them and the body where it is, and its first phase is
+// executed by the joint loop of littledog_sim.hpp. Per 400 Hz tick the targets are the swing
+// CHOMP's leg joints and body height and orientation (interpolated between its 10 ms
+// waypoints), the COG plan's body xy, and the stance legs' inverse kinematics to the measured
+// feet. The seed's metrics: success (the goal line without a fall), slip per stance (a foot's
+// displacement between touch-down and its next lift-off), speed. Example code (MuJoCo).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <motif/planning/quadruped_planner.hpp>
+#include <string>
+#include <vector>
+
+#include "littledog_sim.hpp"
+
+namespace motif::examples::sim {
+
+struct WalkParameters {
+  double max_tilt = 0.6;           ///< rad: body roll or pitch beyond this is a fall
+  double stall_seconds = 10.0;     ///< no progress (1 cm) for this long is a failure (the seed's 10 s)
+  double max_seconds = 300.0;      ///< simulated time limit
+  int max_steps = 400;             ///< footsteps
+  double start_shift = 1.0;        ///< s: the start-up shift of the body over the first support triangle
+  double touch_down_reach = 0.02;  ///< m: how far a foot that has not touched down is lowered further
+  double touch_down_force = 2.0;   ///< N: a foot pressing this hard is down
+  double recovery_shift = 0.5;     ///< s: the four-leg shift after an infeasible body plan
+  double settle = 0.5;             ///< s standing before the start-up
+  double trace_every = 0.02;       ///< s between trace samples (figures, the viewer)
+  bool swing_in_world = true;      ///< the swing foot tracks its planned world path from the measured body
+};
+
+/// A snapshot for figures and the viewer.
+struct WalkSample {
+  double t = 0.0;
+  Eigen::Vector3d body = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  std::array<Eigen::Vector3d, 4> feet{};
+};
+
+struct WalkResult {
+  /// goal; fall_tilt, fall_trunk (the trunk on the ground), no_progress, planner_infeasible,
+  /// no_body_path, time_limit, max_steps.
+  std::string outcome = "max_steps";
+  double seconds = 0.0;   ///< simulated, from the start-up's end to the goal line (or the end)
+  double distance = 0.0;  ///< m the body advanced along x
+  int steps = 0;
+  std::vector<double> slips;              ///< m, per completed stance (3-D foot-centre displacement)
+  std::vector<double> slides;             ///< m, its horizontal part (the contact sliding)
+  std::vector<double> planning_seconds;   ///< per step (wall clock)
+  std::vector<double> swing_seconds;      ///< per step, as planned
+  std::vector<double> touch_down_errors;  ///< m, horizontal, measured foot centre to the planned foothold
+  int late_touch_downs = 0;               ///< swings whose foot had to be lowered beyond the plan
+  int recoveries = 0;                     ///< four-leg shifts after an infeasible body plan
+  int from_planned_body = 0;              ///< plans made from the planned body (none from the measured)
+  double peak_torque = 0.0;
+  std::vector<WalkSample> trace;
+  std::vector<Eigen::Vector3d> footholds;  ///< planned touch-downs, in order
+  bool success() const { return outcome == "goal"; }
+  double speed() const { return seconds > 0.0 ? distance / seconds : 0.0; }
+  /// The distance over the planned swing time alone: the speed without start-up and recoveries.
+  double planned_speed() const {
+    double t = 0.0;
+    for (double s : swing_seconds) t += s;
+    return t > 0.0 ? distance / t : 0.0;
+  }
+};
+
+/// The planner's settings for walking in the simulation: the kinematic walk's (the COG plan
+/// ends over the feet's centroid) with the body's yaw held at the heading, by the coarse
+/// pose grid (no yaw steps) and the fine pose (yaw_weight): with the posture term alone the
+/// body turns 0.3-0.4 rad in three of every four stances, and on flat ground the walk fell
+/// (tilt) after 11 steps at yaw weight 1, after 36 at 10, and reached the goal at 100.
+inline QuadrupedPlannerParameters walk_planner_parameters() {
+  QuadrupedPlannerParameters p;
+  p.body.end_weight = 20.0;
+  p.footsteps.pose.yaw_steps = 0;
+  p.fine_pose.yaw_weight = 100.0;
+  return p;
+}
+
+namespace detail_walk {
+inline Joints12 stance_joints(const robots::LittleDog& dog) {
+  Joints12 q;
+  for (robots::Leg l : robots::all_legs) q.segment<3>(3 * static_cast<int>(l)) = dog.stance(l);
+  return q;
+}
+}  // namespace detail_walk
+
+/// Walks `sim` from rest with the stance posture over `map`'s start (the feet at
+/// stance_footholds around `start`) to the line x = `goal.x()`.
+template <class Scorer>
+WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const HeightMap& map,
+                const Eigen::AlignedBox2d& area, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                const WalkParameters& wp = {}) {
+  const robots::LittleDog& dog = planner.robot();
+  const double r_foot = robots::LittleDog::foot_radius, tick = 1.0 / 400.0;
+  WalkResult out;
+  WalkState state;
+  state.feet = stance_footholds(dog, map, start);
+  state.next = Leg::LeftHind;
+  const double ground = std::max({state.feet[0].z(), state.feet[1].z(), state.feet[2].z(), state.feet[3].z()});
+  Joints12 target = detail_walk::stance_joints(dog);
+  sim.reset(Eigen::Vector3d(start.x(), start.y(), ground + robots::LittleDog::nominal_height + 0.002),
+            Eigen::Quaterniond::Identity(), target);
+  std::array<bool, 4> stance{true, true, true, true};
+  sim.command(target, stance);
+  sim.run(wp.settle);
+
+  const auto measured_feet = [&] {
+    FootSet f;
+    for (Leg l : robots::all_legs)
+      f[static_cast<std::size_t>(l)] = sim.foot_position(l) - Eigen::Vector3d(0.0, 0.0, r_foot);
+    return f;
+  };
+  // Stance legs' joints that put the measured feet where they are with the body at (p, R);
+  // a foot out of reach keeps its last target.
+  const auto stance_ik = [&](const FootSet& feet, const Eigen::Vector3d& p, const Eigen::Matrix3d& R, Leg skip,
+                             bool all) {
+    for (Leg l : robots::all_legs) {
+      if (!all && l == skip) continue;
+      const auto i = static_cast<std::size_t>(l);
+      const Eigen::Vector3d centre = feet[i] + Eigen::Vector3d(0.0, 0.0, r_foot);
+      Eigen::Vector3d q;
+      const Eigen::Vector3d ref = target.segment<3>(3 * static_cast<int>(i));
+      if (nearest_leg_solution(dog, l, R.transpose() * (centre - p), ref, q))
+        target.segment<3>(3 * static_cast<int>(i)) = q;
+    }
+  };
+  double last_trace = -1e9;
+  const auto record = [&] {
+    if (sim.time() - last_trace < wp.trace_every - 1e-9) return;
+    last_trace = sim.time();
+    WalkSample s;
+    s.t = sim.time();
+    s.body = sim.body_position();
+    s.rotation = sim.body_rotation();
+    for (Leg l : robots::all_legs) s.feet[static_cast<std::size_t>(l)] = sim.foot_position(l);
+    out.trace.push_back(s);
+  };
+  // A fall ends the run at once.
+  const auto fallen = [&]() -> const char* {
+    const Eigen::Vector3d z = sim.body_rotation().toRotationMatrix().col(2);
+    if (std::acos(std::clamp(z.z(), -1.0, 1.0)) > wp.max_tilt) return "fall_tilt";
+    if (sim.trunk_on_ground()) return "fall_trunk";
+    return nullptr;
+  };
+
+  bool have_planned = false;  // a planned body at the last touch-down
+  Eigen::Vector2d planned_body = Eigen::Vector2d::Zero();
+  // A four-leg shift of the body over the next support triangle's centroid, ending at rest:
+  // the start-up, and the recovery when no body trajectory exists from the state a step left.
+  const auto shift = [&](double seconds) {
+    const auto tri = motif::detail::support_without(state.feet, state.next);
+    const Eigen::Vector2d to = (tri[0] + tri[1] + tri[2]) / 3.0;
+    const Eigen::Vector3d p0 = sim.body_position();
+    const Eigen::Matrix3d R0 = sim.body_rotation().toRotationMatrix();
+    stance.fill(true);
+    const int n = static_cast<int>(std::lround(seconds / tick));
+    for (int k = 1; k <= n; ++k) {
+      const double s = static_cast<double>(k) / n, blend = s * s * (3.0 - 2.0 * s);
+      Eigen::Vector3d p = p0;
+      p.head<2>() = (1.0 - blend) * p0.head<2>() + blend * to;
+      stance_ik(state.feet, p, R0, state.next, true);
+      sim.command(target, stance);
+      sim.run(tick);
+      record();
+    }
+    state.body = PlanarState{};
+    state.body.position = sim.body_position().head<2>();
+    have_planned = false;
+  };
+  state.feet = measured_feet();
+  shift(wp.start_shift);
+  if (planner.prepare(map, area, state.feet, goal) != Status::Converged) {
+    out.outcome = "no_body_path";
+    return out;
+  }
+  const double t_start = sim.time(), x_start = sim.body_position().x();
+  std::array<Eigen::Vector3d, 4> touch_down;
+  for (Leg l : robots::all_legs) touch_down[static_cast<std::size_t>(l)] = sim.foot_position(l);
+  double progress_x = x_start, progress_t = t_start;
+  const char* fall = nullptr;
+  bool recovering = false;
+
+  while (out.steps < wp.max_steps) {
+    state.feet = measured_feet();
+    const auto wall0 = std::chrono::steady_clock::now();
+    StepPlan plan = planner.plan_step(state);
+    if (plan.status != Status::Converged && plan.footsteps.status == Status::Converged && have_planned) {
+      // From the measured body no trajectory may exist when the last one ended with its ZMP on
+      // a margin; the planned body then (its small error is left to the joint loop).
+      WalkState again = state;
+      again.body.position = planned_body;
+      plan = planner.plan_step(again);
+      out.from_planned_body += plan.status == Status::Converged;
+    }
+    out.planning_seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+    if (plan.status != Status::Converged && plan.footsteps.status == Status::Converged && !recovering) {
+      // No body trajectory from here (the feet moved, the body lags): stop over the next
+      // triangle on four feet and plan again from rest.
+      ++out.recoveries;
+      shift(wp.recovery_shift);
+      recovering = true;
+      continue;
+    }
+    recovering = false;
+    if (plan.status != Status::Converged) {
+      out.outcome = "planner_infeasible";
+      break;
+    }
+    const PlannedStep& first = plan.footsteps.steps.front();
+    const auto leg = static_cast<std::size_t>(first.leg);
+    const double T = plan.phases.front().duration;
+    out.swing_seconds.push_back(T);
+    out.footholds.push_back(first.foothold);
+    // Lift-off: the stance that ends here gives its slip.
+    const Eigen::Vector3d lift = sim.foot_position(first.leg);
+    out.slips.push_back((lift - touch_down[leg]).norm());
+    out.slides.push_back((lift - touch_down[leg]).head<2>().norm());
+    stance.fill(true);
+    stance[leg] = false;
+    const bool chomped = plan.chomp.status != Status::Infeasible && plan.chomp.status != Status::NotRun;
+    const Trajectory<8>& x = plan.chomp.trajectory;
+    const double dt = plan.chomp.dt;
+    const int n = static_cast<int>(std::lround(T / tick));
+    for (int k = 1; k <= n && !fall; ++k) {
+      const double t = k * tick;
+      Eigen::Vector3d p;
+      p.head<2>() = plan.body.trajectory.at(t).position;
+      Eigen::Matrix3d R;
+      Eigen::Vector3d swing_q;
+      bool have_swing_q = false;
+      if (chomped) {
+        const double u = std::clamp(t / dt, 0.0, static_cast<double>(x.cols() - 1));
+        const Index a = std::min<Index>(static_cast<Index>(u), x.cols() - 2);
+        const double w = u - static_cast<double>(a);
+        const Eigen::Matrix<double, 8, 1> c = (1.0 - w) * x.col(a) + w * x.col(a + 1);
+        p.z() = swing_row::height_unit * c(swing_row::body_z);
+        const Eigen::Vector4d qv = c.segment<4>(swing_row::quaternion).normalized();
+        R = Eigen::Quaterniond(qv(0), qv(1), qv(2), qv(3)).toRotationMatrix();
+        swing_q = c.head<3>();
+        have_swing_q = true;
+      } else {  // the fine poses blended, the foot on the initial swing path by IK
+        const double s = t / T;
+        p.z() = (1.0 - s) * plan.lift_off.position.z() + s * plan.touch_down.position.z();
+        R = Eigen::Quaterniond(plan.lift_off.rotation())
+                .slerp(s, Eigen::Quaterniond(plan.touch_down.rotation()))
+                .toRotationMatrix();
+        const Eigen::Vector3d foot =
+            plan.swing.spline(plan.swing.spline.start() + s * (plan.swing.spline.end() - plan.swing.spline.start()))
+                .template head<3>();
+        have_swing_q = nearest_leg_solution(dog, first.leg, R.transpose() * (foot - p),
+                                            Eigen::Vector3d(target.segment<3>(3 * static_cast<int>(leg))), swing_q);
+      }
+      stance_ik(state.feet, p, R, first.leg, false);
+      if (have_swing_q && wp.swing_in_world) {
+        // The swing foot's loop: the world point the planned joints give at the planned body,
+        // reached from the measured body, so that the body's tracking error does not move it.
+        const Eigen::Vector3d world = p + R * dog.foot_position(first.leg, swing_q);
+        const Eigen::Matrix3d Rm = sim.body_rotation().toRotationMatrix();
+        Eigen::Vector3d q;
+        if (nearest_leg_solution(dog, first.leg, Rm.transpose() * (world - sim.body_position()), swing_q, q))
+          swing_q = q;
+      }
+      if (have_swing_q) target.segment<3>(3 * static_cast<int>(leg)) = swing_q;
+      sim.command(target, stance);
+      sim.run(tick);
+      record();
+      fall = fallen();
+    }
+    if (fall) break;
+    // Touch-down: a foot not yet pressing is lowered further, up to touch_down_reach.
+    if (sim.foot_force(first.leg).z() < wp.touch_down_force) {
+      const Eigen::Vector3d p = sim.body_position();
+      const Eigen::Matrix3d R = sim.body_rotation().toRotationMatrix();
+      const Eigen::Vector3d from = first.foothold + Eigen::Vector3d(0.0, 0.0, r_foot);
+      const int m = static_cast<int>(std::lround(wp.touch_down_reach / 0.1 / tick));  // at 10 cm/s
+      for (int k = 1; k <= m && sim.foot_force(first.leg).z() < wp.touch_down_force && !fall; ++k) {
+        Eigen::Vector3d q;
+        const Eigen::Vector3d foot = from - Eigen::Vector3d(0.0, 0.0, 0.1 * k * tick);
+        if (nearest_leg_solution(dog, first.leg, R.transpose() * (foot - p),
+                                 Eigen::Vector3d(target.segment<3>(3 * static_cast<int>(leg))), q))
+          target.segment<3>(3 * static_cast<int>(leg)) = q;
+        sim.command(target, stance);
+        sim.run(tick);
+        record();
+        fall = fallen();
+        out.late_touch_downs += k == m / 4;  // lowered beyond 5 mm
+      }
+      if (fall) break;
+    }
+    touch_down[leg] = sim.foot_position(first.leg);
+    out.touch_down_errors.push_back((touch_down[leg] - first.foothold).head<2>().norm());
+    ++out.steps;
+    // The next plan starts from the measured body, with the planned velocity and acceleration
+    // (the measured velocity carries the PD's oscillation).
+    const PlanarState planned = plan.body.trajectory.at(T);
+    state.body.position = sim.body_position().head<2>();
+    planned_body = planned.position;
+    have_planned = true;
+    state.body.velocity = planned.velocity;
+    state.body.acceleration = planned.acceleration;
+    state.next = next_in_gait(first.leg);
+    const double bx = sim.body_position().x();
+    if (bx >= goal.x()) {
+      out.outcome = "goal";
+      break;
+    }
+    if (bx > progress_x + 0.01) progress_x = bx, progress_t = sim.time();
+    if (sim.time() - progress_t > wp.stall_seconds) {
+      out.outcome = "no_progress";
+      break;
+    }
+    if (sim.time() - t_start > wp.max_seconds) {
+      out.outcome = "time_limit";
+      break;
+    }
+  }
+  if (fall) out.outcome = fall;
+  out.seconds = sim.time() - t_start;
+  out.distance = sim.body_position().x() - x_start;
+  out.peak_torque = sim.peak_torque();
+  return out;
+}
+
+}  // namespace motif::examples::sim

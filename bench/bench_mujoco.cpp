@@ -4,8 +4,10 @@
 #include <benchmark/benchmark.h>
 
 #include <motif/core/executor.hpp>
+#include <motif/geometry/terrain.hpp>
 #include <motif/policy/pi2.hpp>
 
+#include "littledog_walk.hpp"
 #include "pi2_door_task.hpp"
 #include "pi2_pen_task.hpp"
 
@@ -88,5 +90,63 @@ void DoorPi2Iteration(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pi2.step(pool));
 }
 BENCHMARK(DoorPi2Iteration)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// LittleDog (examples/littledog_sim.hpp) on a flat board: MuJoCo's step of the robot standing
+// (the baseline), one simulated second of standing under the 400 Hz PD and the 100 Hz
+// feed-forward, and the walk of tests/test_littledog_walk.cpp with its planning. The counter
+// real_time is simulated seconds per wall second (issue 14 asks 20 for the simulation).
+namespace littledog {
+const Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(1.0, 0.3));
+motif::TerrainScene flat() {
+  motif::TerrainScene s;
+  motif::add_board(s, area);
+  return s;
+}
+ex::sim::Joints12 stance() {
+  const motif::LittleDog dog = motif::robots::littledog();
+  ex::sim::Joints12 q;
+  for (motif::Leg l : motif::robots::all_legs) q.segment<3>(3 * static_cast<int>(l)) = dog.stance(l);
+  return q;
+}
+ex::sim::LittleDogSim standing() {
+  ex::sim::LittleDogSim s(models + "/littledog.xml", flat(), area);
+  s.reset(Eigen::Vector3d(0.4, 0, motif::LittleDog::nominal_height + 0.002), Eigen::Quaterniond::Identity(), stance());
+  s.command(stance(), {true, true, true, true});
+  s.run(0.5);
+  return s;
+}
+}  // namespace littledog
+
+void LittleDogMuJoCoStep(benchmark::State& state) {
+  ex::sim::LittleDogSim s = littledog::standing();
+  for (auto _ : state) mj_step(s.model(), const_cast<mjData*>(s.data()));
+  state.counters["real_time"] = benchmark::Counter(static_cast<double>(state.iterations()) * s.model()->opt.timestep,
+                                                   benchmark::Counter::kIsRate);
+}
+BENCHMARK(LittleDogMuJoCoStep)->Unit(benchmark::kMicrosecond);
+
+void LittleDogStandOneSecond(benchmark::State& state) {
+  ex::sim::LittleDogSim s = littledog::standing();
+  for (auto _ : state) s.run(1.0);
+  state.counters["real_time"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(LittleDogStandOneSecond)->Unit(benchmark::kMillisecond);
+
+void LittleDogWalkFlat(benchmark::State& state) {
+  const motif::TerrainScene scene = littledog::flat();
+  const motif::HeightMap map = motif::rasterise(scene, littledog::area, 0.001);
+  double simulated = 0.0;
+  for (auto _ : state) {
+    ex::sim::LittleDogSim s(models + "/littledog.xml", scene, littledog::area);
+    motif::QuadrupedPlanner<motif::LinearFootholdScorer> planner(
+        motif::robots::littledog(), motif::LinearFootholdScorer::hand_tuned(), ex::sim::walk_planner_parameters());
+    const ex::sim::WalkResult r = ex::sim::walk(s, planner, map, littledog::area, {0.22, 0.0}, {0.7, 0.0});
+    simulated += s.time();
+    benchmark::DoNotOptimize(r.steps);
+  }
+  state.counters["real_time"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+BENCHMARK(LittleDogWalkFlat)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -62,6 +62,14 @@ if(TARGET motif_mujoco)
   if(MOTIF_BUILD_TESTS)
     add_test(NAME example_foot_slip_probe COMMAND motif_foot_slip_probe_check)
   endif()
+  # LittleDog walking the terrain classes in MuJoCo (chapter 5, Tables 5.2 and 5.3).
+  add_executable(motif_littledog_terrains littledog_terrains.cpp)
+  target_link_libraries(motif_littledog_terrains PRIVATE motif_mujoco motif_warnings Threads::Threads)
+  if(MOTIF_BUILD_TESTS)
+    add_test(NAME example_littledog_terrains
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_littledog_terrains> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_littledog
+              -DMODELS=${PROJECT_SOURCE_DIR}/docs/figures -P ${CMAKE_CURRENT_SOURCE_DIR}/check_littledog_terrains.cmake)
+  endif()
   add_executable(motif_pi2_tasks pi2_tasks.cpp)
   target_link_libraries(motif_pi2_tasks PRIVATE motif_mujoco motif_warnings)
   if(MOTIF_BUILD_TESTS)

@@ -748,11 +748,17 @@ int main(int argc, char** argv) {
   }
   json << "  },\n";
 
-  // The templates + features model on disk, for the planner (motif_quadruped_plan --scorer learned).
+  // The models on disk, for the planner (motif_quadruped_plan --scorer learned; the walks of
+  // motif_littledog_terrains): foothold_model.txt is templates + features, and each model
+  // also as foothold_model_<name>.txt.
   {
     std::ofstream model(o.out / "foothold_model.txt");
     motif::save_foothold_model(model, scales, lib, weights["templates_features"]["front"],
                                weights["templates_features"]["hind"]);
+    for (const Model& m : models) {
+      std::ofstream each(o.out / ("foothold_model_" + m.name + ".txt"));
+      motif::save_foothold_model(each, scales, lib, weights[m.name]["front"], weights[m.name]["hind"]);
+    }
   }
 
   // Table 5.1 beside the seed's: templates kept per scale (front legs; hind in the JSON above).

@@ -11,10 +11,12 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <motif/robots/littledog.hpp>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -43,29 +45,42 @@ struct LittleDogControl {
 class LittleDogSim {
  public:
   /// Loads `model_file` (littledog.xml) with `scene`'s terrain over `area` added to its world.
+  /// `terrain.friction` becomes every geom's sliding friction, the robot's too (MuJoCo takes
+  /// the larger of a contact's two).
   LittleDogSim(const std::string& model_file, const TerrainScene& scene, const Eigen::AlignedBox2d& area,
-               const LittleDogControl& control = {})
+               const LittleDogControl& control = {}, const TerrainMjcfParameters& terrain_params = {})
       : control_(control) {
     control_.validate();
+    if (!(terrain_params.friction > 0.0) || !std::isfinite(terrain_params.friction))
+      throw std::invalid_argument("LittleDogSim: argument 'terrain.friction' must be finite and positive");
     std::ifstream in(model_file);
     if (!in) throw std::invalid_argument("LittleDogSim: argument 'model_file' cannot be read: " + model_file);
     std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const TerrainMjcf terrain = terrain_mjcf(scene, area);
+    const TerrainMjcf terrain = terrain_mjcf(scene, area, terrain_params);
     const std::size_t world = xml.find("<worldbody>");
     if (world == std::string::npos) throw std::invalid_argument("LittleDogSim: 'model_file' has no <worldbody>");
     xml.insert(world + 11, "\n" + terrain.geoms);
     xml.insert(xml.find("<worldbody>"), "<asset>\n" + terrain.assets + "</asset>\n");
-    const std::filesystem::path file =
-        std::filesystem::temp_directory_path() / ("motif_littledog_" + std::to_string(::getpid()) + ".xml");
-    std::ofstream(file) << xml;
-    try {
-      model_ = load_model(file.string());
-    } catch (...) {
+    {
+      // One file per simulation (several are built at once on threads), and one load at a
+      // time: MuJoCo's XML parser is not documented as thread-safe.
+      static std::mutex loading;
+      static std::atomic<long> serial{0};
+      const std::lock_guard<std::mutex> lock(loading);
+      const std::filesystem::path file =
+          std::filesystem::temp_directory_path() /
+          ("motif_littledog_" + std::to_string(::getpid()) + "_" + std::to_string(serial++) + ".xml");
+      std::ofstream(file) << xml;
+      try {
+        model_ = load_model(file.string());
+      } catch (...) {
+        std::filesystem::remove(file);
+        throw;
+      }
       std::filesystem::remove(file);
-      throw;
     }
-    std::filesystem::remove(file);
     fill_heightfields(model_.get(), terrain);
+    for (int g = 0; g < model_->ngeom; ++g) model_->geom_friction[3 * g] = terrain_params.friction;
     data_ = make_data(model_.get());
     const double dt = model_->opt.timestep;
     pd_every_ = static_cast<int>(std::lround(1.0 / (control_.pd_rate * dt)));

@@ -56,6 +56,8 @@ struct WalkResult {
   int late_touch_downs = 0;               ///< swings whose foot had to be lowered beyond the plan
   int recoveries = 0;                     ///< four-leg shifts after an infeasible body plan
   int from_planned_body = 0;              ///< plans made from the planned body (none from the measured)
+  int swings_without_chomp = 0;           ///< swings whose CHOMP had an end out of reach (the initial path by IK)
+  long ik_misses = 0;                     ///< control ticks x legs whose target was out of reach (kept)
   double peak_torque = 0.0;
   std::vector<WalkSample> trace;
   std::vector<Eigen::Vector3d> footholds;  ///< planned touch-downs, in order
@@ -224,6 +226,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     stance.fill(true);
     stance[leg] = false;
     const bool chomped = plan.chomp.status != Status::Infeasible && plan.chomp.status != Status::NotRun;
+    out.swings_without_chomp += !chomped;
     const Trajectory<8>& x = plan.chomp.trajectory;
     const double dt = plan.chomp.dt;
     const int n = static_cast<int>(std::lround(T / tick));

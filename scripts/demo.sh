@@ -18,7 +18,7 @@ cmake --preset release >/dev/null
 targets="motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_custom_robot motif_chomp_analytic
          motif_dynamic_dof motif_terrains motif_quadruped_plan"
 # The examples that need an optional dependency (FCL, urdfdom, MuJoCo) exist only when it was found.
-for t in motif_wam_shelf motif_urdf_robot motif_pi2_tasks motif_irl_fig4_3 motif_foothold_learning; do
+for t in motif_wam_shelf motif_urdf_robot motif_pi2_tasks motif_irl_fig4_3 motif_foothold_learning motif_littledog_terrains; do
   cmake --build --preset release --target help | grep -q " $t\$" && targets="$targets $t"
 done
 cmake --build --preset release -j"$jobs" --target $targets
@@ -97,6 +97,11 @@ if [ -f docs/figures/foothold_model.txt ]; then
     --footsteps ara --out out/quadruped_gap_ara | tee out/quadruped_gap_ara/plan.txt || true
   "$py" examples/plot_quadruped_plan.py out/quadruped_gap_ara
   "$py" examples/quadruped_walk_table.py $bin/motif_quadruped_plan out | tee out/walk_table.txt
+fi
+# LittleDog walking in MuJoCo (Tables 5.2 and 5.3) with the full foothold run's three models
+# (docs/figures/foothold_model_<name>.txt): out/locomotion.json.
+if [ -x $bin/motif_littledog_terrains ]; then
+  $bin/motif_littledog_terrains --out out --threads "$jobs" | tee out/littledog_terrains.txt || true
 fi
 
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."

@@ -12,12 +12,15 @@
      0.01 N m s / rad and armature 0.0002 kg m^2, motor torque limits +-3 N m, the body's
      collision box (0.30 x 0.18 x 0.05 m, massless: the body's inertia is the reference's).
      The timestep, 0.5 ms, puts five steps in a 400 Hz PD period. Friction cones elliptic.
+     The semi-implicit Euler integrator: the implicit one halved the speed (10.6x real time
+     standing instead of 22.7x) and the damping needs no implicit step (armature / damping
+     = 20 ms, forty timesteps).
      Contact: robot geoms (contype 1, conaffinity 0) touch the terrain (contype 0,
      conaffinity 1) and not each other. Each foot is a massless child body of its lower leg
      with a site for a 3-axis force sensor: the force the foot takes from the terrain. -->
 <mujoco model="littledog">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="0.0005" gravity="0 0 -9.81" cone="elliptic" integrator="implicit"/>
+  <option timestep="0.0005" gravity="0 0 -9.81" cone="elliptic" integrator="Euler"/>
   <default>
     <joint damping="0.01" armature="0.0002" limited="true"/>
     <geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" solref="0.005 1" mass="0"/>

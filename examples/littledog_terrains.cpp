@@ -1,0 +1,400 @@
+// The seed's evaluation of the quadruped planner on a simulated LittleDog (sec 5.4, Tables 5.2
+// and 5.3), in MuJoCo: every run walks a course from rest to its goal line under
+// examples/littledog_walk.hpp, replanning every footstep from the measured state.
+//
+//   motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR]
+//                            [--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3]
+//
+// Table 5.2: `--runs` paired runs (the same start offset and friction for every method) on one
+// held-out rocks module, for the three learned rewards (motif_foothold_learning's
+// foothold_model_<name>.txt in --models, default docs/figures), the synthetic expert's own
+// rule (an upper bound) and the hand-tuned slope/step/roughness score. Table 5.3: per class, 3
+// held-out courses x 3 trials with the templates + features reward, the best 2 speeds of 3
+// averaged as the seed did. Writes DIR/locomotion.json. Exit 2 on bad arguments.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <motif/core/random.hpp>
+#include <motif/locomotion/foothold_model.hpp>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "foothold_expert.hpp"
+#include "littledog_walk.hpp"
+#include "terrain_classes.hpp"
+
+namespace {
+
+namespace sim = motif::examples::sim;
+
+struct Options {
+  std::filesystem::path out = "out", models = "docs/figures";
+  std::string model_file = std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml";
+  int runs = 21, threads = 2, flat_runs = 3, terrains = 3, trials = 3;
+  std::vector<terrains::TerrainClass> classes{terrains::rough_classes.begin(), terrains::rough_classes.end()};
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "motif_littledog_terrains: " << why
+            << "\nusage: motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR] "
+               "[--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3]\n";
+  std::exit(2);
+}
+
+int positive_int(const std::string& flag, const std::string& v) {
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(v, &used);
+  } catch (...) {
+    usage(flag + " needs a whole number, got '" + v + "'");
+  }
+  if (used != v.size() || n < 1) usage(flag + " must be a whole number of at least 1, got '" + v + "'");
+  return n;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--out") {
+      o.out = value();
+    } else if (a == "--models") {
+      o.models = value();
+    } else if (a == "--model-file") {
+      o.model_file = value();
+    } else if (a == "--runs") {
+      o.runs = positive_int(a, value());
+    } else if (a == "--threads") {
+      o.threads = positive_int(a, value());
+    } else if (a == "--terrains") {
+      o.terrains = positive_int(a, value());
+    } else if (a == "--trials") {
+      o.trials = positive_int(a, value());
+    } else if (a == "--flat-runs") {
+      o.flat_runs = positive_int(a, value());
+    } else if (a == "--classes") {
+      o.classes.clear();
+      std::stringstream list(value());
+      for (std::string n; std::getline(list, n, ',');) {
+        bool found = false;
+        for (auto c : terrains::rough_classes)
+          if (terrains::name(c) == n) o.classes.push_back(c), found = true;
+        if (!found) usage("unknown terrain class '" + n + "'");
+      }
+    } else {
+      usage("unknown argument " + a);
+    }
+  }
+  if (!std::ifstream(o.model_file)) usage("cannot read the robot model " + o.model_file);
+  return o;
+}
+
+// One run's set-up: the start offset and the friction (Table 5.2's pairing).
+struct RunSetup {
+  Eigen::Vector2d start{0.22, 0.0};
+  double friction = 0.8;
+};
+
+RunSetup setup_of(std::uint64_t stream, int run) {
+  motif::Xoshiro256 rng = motif::rollout_stream(52, stream, static_cast<std::uint64_t>(run));
+  RunSetup s;
+  s.start = Eigen::Vector2d(0.21 + 0.02 * rng.uniform(), -0.02 + 0.04 * rng.uniform());
+  s.friction = 0.7 + 0.2 * rng.uniform();
+  return s;
+}
+
+struct Run {
+  sim::WalkResult walk;
+  RunSetup setup;
+  double wall = 0.0;
+};
+
+template <class Scorer>
+Run run_course(const Options& o, const terrains::Course& course, const Scorer& scorer, const RunSetup& setup) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.001);
+  sim::TerrainMjcfParameters tp;
+  tp.friction = setup.friction;
+  sim::LittleDogSim s(o.model_file, course.scene, course.area, {}, tp);
+  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, sim::walk_planner_parameters());
+  Run r;
+  r.setup = setup;
+  r.walk = sim::walk(s, planner, map, course.area, setup.start, {course.area.max().x() - 0.25, 0.0});
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+// Jobs by index over `threads` threads; results by index, so the output is the same for any
+// thread count.
+void run_all(std::vector<std::function<void()>>& jobs, int threads) {
+  std::atomic<std::size_t> next{0};
+  std::mutex failed;
+  std::string failure;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t)
+    pool.emplace_back([&] {
+      for (std::size_t j; (j = next++) < jobs.size();) try {
+          jobs[j]();
+        } catch (const std::exception& e) {
+          const std::lock_guard<std::mutex> lock(failed);
+          if (failure.empty()) failure = e.what();
+        }
+    });
+  for (auto& t : pool) t.join();
+  if (!failure.empty()) throw std::runtime_error(failure);
+}
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+double sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+// Wilson's 95% interval of a success rate.
+std::pair<double, double> wilson(int k, int n) {
+  const double z = 1.959964, p = static_cast<double>(k) / n, d = 1.0 + z * z / n;
+  const double c = (p + z * z / (2.0 * n)) / d, h = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / d;
+  return {std::max(0.0, c - h), std::min(1.0, c + h)};
+}
+
+// The slips (mm) of the successful runs, pooled.
+std::vector<double> pooled(const std::vector<Run>& runs, bool slide) {
+  std::vector<double> v;
+  for (const Run& r : runs)
+    if (r.walk.success())
+      for (double s : slide ? r.walk.slides : r.walk.slips) v.push_back(1000.0 * s);
+  return v;
+}
+
+void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
+  int ok = 0;
+  std::map<std::string, int> causes;
+  std::vector<double> speeds, distance;
+  for (const Run& r : runs) {
+    ok += r.walk.success();
+    if (!r.walk.success()) ++causes[r.walk.outcome];
+    if (r.walk.success()) speeds.push_back(100.0 * r.walk.speed());
+    distance.push_back(r.walk.distance);
+  }
+  const auto [lo, hi] = wilson(ok, static_cast<int>(runs.size()));
+  const std::vector<double> slip = pooled(runs, false), slide = pooled(runs, true);
+  json << "{\"runs\": " << runs.size() << ", \"successes\": " << ok
+       << ", \"success_rate\": " << static_cast<double>(ok) / static_cast<double>(runs.size())
+       << ", \"success_interval_95\": [" << lo << ", " << hi << "], \"slip_mm\": {\"mean\": " << mean(slip)
+       << ", \"sd\": " << sd(slip) << ", \"stances\": " << slip.size() << "}, \"slide_mm\": {\"mean\": " << mean(slide)
+       << ", \"sd\": " << sd(slide) << "}, \"speed_cm_s\": " << mean(speeds)
+       << ", \"distance_m\": {\"mean\": " << mean(distance)
+       << ", \"min\": " << *std::min_element(distance.begin(), distance.end()) << "}, \"falls\": {";
+  bool first = true;
+  for (const auto& [cause, n] : causes) json << (first ? "" : ", ") << "\"" << cause << "\": " << n, first = false;
+  json << "}, \"outcomes\": [";
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    json << (k ? ", " : "") << "{\"outcome\": \"" << runs[k].walk.outcome
+         << "\", \"distance_m\": " << runs[k].walk.distance << ", \"steps\": " << runs[k].walk.steps
+         << ", \"recoveries\": " << runs[k].walk.recoveries << ", \"start\": [" << runs[k].setup.start.x() << ", "
+         << runs[k].setup.start.y() << "], \"friction\": " << runs[k].setup.friction << "}";
+  json << "]}";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::filesystem::create_directories(o.out);
+  const char* learned[3] = {"features_only", "templates_only", "templates_features"};
+  std::map<std::string, motif::LinearFootholdScorer> models;
+  for (const char* name : learned) {
+    const std::filesystem::path file = o.models / ("foothold_model_" + std::string(name) + ".txt");
+    std::ifstream in(file);
+    if (!in) usage("cannot read the learned model " + file.string() + " (motif_foothold_learning writes it)");
+    models.emplace(name, motif::load_foothold_model(in));
+  }
+  const foothold_expert::Parameters expert_params;
+  const foothold_expert::Scorer expert(expert_params);
+  const motif::LinearFootholdScorer hand = motif::LinearFootholdScorer::hand_tuned();
+  const auto t_start = std::chrono::steady_clock::now();
+
+  // The jobs: the flat baseline, Table 5.2 (method x run), Table 5.3 (class x terrain x trial).
+  std::vector<std::function<void()>> jobs;
+  std::vector<Run> flat(static_cast<std::size_t>(o.flat_runs));
+  const terrains::Course flat_course =
+      terrains::make_course(terrains::TerrainClass::Flat, terrains::TerrainClass::Flat, terrains::Split::HeldOut,
+                            terrains::held_out_seed_base + 5200);
+  for (int k = 0; k < o.flat_runs; ++k)
+    jobs.push_back(
+        [&, k] { flat[std::size_t(k)] = run_course(o, flat_course, models.at("templates_features"), setup_of(0, k)); });
+  const char* methods[5] = {"features_only", "templates_only", "templates_features", "expert", "hand_tuned"};
+  // One held-out rocks module, then flat to the goal line.
+  const terrains::Course table2_course =
+      terrains::make_course(terrains::TerrainClass::Rocks, terrains::TerrainClass::Flat, terrains::Split::HeldOut,
+                            terrains::held_out_seed_base + 5201);
+  std::map<std::string, std::vector<Run>> table2;
+  for (const char* m : methods) table2[m].resize(static_cast<std::size_t>(o.runs));
+  for (const char* m : methods)
+    for (int k = 0; k < o.runs; ++k)
+      jobs.push_back([&, m, k] {
+        const std::string name = m;
+        Run& out = table2.at(name)[std::size_t(k)];
+        if (name == "expert")
+          out = run_course(o, table2_course, expert, setup_of(1, k));
+        else if (name == "hand_tuned")
+          out = run_course(o, table2_course, hand, setup_of(1, k));
+        else
+          out = run_course(o, table2_course, models.at(name), setup_of(1, k));
+      });
+  const int terrains_per_class = o.terrains, trials = o.trials;
+  std::map<std::string, std::vector<Run>> table3;
+  std::map<std::string, double> largest;
+  for (auto c : o.classes) {
+    table3[terrains::name(c)].resize(terrains_per_class * trials);
+    for (int t = 0; t < terrains_per_class; ++t)
+      for (int k = 0; k < trials; ++k)
+        jobs.push_back([&, c, t, k] {
+          const terrains::Course course =
+              terrains::make_course(c, c, terrains::Split::HeldOut,
+                                    terrains::held_out_seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
+          table3.at(terrains::name(c))[std::size_t(trials * t + k)] =
+              run_course(o, course, models.at("templates_features"), setup_of(2, trials * t + k));
+        });
+  }
+  // The largest obstacle per class: the highest point of its courses' rough modules above
+  // the boards (computed up front, single-threaded).
+  for (auto c : o.classes) {
+    double top = 0.0;
+    for (int t = 0; t < terrains_per_class; ++t) {
+      const terrains::Course course = terrains::make_course(
+          c, c, terrains::Split::HeldOut, terrains::held_out_seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
+      const Eigen::AlignedBox2d rough(Eigen::Vector2d(terrains::module_length, course.area.min().y()),
+                                      Eigen::Vector2d(3 * terrains::module_length, course.area.max().y()));
+      const motif::HeightMap m = motif::rasterise(course.scene, rough, 0.002);
+      top = std::max(top, m.heights().maxCoeff());
+    }
+    largest[terrains::name(c)] = top;
+  }
+  run_all(jobs, o.threads);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  // Real time: simulated seconds over wall seconds per run (one run per thread), and the
+  // planning time per step against the swing it plans.
+  double sim_s = 0.0, run_wall = 0.0;
+  std::vector<double> plan_ms, plan_over_swing;
+  const auto account = [&](const Run& r) {
+    sim_s += r.walk.seconds;
+    run_wall += r.wall;
+    for (std::size_t k = 0; k < r.walk.planning_seconds.size(); ++k) {
+      plan_ms.push_back(1000.0 * r.walk.planning_seconds[k]);
+      if (k < r.walk.swing_seconds.size())
+        plan_over_swing.push_back(r.walk.planning_seconds[k] / r.walk.swing_seconds[k]);
+    }
+  };
+  for (const Run& r : flat) account(r);
+  for (const auto& [m, runs] : table2)
+    for (const Run& r : runs) account(r);
+  for (const auto& [c, runs] : table3)
+    for (const Run& r : runs) account(r);
+  std::sort(plan_ms.begin(), plan_ms.end());
+  std::sort(plan_over_swing.begin(), plan_over_swing.end());
+  const auto p95 = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(0.95 * double(v.size())))];
+  };
+
+  std::ofstream json(o.out / "locomotion.json");
+  json.precision(6);
+  const sim::LittleDogControl control;
+  const sim::WalkParameters walk;
+  const motif::QuadrupedPlannerParameters planner = sim::walk_planner_parameters();
+  json << "{\n  \"model\": {\"file\": \"" << o.model_file << "\", \"mass_kg\": 2.7464, \"timestep_s\": 0.0005"
+       << ", \"kp\": " << control.kp << ", \"kd\": " << control.kd << ", \"pd_hz\": " << control.pd_rate
+       << ", \"feed_forward_hz\": " << control.ff_rate << ", \"motor_limit_nm\": 3"
+       << ", \"swing_duration_s\": " << planner.swing_duration
+       << ", \"fine_pose_yaw_weight\": " << planner.fine_pose.yaw_weight << ", \"max_tilt_rad\": " << walk.max_tilt
+       << ", \"stall_s\": " << walk.stall_seconds << ", \"friction_range\": [0.7, 0.9]"
+       << ", \"start_offset_m\": {\"x\": [0.21, 0.23], \"y\": [-0.02, 0.02]}},\n";
+  json << "  \"flat_baseline\": ";
+  write_runs_summary(json, flat);
+  json << ",\n  \"table_5_2\": {\"terrain\": {\"class\": \"rocks\", \"split\": \"held_out\", \"seed\": "
+       << terrains::held_out_seed_base + 5201
+       << "},\n    \"seed\": {\"features_only\": {\"success_rate\": 0.476, "
+          "\"slip_mm\": [24.8, 5.9]}, \"templates_only\": {\"success_rate\": 0.762, \"slip_mm\": [20.2, 5.1]}, "
+          "\"templates_features\": {\"success_rate\": 1.0, \"slip_mm\": [17.3, 3.3]}, \"flat_slip_mm\": [13.4, 0.4]}";
+  for (const char* m : methods) {
+    json << ",\n    \"" << m << "\": ";
+    write_runs_summary(json, table2[m]);
+  }
+  json << "},\n  \"table_5_3\": {";
+  const std::map<std::string, double> seed_speed = {
+      {"gap", 10.7}, {"barrier", 12.1},    {"rocks", 5.2},       {"sloped_rocks", 7.9}, {"round_rocks", 10.0},
+      {"logs", 7.8}, {"large_steps", 7.2}, {"wavy_dunes", 10.2}, {"small_steps", 10.9}, {"mixed_steps", 7.9}};
+  bool first = true;
+  for (auto c : o.classes) {
+    const std::string n = terrains::name(c);
+    const std::vector<Run>& runs = table3[n];
+    int ok = 0;
+    std::vector<double> best_two;
+    for (int t = 0; t < terrains_per_class; ++t) {
+      std::vector<double> v;
+      for (int k = 0; k < trials; ++k) {
+        const Run& r = runs[std::size_t(trials * t + k)];
+        ok += r.walk.success();
+        v.push_back(r.walk.success() ? 100.0 * r.walk.speed() : 0.0);
+      }
+      std::sort(v.rbegin(), v.rend());
+      best_two.push_back(v.size() >= 2 ? 0.5 * (v[0] + v[1]) : v[0]);
+    }
+    const std::vector<double> slip = pooled(runs, false);
+    json << (first ? "\n    \"" : ",\n    \"") << n << "\": {\"terrains\": " << terrains_per_class
+         << ", \"trials\": " << trials << ", \"successes\": " << ok << ", \"speed_best_two_cm_s\": " << mean(best_two)
+         << ", \"speed_best_two_per_terrain_cm_s\": [";
+    for (std::size_t t = 0; t < best_two.size(); ++t) json << (t ? ", " : "") << best_two[t];
+    json << "], \"slip_mm\": " << mean(slip) << ", \"largest_obstacle_m\": " << largest[n]
+         << ", \"seed_speed_cm_s\": " << seed_speed.at(n) << ", \"mean_distance_m\": ";
+    std::vector<double> d;
+    for (const Run& r : runs) d.push_back(r.walk.distance);
+    json << mean(d) << "}";
+    first = false;
+  }
+  json << "\n  },\n  \"realtime\": {\"simulated_s\": " << sim_s << ", \"run_wall_s\": " << run_wall
+       << ", \"real_time_factor_with_planning\": " << (run_wall > 0 ? sim_s / run_wall : 0.0)
+       << ", \"planning_ms_per_step\": {\"mean\": " << mean(plan_ms) << ", \"p95\": " << p95(plan_ms)
+       << "}, \"planning_over_swing_p95\": " << p95(plan_over_swing) << ", \"wall_s\": " << wall
+       << ", \"threads\": " << o.threads << "}\n}\n";
+  std::cout << "flat: " << flat.size() << " runs; Table 5.2 (" << o.runs << " runs, held-out rocks):";
+  for (const char* m : methods) {
+    int ok = 0;
+    for (const Run& r : table2[m]) ok += r.walk.success();
+    const std::vector<double> slip = pooled(table2[m], false);
+    std::cout << "\n  " << m << ": " << ok << "/" << o.runs << " successes, slip " << mean(slip) << " +- " << sd(slip)
+              << " mm";
+  }
+  std::cout << "\nTable 5.3 (" << terrains_per_class << " terrains x " << trials << " trials, best 2):";
+  for (auto c : o.classes) {
+    int ok = 0;
+    for (const Run& r : table3[terrains::name(c)]) ok += r.walk.success();
+    std::cout << "\n  " << terrains::name(c) << ": " << ok << "/" << terrains_per_class * trials << " crossed";
+  }
+  std::cout << "\nsimulated " << sim_s << " s in " << run_wall << " s of run time (" << sim_s / std::max(1e-9, run_wall)
+            << "x real time with planning), " << wall << " s wall on " << o.threads << " threads; wrote "
+            << (o.out / "locomotion.json") << "\n";
+  return 0;
+}

@@ -89,7 +89,9 @@ TEST(FinePose, TheYawWeightHoldsTheHeading) {
     p.yaw_weight = w;
     const motif::BodyPose fine = motif::refine_pose(dog, map, feet, coarse, {}, p);
     ASSERT_TRUE(fine.reachable);
-    if (w == 0.0) EXPECT_GT(std::abs(fine.yaw), 0.05);  // the twist the weight is for
+    if (w == 0.0) {
+      EXPECT_GT(std::abs(fine.yaw), 0.05);  // the twist the weight is for
+    }
     EXPECT_LT(std::abs(fine.yaw), last) << w;
     last = std::abs(fine.yaw);
     for (int k = 0; k < 4; ++k)

@@ -212,7 +212,9 @@ void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
   for (std::size_t k = 0; k < runs.size(); ++k)
     json << (k ? ", " : "") << "{\"outcome\": \"" << runs[k].walk.outcome
          << "\", \"distance_m\": " << runs[k].walk.distance << ", \"steps\": " << runs[k].walk.steps
-         << ", \"recoveries\": " << runs[k].walk.recoveries << ", \"start\": [" << runs[k].setup.start.x() << ", "
+         << ", \"recoveries\": " << runs[k].walk.recoveries
+         << ", \"swings_without_chomp\": " << runs[k].walk.swings_without_chomp
+         << ", \"ik_misses\": " << runs[k].walk.ik_misses << ", \"start\": [" << runs[k].setup.start.x() << ", "
          << runs[k].setup.start.y() << "], \"friction\": " << runs[k].setup.friction << "}";
   json << "]}";
 }

@@ -130,6 +130,8 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       const Eigen::Vector3d ref = target.segment<3>(3 * static_cast<int>(i));
       if (nearest_leg_solution(dog, l, R.transpose() * (centre - p), ref, q))
         target.segment<3>(3 * static_cast<int>(i)) = q;
+      else
+        ++out.ik_misses;
     }
   };
   double last_trace = -1e9;

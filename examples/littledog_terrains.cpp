@@ -326,9 +326,11 @@ int main(int argc, char** argv) {
   const sim::LittleDogControl control;
   const sim::WalkParameters walk;
   const motif::QuadrupedPlannerParameters planner = sim::walk_planner_parameters();
-  json << "{\n  \"model\": {\"file\": \"" << o.model_file << "\", \"mass_kg\": 2.7464, \"timestep_s\": 0.0005"
-       << ", \"kp\": " << control.kp << ", \"kd\": " << control.kd << ", \"pd_hz\": " << control.pd_rate
-       << ", \"feed_forward_hz\": " << control.ff_rate << ", \"motor_limit_nm\": 3"
+  const sim::ModelPtr robot = sim::load_model(o.model_file);  // its facts, read rather than restated
+  json << "{\n  \"model\": {\"file\": \"" << o.model_file << "\", \"mass_kg\": " << mj_getTotalmass(robot.get())
+       << ", \"timestep_s\": " << robot->opt.timestep << ", \"kp\": " << control.kp << ", \"kd\": " << control.kd
+       << ", \"pd_hz\": " << control.pd_rate << ", \"feed_forward_hz\": " << control.ff_rate
+       << ", \"motor_limit_nm\": " << robot->actuator_ctrlrange[1]
        << ", \"swing_duration_s\": " << planner.swing_duration
        << ", \"fine_pose_yaw_weight\": " << planner.fine_pose.yaw_weight << ", \"max_tilt_rad\": " << walk.max_tilt
        << ", \"stall_s\": " << walk.stall_seconds << ", \"friction_range\": [0.7, 0.9]"

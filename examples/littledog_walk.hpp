@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <motif/planning/quadruped_planner.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,20 @@ struct WalkParameters {
   double settle = 0.5;             ///< s standing before the start-up
   double trace_every = 0.02;       ///< s between trace samples (figures, the viewer)
   bool swing_in_world = true;      ///< the swing foot tracks its planned world path from the measured body
+  void validate() const {
+    for (const auto& [name, v] : {std::pair{"max_tilt", max_tilt},
+                                  {"stall_seconds", stall_seconds},
+                                  {"max_seconds", max_seconds},
+                                  {"start_shift", start_shift},
+                                  {"touch_down_reach", touch_down_reach},
+                                  {"touch_down_force", touch_down_force},
+                                  {"recovery_shift", recovery_shift},
+                                  {"settle", settle},
+                                  {"trace_every", trace_every}})
+      if (!(v > 0.0) || !std::isfinite(v))
+        throw std::invalid_argument(std::string("walk: argument 'params.") + name + "' must be finite and positive");
+    if (max_steps < 1) throw std::invalid_argument("walk: argument 'params.max_steps' must be at least 1");
+  }
 };
 
 /// A snapshot for figures and the viewer.
@@ -98,6 +113,7 @@ template <class Scorer>
 WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const HeightMap& map,
                 const Eigen::AlignedBox2d& area, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
                 const WalkParameters& wp = {}) {
+  wp.validate();
   const robots::LittleDog& dog = planner.robot();
   const double r_foot = robots::LittleDog::foot_radius, tick = 1.0 / 400.0;
   WalkResult out;

@@ -63,4 +63,30 @@ TEST(LittleDogWalk, TheSameWalkIsBitIdentical) {
   EXPECT_EQ(a.slips, b.slips);
 }
 
+TEST(LittleDogWalk, BadParametersAreNamed) {
+  motif::TerrainScene scene;
+  motif::add_board(scene, area);
+  const motif::HeightMap map = motif::rasterise(scene, area, 0.001);
+  sim::LittleDogSim s(model_file, scene, area);
+  motif::QuadrupedPlanner<motif::LinearFootholdScorer> planner(
+      motif::robots::littledog(), motif::LinearFootholdScorer::hand_tuned(), sim::walk_planner_parameters());
+  const auto message = [&](const sim::WalkParameters& wp) {
+    try {
+      (void)sim::walk(s, planner, map, area, {0.22, 0.0}, {0.7, 0.0}, wp);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  sim::WalkParameters wp;
+  wp.trace_every = 0.0;
+  EXPECT_NE(message(wp).find("params.trace_every"), std::string::npos);
+  wp = {};
+  wp.max_tilt = std::nan("");
+  EXPECT_NE(message(wp).find("params.max_tilt"), std::string::npos);
+  wp = {};
+  wp.max_steps = 0;
+  EXPECT_NE(message(wp).find("params.max_steps"), std::string::npos);
+}
+
 }  // namespace

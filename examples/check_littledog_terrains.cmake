@@ -34,12 +34,16 @@ foreach(f simulated_s run_wall_s real_time_factor_with_planning planning_ms_per_
     message(FATAL_ERROR "realtime lacks ${f}")
   endif()
 endforeach()
-# The walker ran: the flat baseline's run got at least 0.3 m along (on 2026-12-18 none of
-# these runs reached its goal line yet; docs/robots.md).
+# The walker walks: the flat baseline's run (templates + features, friction and offset of
+# run 0) reaches its goal line, 2 m on (since 2026-12-18's footprint term; docs/robots.md).
+string(JSON ok GET "${json}" flat_baseline successes)
 string(JSON flat GET "${json}" flat_baseline distance_m min)
-if(flat LESS 0.3)
-  message(FATAL_ERROR "the flat baseline run walked only ${flat} m")
+if(NOT ok EQUAL 1 OR flat LESS 1.9)
+  message(FATAL_ERROR "the flat baseline run did not cross: ${ok} successes, ${flat} m")
 endif()
+foreach(m features_only templates_only templates_features expert hand_tuned)
+  string(JSON d GET "${json}" table_5_2 ${m} outcomes 0 detail)  # why a planner stop happened
+endforeach()
 foreach(bad "--classes;moon" "--runs;0" "--model-file;/nonexistent.xml" "--models;/nonexistent" "--bogus")
   execute_process(COMMAND ${EXE} --out ${OUT}/bad ${bad} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
   if(NOT rc EQUAL 2)

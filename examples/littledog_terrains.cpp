@@ -210,7 +210,7 @@ void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
   for (const auto& [cause, n] : causes) json << (first ? "" : ", ") << "\"" << cause << "\": " << n, first = false;
   json << "}, \"outcomes\": [";
   for (std::size_t k = 0; k < runs.size(); ++k)
-    json << (k ? ", " : "") << "{\"outcome\": \"" << runs[k].walk.outcome
+    json << (k ? ", " : "") << "{\"outcome\": \"" << runs[k].walk.outcome << "\", \"detail\": \"" << runs[k].walk.detail
          << "\", \"distance_m\": " << runs[k].walk.distance << ", \"steps\": " << runs[k].walk.steps
          << ", \"recoveries\": " << runs[k].walk.recoveries
          << ", \"swings_without_chomp\": " << runs[k].walk.swings_without_chomp

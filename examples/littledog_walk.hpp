@@ -54,12 +54,16 @@ struct WalkSample {
   Eigen::Vector3d body = Eigen::Vector3d::Zero();
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
   std::array<Eigen::Vector3d, 4> feet{};
+  Eigen::Vector3d planned_body =
+      Eigen::Vector3d::Zero();  ///< what the joint loop was given (measured in a late touch-down)
+  Eigen::Quaterniond planned_rotation = Eigen::Quaterniond::Identity();
 };
 
 struct WalkResult {
   /// goal; fall_tilt, fall_trunk (the trunk on the ground), no_progress, planner_infeasible,
   /// no_body_path, time_limit, max_steps.
   std::string outcome = "max_steps";
+  std::string detail;     ///< for planner_infeasible: which stage, and the failing step's candidate counts
   double seconds = 0.0;   ///< simulated, from the start-up's end to the goal line (or the end)
   double distance = 0.0;  ///< m the body advanced along x
   int steps = 0;
@@ -76,6 +80,7 @@ struct WalkResult {
   double peak_torque = 0.0;
   std::vector<WalkSample> trace;
   std::vector<Eigen::Vector3d> footholds;  ///< planned touch-downs, in order
+  WalkState last_state{};                  ///< what the last plan was asked from (a failure's start)
   bool success() const { return outcome == "goal"; }
   double speed() const { return seconds > 0.0 ? distance / seconds : 0.0; }
   /// The distance over the planned swing time alone: the speed without start-up and recoveries.
@@ -87,15 +92,24 @@ struct WalkResult {
 };
 
 /// The planner's settings for walking in the simulation: the kinematic walk's (the COG plan
-/// ends over the feet's centroid) with the body's yaw held at the heading, by the coarse
-/// pose grid (no yaw steps) and the fine pose (yaw_weight): with the posture term alone the
-/// body turns 0.3-0.4 rad in three of every four stances, and on flat ground the walk fell
-/// (tilt) after 11 steps at yaw weight 1, after 36 at 10, and reached the goal at 100.
+/// ends over the feet's centroid) with
+/// - the body's yaw held at the heading, by the coarse pose grid (no yaw steps) and the fine
+///   pose (yaw_weight): with the posture term alone the body turns 0.3-0.4 rad in three of
+///   every four stances, and on flat ground the walk fell (tilt) after 11 steps at yaw
+///   weight 1, after 36 at 10, and reached the goal at 100;
+/// - the footprint held (footsteps.stance_weight): with the learned rewards the stance
+///   narrowed step by step until the dog rolled over (0.88 m on the flat course);
+/// - the body following its fine poses during a swing (chomp.move_body false): CHOMP moving
+///   the body tilts it 0.3 rad mid-swing on flat ground to lift the swing shin, and the
+///   simulated dog follows that tilt (0.32 rad measured against 0.12 without).
+/// Measurements in docs/robots.md, "Walking".
 inline QuadrupedPlannerParameters walk_planner_parameters() {
   QuadrupedPlannerParameters p;
   p.body.end_weight = 20.0;
   p.footsteps.pose.yaw_steps = 0;
+  p.footsteps.stance_weight = 1e5;
   p.fine_pose.yaw_weight = 100.0;
+  p.chomp.move_body = false;
   return p;
 }
 
@@ -151,10 +165,12 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     }
   };
   double last_trace = -1e9;
-  const auto record = [&] {
+  const auto record = [&](const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
     if (sim.time() - last_trace < wp.trace_every - 1e-9) return;
     last_trace = sim.time();
     WalkSample s;
+    s.planned_body = p;
+    s.planned_rotation = Eigen::Quaterniond(R);
     s.t = sim.time();
     s.body = sim.body_position();
     s.rotation = sim.body_rotation();
@@ -187,7 +203,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       stance_ik(state.feet, p, R0, state.next, true);
       sim.command(target, stance);
       sim.run(tick);
-      record();
+      record(p, R0);
     }
     state.body = PlanarState{};
     state.body.position = sim.body_position().head<2>();
@@ -209,6 +225,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
   while (out.steps < wp.max_steps) {
     state.feet = measured_feet();
     const auto wall0 = std::chrono::steady_clock::now();
+    out.last_state = state;
     StepPlan plan = planner.plan_step(state);
     if (plan.status != Status::Converged && plan.footsteps.status == Status::Converged && have_planned) {
       // From the measured body no trajectory may exist when the last one ended with its ZMP on
@@ -230,6 +247,20 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     recovering = false;
     if (plan.status != Status::Converged) {
       out.outcome = "planner_infeasible";
+      if (plan.footsteps.status != Status::Converged) {
+        // The step that had no candidate: counts from foothold_candidates.
+        const PlannedStep& c = plan.footsteps.failed;
+        out.detail = "no foothold for step " + std::to_string(plan.footsteps.steps.size() + 1) + " (" +
+                     robots::leg_name(c.leg) + "): " + std::to_string(c.candidates) + " candidates, " +
+                     std::to_string(c.unreachable) + " unreachable, " + std::to_string(c.off_map) + " off the map, " +
+                     std::to_string(c.too_thin) + " too thin, " + std::to_string(c.in_collision) + " in collision, " +
+                     std::to_string(c.off_path) + " off the body path";
+      } else {
+        const auto t = motif::detail::support_without(state.feet, state.next);
+        out.detail = "no body trajectory after a recovery (first support triangle's in-radius " +
+                     std::to_string(motif::detail::inradius(t[0], t[1], t[2])) + " m, " +
+                     std::to_string(plan.footsteps.steps.size()) + " footholds)";
+      }
       break;
     }
     const PlannedStep& first = plan.footsteps.steps.front();
@@ -290,7 +321,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       if (have_swing_q) target.segment<3>(3 * static_cast<int>(leg)) = swing_q;
       sim.command(target, stance);
       sim.run(tick);
-      record();
+      record(p, R);
       fall = fallen();
     }
     if (fall) break;
@@ -308,7 +339,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
           target.segment<3>(3 * static_cast<int>(leg)) = q;
         sim.command(target, stance);
         sim.run(tick);
-        record();
+        record(p, R);
         fall = fallen();
         out.late_touch_downs += k == m / 4;  // lowered beyond 5 mm
       }

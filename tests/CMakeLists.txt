@@ -88,6 +88,8 @@ if(TARGET motif_mujoco)
   target_link_libraries(test_littledog_sim PRIVATE motif_mujoco)
   motif_test(test_littledog_walk test_littledog_walk.cpp)
   target_link_libraries(test_littledog_walk PRIVATE motif_mujoco)
+  # The learned foothold models that motif_foothold_learning wrote (committed).
+  target_compile_definitions(test_littledog_walk PRIVATE MOTIF_FIGURES="${PROJECT_SOURCE_DIR}/docs/figures")
 endif()
 
 # OWL-QN, checked against libLBFGS's OWL-QN and liblinear's L1 logistic regression when

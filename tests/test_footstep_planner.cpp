@@ -155,6 +155,57 @@ TEST(FootstepPlanner, LegClearanceFilterKeepsTheLegOutOfAWall) {
   EXPECT_LT(clear.steps[0].foothold.x(), face);
 }
 
+// A scorer that wants every foot under the body's centre line (y = 0) and far ahead: the
+// reward that narrows and stretches a stance step by step.
+struct Inward {
+  motif::LinearFootholdScorer base = motif::LinearFootholdScorer::hand_tuned();
+  double terrain_reward(const motif::HeightMap&, Leg, const Eigen::Vector2d& xy, double) const {
+    return -std::abs(xy.y());
+  }
+  double reward(const motif::FootholdContext& c) const { return -std::abs(c.foothold.y()) + c.foothold.x(); }
+  const motif::TemplateLibrary& library() const { return base.library(); }
+  const motif::FootholdScales& scales() const { return base.scales(); }
+};
+
+TEST(FootstepPlanner, StanceWeightHoldsTheFootprint) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  motif::TerrainScene s;
+  motif::add_board(s, area);
+  const motif::HeightMap map = motif::rasterise(s, area, 0.001);
+  const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
+  const Inward scorer;
+  motif::FootstepParameters free;
+  free.steps = 8;  // two gait cycles
+  motif::FootstepParameters held = free;
+  held.stance_weight = 1e5;
+  const auto width = [](const motif::FootSet& f) {  // left feet's mean y less the right feet's
+    return 0.5 * (f[0].y() + f[2].y() - f[1].y() - f[3].y());
+  };
+  const auto length = [](const motif::FootSet& f) {  // front feet's mean x less the hind feet's
+    return 0.5 * (f[0].x() + f[1].x() - f[2].x() - f[3].x());
+  };
+  const auto a = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, free);
+  const auto b = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, held);
+  ASSERT_EQ(a.status, motif::Status::Converged);
+  ASSERT_EQ(b.status, motif::Status::Converged);
+  // Without the term the stance narrows by the grid's reach (6 cm per foot a step), with it
+  // the width stays within 1 cm of the nominal; the length is free within the dead band.
+  EXPECT_LT(width(a.feet_after), width(feet) - 0.08);
+  EXPECT_NEAR(width(b.feet_after), width(feet), 0.01);
+  EXPECT_LT(std::abs(length(b.feet_after) - length(feet)), 2 * held.stance_free_along + 0.02);
+  // Every step's score is the reward less the term, recomputed here.
+  motif::FootSet now = feet;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (Leg l : motif::robots::all_legs) mean += 0.25 * dog.foot_position(l, dog.stance(l)).head<2>();
+  for (const auto& st : b.steps) {
+    now[static_cast<std::size_t>(st.leg)] = st.foothold;
+    const Eigen::Vector2d off = st.foothold.head<2>() - motif::feet_centroid(now) -
+                                (dog.foot_position(st.leg, dog.stance(st.leg)).head<2>() - mean);
+    const double along = std::max(0.0, std::abs(off.x()) - held.stance_free_along);
+    EXPECT_NEAR(st.score, st.reward - held.stance_weight * (off.y() * off.y() + along * along), 1e-9);
+  }
+}
+
 TEST(FootstepPlanner, BadInputNamesTheArgument) {
   const motif::LittleDog dog = motif::robots::littledog();
   const motif::HeightMap map = rough_map();
@@ -173,6 +224,18 @@ TEST(FootstepPlanner, BadInputNamesTheArgument) {
               motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
             }).find("params.min_leg_clearance"),
             std::string::npos);
+  p = {};
+  p.stance_weight = -1.0;
+  EXPECT_NE(message([&] {
+              motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+            }).find("params.stance_weight"),
+            std::string::npos);
+  p = {};
+  p.stance_free_along = std::nan("");
+  EXPECT_NE(message([&] {
+              motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+            }).find("params.stance_free_along"),
+            std::string::npos);
   motif::FootSet bad = feet;
   bad[2].x() = std::nan("");
   EXPECT_NE(message([&] { motif::plan_footsteps(dog, map, scorer, bad, Leg::LeftHind, 0.0); }).find("feet"),
@@ -182,7 +245,11 @@ TEST(FootstepPlanner, BadInputNamesTheArgument) {
       std::string::npos);
   // Feet off the map: no candidates, reported.
   const motif::FootSet away = motif::stance_footholds(dog, map, {5.0, 0.0});
-  EXPECT_EQ(motif::plan_footsteps(dog, map, scorer, away, Leg::LeftHind, 0.0).status, motif::Status::Infeasible);
+  const auto off = motif::plan_footsteps(dog, map, scorer, away, Leg::LeftHind, 0.0);
+  EXPECT_EQ(off.status, motif::Status::Infeasible);
+  EXPECT_EQ(off.failed.leg, Leg::LeftHind);  // the failing step's counts
+  EXPECT_GT(off.failed.off_map, 0);
+  EXPECT_EQ(off.failed.candidates, 0);
 }
 
 }  // namespace

@@ -1,15 +1,18 @@
 // LittleDog walking in MuJoCo under the planner, replanning every footstep from the measured
 // state (examples/littledog_walk.hpp): on a flat course it reaches the goal line without a
-// fall, its feet land near the planned footholds, its stances slip little, it keeps most of
-// the planned speed (issue 14 asks for 10%; not yet met on the long flat course, see
-// docs/robots.md), and the same run twice is bit-identical.
+// fall, its feet land near the planned footholds, its stances slip little; on the 2 m flat
+// course it keeps within 10% of its planned swings' speed (issue 14) and crosses with the
+// learned reward too; the same run twice is bit-identical.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <motif/geometry/terrain.hpp>
+#include <motif/locomotion/foothold_model.hpp>
 #include <numeric>
 #include <string>
 
 #include "littledog_walk.hpp"
+#include "terrain_classes.hpp"
 
 namespace {
 
@@ -51,6 +54,34 @@ TEST(LittleDogWalk, CrossesAFlatCourseReplanningEveryStepFromTheMeasuredState) {
       r.steps, r.distance, r.seconds, 100 * r.speed(), 100 * r.planned_speed(), 1000 * mean(r.slips),
       1000 * *std::max_element(r.touch_down_errors.begin(), r.touch_down_errors.end()), r.recoveries,
       r.from_planned_body, r.peak_torque);
+}
+
+// The whole flat course of Table 5.2's layout (2 m): with the hand-tuned reward the walk keeps
+// within 10% of the speed of its planned swings (issue 14), and with the learned reward it
+// crosses too (before the footprint term it narrowed the stance and rolled over at 0.88 m).
+template <class Scorer>
+sim::WalkResult long_flat_walk(const Scorer& scorer) {
+  const terrains::Course course = terrains::make_course(terrains::TerrainClass::Flat, terrains::TerrainClass::Flat,
+                                                        terrains::Split::HeldOut, terrains::held_out_seed_base + 5200);
+  const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.001);
+  sim::LittleDogSim s(model_file, course.scene, course.area);
+  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, sim::walk_planner_parameters());
+  return sim::walk(s, planner, map, course.area, {0.22, 0.0}, {course.area.max().x() - 0.25, 0.0});
+}
+
+TEST(LittleDogWalk, TheLongFlatCourseKeepsThePlannedSpeedWithEitherReward) {
+  const sim::WalkResult hand = long_flat_walk(motif::LinearFootholdScorer::hand_tuned());
+  ASSERT_EQ(hand.outcome, "goal");
+  EXPECT_GT(hand.distance, 1.9);
+  EXPECT_GE(hand.speed(), 0.9 * hand.planned_speed());
+  std::ifstream in(std::string(MOTIF_FIGURES) + "/foothold_model_templates_features.txt");
+  ASSERT_TRUE(in.good());
+  const sim::WalkResult learned = long_flat_walk(motif::load_foothold_model(in));
+  EXPECT_EQ(learned.outcome, "goal");
+  EXPECT_GT(learned.distance, 1.9);
+  std::printf("hand-tuned: %d steps, %.1f cm/s (%.1f planned); learned: %s, %d steps, %.1f cm/s (%.1f planned)\n",
+              hand.steps, 100 * hand.speed(), 100 * hand.planned_speed(), learned.outcome.c_str(), learned.steps,
+              100 * learned.speed(), 100 * learned.planned_speed());
 }
 
 TEST(LittleDogWalk, TheSameWalkIsBitIdentical) {

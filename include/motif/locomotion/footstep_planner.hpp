@@ -52,6 +52,15 @@ struct FootstepParameters {
   PoseFinderParameters pose{};     ///< the coarse pose finder's
   double path_weight = 1.0;        ///< reward per unit of body-path value gained by the step
   double previous_weight = 500.0;  ///< cost per m^2 away from the previous plan's foothold for that step
+  /// Cost per m^2 of the candidate's offset from its leg's nominal stance position, taken
+  /// from the feet's centroid after the step: across the heading all of it, along the heading
+  /// what exceeds `stance_free_along` (the stride moves each foot back and forth relative to
+  /// the centroid). 0: none, the seed's planner. Candidates lie around each foot's own
+  /// position, so nothing else holds the footprint: a reward that prefers footholds inward
+  /// narrows the stance a little every step, and hind feet that keep stepping while the
+  /// front ones cannot shorten it.
+  double stance_weight = 0.0;
+  double stance_free_along = 0.06;  ///< m
   /// A candidate is dropped when the support triangle of the next swing (its foot down) has
   /// a smaller in-radius: the body trajectory's ZMP margin cannot hold in a thinner one.
   double min_inradius = 0.0;
@@ -66,6 +75,8 @@ struct FootstepParameters {
     grid.validate(where);
     detail::require_non_negative(where, "params.path_weight", path_weight);
     detail::require_non_negative(where, "params.previous_weight", previous_weight);
+    detail::require_non_negative(where, "params.stance_weight", stance_weight);
+    detail::require_non_negative(where, "params.stance_free_along", stance_free_along);
     detail::require_non_negative(where, "params.min_inradius", min_inradius);
     if (std::isnan(min_leg_clearance) || min_leg_clearance > 0.01)
       detail::fail_argument(where, "params.min_leg_clearance",
@@ -81,9 +92,18 @@ struct PlannedStep {
   double score = 0.0;   ///< reward plus the biases: what the planner maximised
   int candidates = 0, unreachable = 0, off_map = 0, too_thin = 0;  ///< too_thin: dropped by params.min_inradius
   int in_collision = 0;  ///< better-scored candidates dropped by params.min_leg_clearance
+  int off_path = 0;      ///< candidates whose body position is off the body path's reachable cells
 };
 
 namespace detail {
+// The nominal stance's mean foot position in the body frame (its centroid's offset).
+template <QuadrupedModel Robot>
+Eigen::Vector2d mean_stance_xy(const Robot& dog) {
+  Eigen::Vector2d m = Eigen::Vector2d::Zero();
+  for (Leg l : robots::all_legs) m += 0.25 * dog.foot_position(l, dog.stance(l)).template head<2>();
+  return m;
+}
+
 // Whether `leg`, with its foot on a candidate at the candidate's pose, clears the terrain
 // to within `min_clearance`.
 template <QuadrupedModel Robot>
@@ -99,6 +119,7 @@ struct FootstepPlan {
   Status status = Status::NotRun;
   std::vector<PlannedStep> steps;
   FootSet feet_after{};  ///< the feet after the last planned step
+  PlannedStep failed{};  ///< when Infeasible, the step without a candidate: its leg and counts
   double seconds = 0.0;
 };
 
@@ -117,6 +138,8 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
   FootstepPlan plan;
   FootSet now = feet;
   Leg leg = first;
+  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading)), left(-forward.y(), forward.x());
+  const Eigen::Vector2d mean_stance = detail::mean_stance_xy(dog);
   for (int k = 0; k < params.steps; ++k) {
     const CandidateSet set =
         foothold_candidates(dog, map, now, leg, heading, scorer.scales(), scorer.library(), params.grid, params.pose);
@@ -127,7 +150,7 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
         previous->steps[static_cast<std::size_t>(k + 1)].leg == leg)
       before = &previous->steps[static_cast<std::size_t>(k + 1)].foothold;
     const double value_now = path ? path->value(feet_centroid(now)) : 0.0;
-    int thin = 0;
+    int thin = 0, off_path = 0;
     struct Scored {
       double score, reward;
       Index i;
@@ -154,11 +177,21 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
       double score = reward;
       if (path && params.path_weight > 0.0) {
         const double v = path->value(feet_centroid(after));
-        if (!std::isfinite(v)) continue;  // off the body path's reachable cells
+        if (!std::isfinite(v)) {  // off the body path's reachable cells
+          ++off_path;
+          continue;
+        }
         if (std::isfinite(value_now)) score += params.path_weight * (value_now - v);
       }
       if (before)
         score -= params.previous_weight * (set.positions[static_cast<std::size_t>(i)] - *before).squaredNorm();
+      if (params.stance_weight > 0.0) {
+        const Eigen::Vector2d nominal = dog.foot_position(leg, dog.stance(leg)).template head<2>() - mean_stance;
+        const Eigen::Vector2d offset = after[li].head<2>() - feet_centroid(after);
+        const double across = left.dot(offset) - nominal.y();
+        const double along = std::max(0.0, std::abs(forward.dot(offset) - nominal.x()) - params.stance_free_along);
+        score -= params.stance_weight * (across * across + along * along);
+      }
       scored.push_back({score, reward, i});
     }
     // The best by score whose leg clears the terrain (checked lazily, best first; ties in
@@ -175,21 +208,23 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
       best = c.i, best_score = c.score, best_reward = c.reward;
       break;
     }
-    if (best < 0) {
-      plan.status = Status::Infeasible;
-      break;
-    }
     PlannedStep step;
     step.leg = leg;
-    step.foothold = set.positions[static_cast<std::size_t>(best)];
-    step.pose = set.poses[static_cast<std::size_t>(best)];
-    step.reward = best_reward;
-    step.score = best_score;
     step.candidates = static_cast<int>(set.positions.size());
     step.unreachable = set.unreachable;
     step.off_map = set.off_map;
     step.too_thin = thin;
     step.in_collision = colliding;
+    step.off_path = off_path;
+    if (best < 0) {
+      plan.status = Status::Infeasible;
+      plan.failed = step;
+      break;
+    }
+    step.foothold = set.positions[static_cast<std::size_t>(best)];
+    step.pose = set.poses[static_cast<std::size_t>(best)];
+    step.reward = best_reward;
+    step.score = best_score;
     plan.steps.push_back(step);
     now[li] = step.foothold;
     leg = next_in_gait(leg);

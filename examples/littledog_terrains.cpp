@@ -208,7 +208,13 @@ void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
        << ", \"min\": " << *std::min_element(distance.begin(), distance.end()) << "}, \"falls\": {";
   bool first = true;
   for (const auto& [cause, n] : causes) json << (first ? "" : ", ") << "\"" << cause << "\": " << n, first = false;
-  json << "}, \"outcomes\": [";
+  // Every completed stance of every run, for the histograms (the seed's slip statistic above
+  // takes the successful runs only).
+  json << "}, \"slips_all_mm\": [";
+  bool any = false;
+  for (const Run& r : runs)
+    for (double v : r.walk.slips) json << (any ? ", " : "") << 1000.0 * v, any = true;
+  json << "], \"outcomes\": [";
   for (std::size_t k = 0; k < runs.size(); ++k)
     json << (k ? ", " : "") << "{\"outcome\": \"" << runs[k].walk.outcome << "\", \"detail\": \"" << runs[k].walk.detail
          << "\", \"distance_m\": " << runs[k].walk.distance << ", \"steps\": " << runs[k].walk.steps
@@ -216,6 +222,42 @@ void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
          << ", \"swings_without_chomp\": " << runs[k].walk.swings_without_chomp
          << ", \"ik_misses\": " << runs[k].walk.ik_misses << ", \"start\": [" << runs[k].setup.start.x() << ", "
          << runs[k].setup.start.y() << "], \"friction\": " << runs[k].setup.friction << "}";
+  json << "]}";
+}
+
+// One run for the snapshot figures (and a viewer): the course's heights on a 2 cm grid, the
+// trace (measured body, rotation and feet, and the planned body), the planned footholds.
+void write_trace(std::ostream& json, const std::string& name, const Run& r, const terrains::Course& course) {
+  const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.02);
+  json << "{\"name\": \"" << name << "\", \"outcome\": \"" << r.walk.outcome
+       << "\", \"distance_m\": " << r.walk.distance << ", \"terrain\": {\"origin\": [" << map.origin().x() << ", "
+       << map.origin().y() << "], \"resolution\": 0.02, \"heights\": [";
+  for (Eigen::Index i = 0; i < map.heights().rows(); ++i) {
+    json << (i ? ", [" : "[");
+    for (Eigen::Index j = 0; j < map.heights().cols(); ++j) json << (j ? ", " : "") << map.heights()(i, j);
+    json << "]";
+  }
+  json << "]}, \"footholds\": [";
+  for (std::size_t k = 0; k < r.walk.footholds.size(); ++k) {
+    const Eigen::Vector3d& f = r.walk.footholds[k];
+    json << (k ? ", [" : "[") << f.x() << ", " << f.y() << ", " << f.z() << "]";
+  }
+  json << "], \"trace\": [";
+  for (std::size_t k = 0; k < r.walk.trace.size(); ++k) {
+    const sim::WalkSample& t = r.walk.trace[k];
+    const auto v = [&](const Eigen::Vector3d& p) { json << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]"; };
+    json << (k ? ",\n    " : "\n    ") << "{\"t\": " << t.t << ", \"body\": ";
+    v(t.body);
+    json << ", \"q\": [" << t.rotation.w() << ", " << t.rotation.x() << ", " << t.rotation.y() << ", " << t.rotation.z()
+         << "], \"planned_body\": ";
+    v(t.planned_body);
+    json << ", \"feet\": [";
+    for (std::size_t l = 0; l < 4; ++l) {
+      if (l) json << ", ";
+      v(t.feet[l]);
+    }
+    json << "]}";
+  }
   json << "]}";
 }
 
@@ -383,6 +425,21 @@ int main(int argc, char** argv) {
        << ", \"planning_ms_per_step\": {\"mean\": " << mean(plan_ms) << ", \"p95\": " << p95(plan_ms)
        << "}, \"planning_over_swing_p95\": " << p95(plan_over_swing) << ", \"wall_s\": " << wall
        << ", \"threads\": " << o.threads << "}\n}\n";
+  // Snapshots: the flat baseline's first run and the farthest templates + features run of Table 5.2.
+  {
+    std::ofstream traces(o.out / "walk_traces.json");
+    traces.precision(5);
+    const std::vector<Run>& t2 = table2.at("templates_features");
+    const auto far = std::max_element(t2.begin(), t2.end(), [](const Run& a, const Run& b) {
+      return a.walk.distance < b.walk.distance;  // the first of equals: deterministic
+    });
+    traces << "{\"runs\": [";
+    write_trace(traces, "flat baseline, run 0", flat.front(), flat_course);
+    traces << ",\n  ";
+    write_trace(traces, "Table 5.2, templates + features, run " + std::to_string(far - t2.begin()), *far,
+                table2_course);
+    traces << "]}\n";
+  }
   std::cout << "flat: " << flat.size() << " runs; Table 5.2 (" << o.runs << " runs, held-out rocks):";
   for (const char* m : methods) {
     int ok = 0;
@@ -399,6 +456,6 @@ int main(int argc, char** argv) {
   }
   std::cout << "\nsimulated " << sim_s << " s in " << run_wall << " s of run time (" << sim_s / std::max(1e-9, run_wall)
             << "x real time with planning), " << wall << " s wall on " << o.threads << " threads; wrote "
-            << (o.out / "locomotion.json") << "\n";
+            << (o.out / "locomotion.json") << " and " << (o.out / "walk_traces.json") << "\n";
   return 0;
 }

@@ -106,4 +106,4 @@ if [ -x $bin/motif_littledog_terrains ]; then
 fi
 
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
-echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/quadruped_*/quadruped_{plan,swings,ara}.png, out/walk_table.txt, out/littledog_terrains.png, out/wam_model.png, out/littledog_model.png"
+echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/quadruped_*/quadruped_{plan,swings,ara}.png, out/walk_table.txt, out/littledog_terrains.png, out/littledog_slips_speeds.png, out/littledog_snapshots.png, out/wam_model.png, out/littledog_model.png"

@@ -21,14 +21,20 @@ namespace sim = motif::examples::sim;
 const std::string model_file = std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml";
 const Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(1.0, 0.3));
 
-sim::WalkResult flat_walk() {
+// From the stance at (0.22, 0) to the line x = goal_x, replanning every step.
+template <class Scorer>
+sim::WalkResult walk_on(const motif::TerrainScene& scene, const Eigen::AlignedBox2d& box, const Scorer& scorer,
+                        double goal_x, const sim::WalkParameters& wp = {}) {
+  const motif::HeightMap map = motif::rasterise(scene, box, 0.001);
+  sim::LittleDogSim s(model_file, scene, box);
+  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, sim::walk_planner_parameters());
+  return sim::walk(s, planner, map, box, {0.22, 0.0}, {goal_x, 0.0}, wp);
+}
+
+sim::WalkResult flat_walk(const sim::WalkParameters& wp = {}) {
   motif::TerrainScene scene;
   motif::add_board(scene, area);
-  const motif::HeightMap map = motif::rasterise(scene, area, 0.001);
-  sim::LittleDogSim s(model_file, scene, area);
-  motif::QuadrupedPlanner<motif::LinearFootholdScorer> planner(
-      motif::robots::littledog(), motif::LinearFootholdScorer::hand_tuned(), sim::walk_planner_parameters());
-  return sim::walk(s, planner, map, area, {0.22, 0.0}, {0.7, 0.0});
+  return walk_on(scene, area, motif::LinearFootholdScorer::hand_tuned(), 0.7, wp);
 }
 
 double mean(const std::vector<double>& v) {
@@ -63,10 +69,7 @@ template <class Scorer>
 sim::WalkResult long_flat_walk(const Scorer& scorer) {
   const terrains::Course course = terrains::make_course(terrains::TerrainClass::Flat, terrains::TerrainClass::Flat,
                                                         terrains::Split::HeldOut, terrains::held_out_seed_base + 5200);
-  const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.001);
-  sim::LittleDogSim s(model_file, course.scene, course.area);
-  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, sim::walk_planner_parameters());
-  return sim::walk(s, planner, map, course.area, {0.22, 0.0}, {course.area.max().x() - 0.25, 0.0});
+  return walk_on(course.scene, course.area, scorer, course.area.max().x() - 0.25);
 }
 
 TEST(LittleDogWalk, TheLongFlatCourseKeepsThePlannedSpeedWithEitherReward) {
@@ -95,15 +98,9 @@ TEST(LittleDogWalk, TheSameWalkIsBitIdentical) {
 }
 
 TEST(LittleDogWalk, BadParametersAreNamed) {
-  motif::TerrainScene scene;
-  motif::add_board(scene, area);
-  const motif::HeightMap map = motif::rasterise(scene, area, 0.001);
-  sim::LittleDogSim s(model_file, scene, area);
-  motif::QuadrupedPlanner<motif::LinearFootholdScorer> planner(
-      motif::robots::littledog(), motif::LinearFootholdScorer::hand_tuned(), sim::walk_planner_parameters());
-  const auto message = [&](const sim::WalkParameters& wp) {
+  const auto message = [](const sim::WalkParameters& wp) {
     try {
-      (void)sim::walk(s, planner, map, area, {0.22, 0.0}, {0.7, 0.0}, wp);
+      (void)flat_walk(wp);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }

@@ -58,7 +58,8 @@ struct FootstepParameters {
   /// the centroid). 0: none, the seed's planner. Candidates lie around each foot's own
   /// position, so nothing else holds the footprint: a reward that prefers footholds inward
   /// narrows the stance a little every step, and hind feet that keep stepping while the
-  /// front ones cannot shorten it.
+  /// front ones cannot shorten it. Greedy planner only (search_footsteps, like it ignores
+  /// path_weight and previous_weight, ignores this).
   double stance_weight = 0.0;
   double stance_free_along = 0.06;  ///< m
   /// A candidate is dropped when the support triangle of the next swing (its foot down) has

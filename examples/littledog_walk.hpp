@@ -80,7 +80,6 @@ struct WalkResult {
   double peak_torque = 0.0;
   std::vector<WalkSample> trace;
   std::vector<Eigen::Vector3d> footholds;  ///< planned touch-downs, in order
-  WalkState last_state{};                  ///< what the last plan was asked from (a failure's start)
   bool success() const { return outcome == "goal"; }
   double speed() const { return seconds > 0.0 ? distance / seconds : 0.0; }
   /// The distance over the planned swing time alone: the speed without start-up and recoveries.
@@ -225,7 +224,6 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
   while (out.steps < wp.max_steps) {
     state.feet = measured_feet();
     const auto wall0 = std::chrono::steady_clock::now();
-    out.last_state = state;
     StepPlan plan = planner.plan_step(state);
     if (plan.status != Status::Converged && plan.footsteps.status == Status::Converged && have_planned) {
       // From the measured body no trajectory may exist when the last one ended with its ZMP on

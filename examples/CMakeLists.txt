@@ -115,3 +115,38 @@ if(TARGET motif::fcl)
 else()
   message(STATUS "motif: FCL not found; motif_irl_fig4_3 (Fig 4.3) is skipped")
 endif()
+
+# viewer/ in a real browser (docs/viewer.md): headless Chromium opens every scene that the
+# smoke runs above write and the screenshots are checked against the scene files. Needs
+# Chromium, three.js in viewer/node_modules (scripts/vendor_three.sh) and a python3 with
+# matplotlib; skipped with a message otherwise.
+if(MOTIF_BUILD_TESTS)
+  find_program(MOTIF_CHROMIUM NAMES chromium chromium-browser)
+  find_program(MOTIF_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(viewer_three ${PROJECT_SOURCE_DIR}/viewer/node_modules/three/build/three.min.js)
+  set(viewer_scenes "")
+  set(viewer_producers "")
+  if(TARGET motif_wam_shelf)
+    list(APPEND viewer_scenes ${CMAKE_CURRENT_BINARY_DIR}/smoke_shelf/viewer_wam_shelf.json)
+    list(APPEND viewer_producers example_wam_shelf)
+  endif()
+  if(TARGET motif_pi2_tasks)
+    list(APPEND viewer_scenes ${CMAKE_CURRENT_BINARY_DIR}/smoke_pi2/viewer_pi2_door.json
+         ${CMAKE_CURRENT_BINARY_DIR}/smoke_pi2/viewer_pi2_pen.json)
+    list(APPEND viewer_producers example_pi2_tasks)
+  endif()
+  if(TARGET motif_littledog_terrains)
+    list(APPEND viewer_scenes ${CMAKE_CURRENT_BINARY_DIR}/smoke_littledog/viewer_littledog_flat.json
+         ${CMAKE_CURRENT_BINARY_DIR}/smoke_littledog/viewer_littledog_rocks.json)
+    list(APPEND viewer_producers example_littledog_terrains)
+  endif()
+  if(MOTIF_CHROMIUM AND MOTIF_PLOT_PYTHON AND EXISTS ${viewer_three} AND viewer_scenes)
+    add_test(NAME viewer_browser
+      COMMAND ${MOTIF_PLOT_PYTHON} ${PROJECT_SOURCE_DIR}/tests/browser/check_viewer.py --chromium ${MOTIF_CHROMIUM}
+              --viewer ${PROJECT_SOURCE_DIR}/viewer ${viewer_scenes})
+    set_tests_properties(${viewer_producers} PROPERTIES FIXTURES_SETUP viewer_scenes)
+    set_tests_properties(viewer_browser PROPERTIES FIXTURES_REQUIRED viewer_scenes TIMEOUT 600)
+  else()
+    message(STATUS "motif: the viewer's browser test is skipped (needs chromium, ${viewer_three} and /usr/bin/python3)")
+  endif()
+endif()

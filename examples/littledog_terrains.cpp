@@ -32,6 +32,7 @@
 
 #include "foothold_expert.hpp"
 #include "littledog_walk.hpp"
+#include "mujoco_scene.hpp"
 #include "terrain_classes.hpp"
 
 namespace {
@@ -261,6 +262,61 @@ void write_trace(std::ostream& json, const std::string& name, const Run& r, cons
   json << "]}";
 }
 
+// The same run for viewer/: the simulated model (terrain included) replayed from the trace's
+// qpos, with the planned footholds, the feet's paths, the planned body, and per frame the
+// support polygon of the standing legs, the COG over it and the measured centre of pressure.
+void write_viewer_scene(const std::filesystem::path& file, const std::string& title, const Options& o, const Run& r,
+                        const terrains::Course& course) {
+  sim::TerrainMjcfParameters tp;
+  tp.friction = r.setup.friction;
+  const sim::LittleDogSim s(o.model_file, course.scene, course.area, {}, tp);
+  const mjModel* m = s.model();
+  sim::DataPtr d = sim::make_data(m);
+  sim::MujocoScene scene(m, title, "body", 0.01);
+  viewer::Overlay support{"support polygon", "loop", {0.1, 0.6, 0.2, 1.0}, 0.004, {}};
+  viewer::Overlay cog{"COG (on the support plane)", "points", {0.9, 0.5, 0.0, 1.0}, 0.008, {}};
+  viewer::Overlay cop{"centre of pressure (ZMP)", "points", {0.8, 0.1, 0.1, 1.0}, 0.006, {}};
+  const int body = sim::id_of(m, mjOBJ_BODY, "body");
+  // Around the body: LF, RF, RH, LH.
+  constexpr std::array<std::size_t, 4> ring = {0, 1, 3, 2};
+  for (const sim::WalkSample& t : r.walk.trace) {
+    if (t.qpos.size() != static_cast<std::size_t>(m->nq)) throw std::logic_error("trace without qpos");
+    std::copy(t.qpos.begin(), t.qpos.end(), d->qpos);
+    mj_kinematics(m, d.get());
+    mj_comPos(m, d.get());
+    scene.add_frame(d.get(), t.t);
+    std::vector<Eigen::Vector3d> poly;
+    double z = 0.0;
+    for (std::size_t l : ring)
+      if (t.stance[l]) {
+        poly.push_back(t.feet[l] - Eigen::Vector3d(0.0, 0.0, motif::robots::LittleDog::foot_radius));
+        z += poly.back().z();
+      }
+    support.frames.push_back(poly);
+    const Eigen::Vector3d c(d->subtree_com[3 * body], d->subtree_com[3 * body + 1], d->subtree_com[3 * body + 2]);
+    cog.frames.push_back({Eigen::Vector3d(c.x(), c.y(), poly.empty() ? c.z() : z / double(poly.size()))});
+    cop.frames.push_back(t.pressure_centre.allFinite() ? std::vector<Eigen::Vector3d>{t.pressure_centre}
+                                                       : std::vector<Eigen::Vector3d>{});
+  }
+  viewer::Overlay footholds{"planned footholds", "points", {0.1, 0.2, 0.9, 1.0}, 0.007, {r.walk.footholds}};
+  viewer::Overlay planned{"planned body", "line", {0.5, 0.1, 0.7, 1.0}, 0.0, {{}}};
+  for (const sim::WalkSample& t : r.walk.trace) planned.frames[0].push_back(t.planned_body);
+  viewer::Scene& out = scene.scene();
+  out.overlays = {support, cog, cop, footholds, planned};
+  out.camera_distance = 1.2;
+  for (std::size_t l = 0; l < 4; ++l) {
+    viewer::Overlay path{std::string(motif::robots::leg_name(motif::robots::all_legs[l])) + " foot path",
+                         "line",
+                         {0.3, 0.3, 0.3, 1.0},
+                         0.0,
+                         {{}}};
+    for (const sim::WalkSample& t : r.walk.trace) path.frames[0].push_back(t.feet[l]);
+    out.overlays.push_back(path);
+  }
+  std::ofstream f(file);
+  out.write(f);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -439,6 +495,11 @@ int main(int argc, char** argv) {
     write_trace(traces, "Table 5.2, templates + features, run " + std::to_string(far - t2.begin()), *far,
                 table2_course);
     traces << "]}\n";
+    write_viewer_scene(o.out / "viewer_littledog_flat.json", "LittleDog, flat baseline, run 0", o, flat.front(),
+                       flat_course);
+    write_viewer_scene(o.out / "viewer_littledog_rocks.json",
+                       "LittleDog, Table 5.2 rocks, templates + features, run " + std::to_string(far - t2.begin()), o,
+                       *far, table2_course);
   }
   std::cout << "flat: " << flat.size() << " runs; Table 5.2 (" << o.runs << " runs, held-out rocks):";
   for (const char* m : methods) {

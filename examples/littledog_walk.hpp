@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <motif/planning/quadruped_planner.hpp>
@@ -57,6 +58,10 @@ struct WalkSample {
   Eigen::Vector3d planned_body =
       Eigen::Vector3d::Zero();  ///< what the joint loop was given (measured in a late touch-down)
   Eigen::Quaterniond planned_rotation = Eigen::Quaterniond::Identity();
+  std::vector<double> qpos;            ///< the simulation's whole state of position (the viewer replays it)
+  std::array<bool, 4> stance{};        ///< legs commanded to stand
+  Eigen::Vector3d pressure_centre =    ///< the measured feet forces' centre of pressure (the ZMP on
+      Eigen::Vector3d::Constant(NAN);  ///< level ground); NaN while no foot pushes
 };
 
 struct WalkResult {
@@ -173,7 +178,18 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     s.t = sim.time();
     s.body = sim.body_position();
     s.rotation = sim.body_rotation();
-    for (Leg l : robots::all_legs) s.feet[static_cast<std::size_t>(l)] = sim.foot_position(l);
+    double push = 0.0;
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    for (Leg l : robots::all_legs) {
+      const auto i = static_cast<std::size_t>(l);
+      s.feet[i] = sim.foot_position(l);
+      const double fz = std::max(0.0, sim.foot_force(l).z());
+      push += fz;
+      moment += fz * (s.feet[i] - Eigen::Vector3d(0.0, 0.0, r_foot));
+    }
+    if (push > 1e-6) s.pressure_centre = moment / push;
+    s.stance = stance;
+    s.qpos.assign(sim.data()->qpos, sim.data()->qpos + sim.model()->nq);
     out.trace.push_back(s);
   };
   // A fall ends the run at once.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mujoco_hand.hpp"
+#include "mujoco_scene.hpp"
 
 namespace motif::examples {
 
@@ -74,9 +75,10 @@ class DoorTask {
   /// reads this to stop when every rollout of an iteration succeeds, as the seed did).
   mutable std::atomic<long> successes{0};
 
-  /// One episode. costs: steps + 1 (the last, terminal, is zero). trace: every 10th sim step.
+  /// One episode. costs: steps + 1 (the last, terminal, is zero). trace: every 10th sim step;
+  /// scene (built on model()): the bodies' poses every scene_every-th step.
   DoorOutcome simulate(const Eigen::MatrixXd& theta, motif::Xoshiro256& rng, Eigen::Ref<Eigen::VectorXd> costs,
-                       std::vector<DoorSample>* trace) const {
+                       std::vector<DoorSample>* trace, sim::MujocoScene* scene = nullptr) const {
     check_arguments(theta, costs);
     const mjModel* m = model_.get();
     sim::DataPtr data = sim::make_data(m);
@@ -115,6 +117,7 @@ class DoorTask {
       costs(std::min(k / per_bin, steps - 1)) += r / per_bin;
       out.handle_max = std::max(out.handle_max, handle);
       if (trace && k % 10 == 0) trace->push_back({t, door, handle, door_demo(t), handle_demo(t), w_d, sensed});
+      if (scene && k % scene_every == 0) scene->add_frame(d, t);
       mj_step(m, d);
     }
     out.door_final = d->qpos[door_q_];
@@ -133,6 +136,8 @@ class DoorTask {
   }
 
   static constexpr std::string_view where = "motif::examples::DoorTask";
+  static constexpr int scene_every = 20;  ///< sim steps between viewer frames
+  const mjModel* model() const { return model_.get(); }
 
  private:
   static void check_arguments(const Eigen::MatrixXd& theta, const Eigen::Ref<Eigen::VectorXd>& costs) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mujoco_hand.hpp"
+#include "mujoco_scene.hpp"
 
 namespace motif::examples {
 
@@ -96,9 +97,11 @@ class PenTask {
   /// Episodes run by run() that succeeded (read by the program to stop learning).
   mutable std::atomic<long> successes{0};
 
-  /// One episode with the pen as given. costs: steps + 1 (terminal zero); trace every 10th step.
+  /// One episode with the pen as given. costs: steps + 1 (terminal zero); trace every 10th step;
+  /// scene (built on model()): the bodies' poses every scene_every-th step.
   PenOutcome simulate(const Eigen::MatrixXd& theta, const PenSetup& setup, motif::Xoshiro256& rng,
-                      Eigen::Ref<Eigen::VectorXd> costs, std::vector<PenSample>* trace) const {
+                      Eigen::Ref<Eigen::VectorXd> costs, std::vector<PenSample>* trace,
+                      sim::MujocoScene* scene = nullptr) const {
     check_arguments(theta, costs);
     if (!std::isfinite(setup.offset) || !std::isfinite(setup.yaw) || !(setup.friction > 0.0))
       motif::detail::fail_argument(where, "setup", "needs a finite offset and yaw and a positive friction");
@@ -151,6 +154,7 @@ class PenTask {
       if (trace && k % 10 == 0)
         trace->push_back({t, w_d(2), sensed(2), finger_mean, f_demo, d->xpos[3 * pen_body_ + 2], hand_.position(d).z(),
                           d->xpos[3 * pen_body_ + 1]});
+      if (scene && k % scene_every == 0) scene->add_frame(d, t);
       mj_step(m, d);
     }
     out.pen_height = d->xpos[3 * pen_body_ + 2];
@@ -161,6 +165,8 @@ class PenTask {
   }
 
   static constexpr std::string_view where = "motif::examples::PenTask";
+  static constexpr int scene_every = 20;  ///< sim steps between viewer frames
+  const mjModel* model() const { return model_.get(); }
 
  private:
   static void check_arguments(const Eigen::MatrixXd& theta, const Eigen::Ref<Eigen::VectorXd>& costs) {

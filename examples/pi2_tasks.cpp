@@ -218,6 +218,20 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// An episode for viewer/, with the path of `traced` (a body of the scene) as a line.
+void write_viewer_scene(const std::filesystem::path& file, motif::examples::sim::MujocoScene& recorded,
+                        const std::string& traced) {
+  viewer::Scene& scene = recorded.scene();
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
+    if (scene.bodies[b].name == traced) {
+      viewer::Overlay path{traced + " path", "line", {0.9, 0.3, 0.1, 1.0}, 0.0, {{}}};
+      for (const auto& f : scene.frames) path.frames[0].push_back(f[b].position);
+      scene.overlays.push_back(std::move(path));
+    }
+  std::ofstream out(file);
+  scene.write(out);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -383,7 +397,10 @@ int main(int argc, char** argv) {
     motif::Xoshiro256 rng(1000);
     Eigen::VectorXd c(DoorTask::steps + 1);
     std::vector<motif::examples::DoorSample> trace;
-    door.simulate(door_run.theta, rng, c, &trace);
+    motif::examples::sim::MujocoScene scene(door.model(), "PI2 door: the learned force profile", "wrist");
+    scene.scene().camera_distance = 1.5;
+    door.simulate(door_run.theta, rng, c, &trace, &scene);
+    write_viewer_scene(o.out / "viewer_pi2_door.json", scene, "wrist");
     json << "  \"door_trace\": {\"time\": [";
     for (std::size_t i = 0; i < trace.size(); i += 5) json << (i ? ", " : "") << trace[i].time;
     const char* fields[] = {"door", "handle", "door_demo", "handle_demo"};
@@ -406,7 +423,10 @@ int main(int argc, char** argv) {
     motif::Xoshiro256 rng(1000);
     Eigen::VectorXd c(PenTask::steps + 1);
     std::vector<motif::examples::PenSample> trace, zero;
-    pen.simulate(pen_run.theta, pen.nominal, rng, c, &trace);
+    motif::examples::sim::MujocoScene scene(pen.model(), "PI2 pen: the learned grasp force", "pen");
+    scene.scene().camera_distance = 0.6;
+    pen.simulate(pen_run.theta, pen.nominal, rng, c, &trace, &scene);
+    write_viewer_scene(o.out / "viewer_pi2_pen.json", scene, "wrist");
     motif::Xoshiro256 rng0(1000);
     pen.simulate(Eigen::MatrixXd::Zero(1, PenTask::steps), pen.nominal, rng0, c, &zero);
     json << "  \"pen_trace\": {\"time\": [";

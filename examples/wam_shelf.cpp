@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "viewer_scene.hpp"
 #include "wam_shelf_world.hpp"
 
 namespace {
@@ -172,6 +173,53 @@ void write_path(std::ostream& os, const motif::robots::BarrettWam& wam, const mo
     os << ", [" << g.x() << ", " << g.y() << ", " << g.z() << "]]";
   }
   os << "]}";
+}
+
+// The shown paths for viewer/, one after the other: the shelf, the WAM's links (its collision
+// capsules, and a thin bar from each joint to the next) posed by forward kinematics at every
+// column, and each path's grasp point as a line.
+viewer::Scene shelf_scene(const motif::robots::BarrettWam& wam, const shelf::World& world,
+                          const std::vector<std::pair<std::string, motif::Trajectory<7>>>& shown, double dt) {
+  viewer::Scene sc;
+  sc.title = "WAM in the shelf: " + std::to_string(shown.size()) + " planned paths";
+  sc.follow = "link 7";
+  sc.camera_distance = 3.0;
+  for (const shelf::Box& b : world.boxes) sc.fixed.push_back(viewer::Shape::box(b.size, b.center, {0.75, 0.6, 0.4, 1}));
+  sc.fixed.push_back(viewer::Shape::box(Eigen::Vector3d(3, 3, 0.01), Eigen::Vector3d(0.3, 0, world.placement.bottom),
+                                        {0.9, 0.9, 0.9, 1}));
+  motif::ChainData<7> data;
+  motif::forward_kinematics(wam.chain, Vec7::Zero().eval(), data);
+  for (Index i = 0; i <= 7; ++i) {
+    viewer::Body b{"link " + std::to_string(i), {}};
+    for (const motif::LinkCapsule& c : wam.capsules)
+      if (c.link == i) b.shapes.push_back(viewer::Shape::capsule(c.p0, c.p1, c.radius, {0.35, 0.38, 0.45, 1}));
+    // The next joint's origin is fixed in this link's frame.
+    const Eigen::Vector3d next = i < 7 ? Eigen::Vector3d(motif::link_pose(wam.chain, data, i).inverse() *
+                                                         motif::link_pose(wam.chain, data, i + 1).translation())
+                                       : Eigen::Vector3d(wam.grasp.translation);
+    b.shapes.push_back(viewer::Shape::capsule(Eigen::Vector3d::Zero(), next, 0.02, {0.2, 0.2, 0.25, 1}));
+    sc.bodies.push_back(b);
+  }
+  double t = 0.0;
+  const viewer::Rgba colours[3] = {{0.1, 0.4, 0.9, 1}, {0.9, 0.4, 0.1, 1}, {0.2, 0.7, 0.3, 1}};
+  for (std::size_t p = 0; p < shown.size(); ++p) {
+    viewer::Overlay grasp{shown[p].first, "line", colours[p / 3 % 3], 0.0, {{}}};
+    const motif::Trajectory<7>& x = shown[p].second;
+    for (Index c = 0; c < x.cols(); ++c) {
+      motif::forward_kinematics(wam.chain, Vec7(x.col(c)), data);
+      std::vector<viewer::Pose> poses;
+      for (Index i = 0; i <= 7; ++i) {
+        const Eigen::Isometry3d f = motif::link_pose(wam.chain, data, i);
+        poses.push_back({f.translation(), Eigen::Quaterniond(f.linear())});
+      }
+      grasp.frames[0].push_back(motif::link_pose(wam.chain, data, 7, wam.grasp).translation());
+      sc.add_frame(t, std::move(poses));
+      t += dt;
+    }
+    sc.overlays.push_back(std::move(grasp));
+    t += 0.5;  // a pause between paths
+  }
+  return sc;
 }
 
 // Summed |tau| over the joints at every column.
@@ -339,6 +387,10 @@ int main(int argc, char** argv) {
     json << '}';
   }
   json << "],\n";
+  {
+    std::ofstream viewer_file(options->out / "viewer_wam_shelf.json");
+    shelf_scene(wam, world, shown, base.duration / static_cast<double>(base.waypoints + 1)).write(viewer_file);
+  }
 
   // Fig 3.10(b): a slow reach past a pole with the arm stretched, with and without the
   // torque term; summed |tau| over time, 10 trials each.

@@ -1,6 +1,6 @@
 # Shared by demo.sh, test.sh and bench.sh: make sure the Debian packages are there.
 # As root, installs what is missing; otherwise prints the exact command and stops.
-MOTIF_PACKAGES="cmake g++ make clang-format git libeigen3-dev libgtest-dev libbenchmark-dev liborocos-kdl-dev libfcl-dev liburdfdom-dev libmujoco-dev liblbfgs-dev liblinear-dev libcgal-dev libboost-graph-dev libgsl-dev python3-matplotlib python3-numpy"
+MOTIF_PACKAGES="cmake g++ make clang-format git libeigen3-dev libgtest-dev libbenchmark-dev liborocos-kdl-dev libfcl-dev liburdfdom-dev libmujoco-dev liblbfgs-dev liblinear-dev libcgal-dev libboost-graph-dev libgsl-dev python3-matplotlib python3-numpy chromium"
 
 motif_install_packages() {
   local missing=()
@@ -21,4 +21,10 @@ motif_install_packages() {
 # Debian's python3 has python3-matplotlib; a pyenv or venv python3 on PATH may not.
 motif_python() {
   if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then echo /usr/bin/python3; else echo python3; fi
+}
+
+# three.js for viewer/ from the npm registry, at the version viewer/package-lock.json pins.
+# Without npm (or its registry) the viewer's browser test is skipped, and CMake says so.
+motif_vendor_three() {
+  bash "$(dirname "${BASH_SOURCE[0]}")/vendor_three.sh" || echo "motif: three.js not installed; the viewer's browser test will be skipped"
 }

@@ -8,6 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
 motif_install_packages
+motif_vendor_three
 full=0
 args=()
 for a in "$@"; do

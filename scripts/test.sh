@@ -4,6 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
 motif_install_packages
+motif_vendor_three
 jobs=$(nproc)
 # House style first: clang-format (the repository's .clang-format) must leave every source as it is.
 echo "== clang-format =="

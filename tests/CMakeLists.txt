@@ -86,6 +86,8 @@ if(TARGET motif_mujoco)
   target_link_libraries(test_mujoco_terrain PRIVATE motif_mujoco)
   motif_test(test_littledog_sim test_littledog_sim.cpp)
   target_link_libraries(test_littledog_sim PRIVATE motif_mujoco)
+  motif_test(test_viewer_scene test_viewer_scene.cpp)
+  target_link_libraries(test_viewer_scene PRIVATE motif_mujoco)
   motif_test(test_littledog_walk test_littledog_walk.cpp)
   target_link_libraries(test_littledog_walk PRIVATE motif_mujoco)
   # The learned foothold models that motif_foothold_learning wrote (committed).

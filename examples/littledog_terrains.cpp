@@ -275,7 +275,8 @@ void write_viewer_scene(const std::filesystem::path& file, const std::string& ti
   sim::MujocoScene scene(m, title, "body", 0.01);
   viewer::Overlay support{"support polygon", "loop", {0.1, 0.6, 0.2, 1.0}, 0.004, {}};
   viewer::Overlay cog{"COG (on the support plane)", "points", {0.9, 0.5, 0.0, 1.0}, 0.008, {}};
-  viewer::Overlay cop{"centre of pressure (ZMP)", "points", {0.8, 0.1, 0.1, 1.0}, 0.006, {}};
+  viewer::Overlay zmp{"planned ZMP", "points", {0.8, 0.1, 0.1, 1.0}, 0.006, {}};
+  viewer::Overlay cop{"measured centre of pressure", "points", {0.55, 0.0, 0.3, 1.0}, 0.005, {}};
   const int body = sim::id_of(m, mjOBJ_BODY, "body");
   // Around the body: LF, RF, RH, LH.
   constexpr std::array<std::size_t, 4> ring = {0, 1, 3, 2};
@@ -294,7 +295,11 @@ void write_viewer_scene(const std::filesystem::path& file, const std::string& ti
       }
     support.frames.push_back(poly);
     const Eigen::Vector3d c(d->subtree_com[3 * body], d->subtree_com[3 * body + 1], d->subtree_com[3 * body + 2]);
-    cog.frames.push_back({Eigen::Vector3d(c.x(), c.y(), poly.empty() ? c.z() : z / double(poly.size()))});
+    const double ground = poly.empty() ? c.z() : z / double(poly.size());
+    cog.frames.push_back({Eigen::Vector3d(c.x(), c.y(), ground)});
+    zmp.frames.push_back(t.planned_zmp.allFinite() ? std::vector<Eigen::Vector3d>{Eigen::Vector3d(
+                                                         t.planned_zmp.x(), t.planned_zmp.y(), ground)}
+                                                   : std::vector<Eigen::Vector3d>{});
     cop.frames.push_back(t.pressure_centre.allFinite() ? std::vector<Eigen::Vector3d>{t.pressure_centre}
                                                        : std::vector<Eigen::Vector3d>{});
   }
@@ -302,7 +307,14 @@ void write_viewer_scene(const std::filesystem::path& file, const std::string& ti
   viewer::Overlay planned{"planned body", "line", {0.5, 0.1, 0.7, 1.0}, 0.0, {{}}};
   for (const sim::WalkSample& t : r.walk.trace) planned.frames[0].push_back(t.planned_body);
   viewer::Scene& out = scene.scene();
-  out.overlays = {support, cog, cop, footholds, planned};
+  out.overlays = {support, cog, zmp, cop, footholds, planned};
+  viewer::Overlay swings{"planned swing paths", "segments", {0.0, 0.6, 0.8, 1.0}, 0.0, {{}}};
+  for (const auto& path : r.walk.planned_swings)
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      swings.frames[0].push_back(path[k - 1]);
+      swings.frames[0].push_back(path[k]);
+    }
+  out.overlays.push_back(swings);
   out.camera_distance = 1.2;
   for (std::size_t l = 0; l < 4; ++l) {
     viewer::Overlay path{std::string(motif::robots::leg_name(motif::robots::all_legs[l])) + " foot path",

@@ -58,8 +58,10 @@ struct WalkSample {
   Eigen::Vector3d planned_body =
       Eigen::Vector3d::Zero();  ///< what the joint loop was given (measured in a late touch-down)
   Eigen::Quaterniond planned_rotation = Eigen::Quaterniond::Identity();
-  std::vector<double> qpos;            ///< the simulation's whole state of position (the viewer replays it)
-  std::array<bool, 4> stance{};        ///< legs commanded to stand
+  std::vector<double> qpos;      ///< the simulation's whole state of position (the viewer replays it)
+  std::array<bool, 4> stance{};  ///< legs commanded to stand
+  /// The body plan's ZMP; NaN outside a swing.
+  Eigen::Vector2d planned_zmp = Eigen::Vector2d::Constant(NAN);
   Eigen::Vector3d pressure_centre =    ///< the measured feet forces' centre of pressure (the ZMP on
       Eigen::Vector3d::Constant(NAN);  ///< level ground); NaN while no foot pushes
 };
@@ -85,6 +87,9 @@ struct WalkResult {
   double peak_torque = 0.0;
   std::vector<WalkSample> trace;
   std::vector<Eigen::Vector3d> footholds;  ///< planned touch-downs, in order
+  /// Per step, the swing foot's planned path in the world (the planned joints at the planned
+  /// body, every 10th tick), for the viewer.
+  std::vector<std::vector<Eigen::Vector3d>> planned_swings;
   bool success() const { return outcome == "goal"; }
   double speed() const { return seconds > 0.0 ? distance / seconds : 0.0; }
   /// The distance over the planned swing time alone: the speed without start-up and recoveries.
@@ -169,6 +174,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     }
   };
   double last_trace = -1e9;
+  Eigen::Vector2d planned_zmp = Eigen::Vector2d::Constant(NAN);
   const auto record = [&](const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
     if (sim.time() - last_trace < wp.trace_every - 1e-9) return;
     last_trace = sim.time();
@@ -189,6 +195,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     }
     if (push > 1e-6) s.pressure_centre = moment / push;
     s.stance = stance;
+    s.planned_zmp = planned_zmp;
     s.qpos.assign(sim.data()->qpos, sim.data()->qpos + sim.model()->nq);
     out.trace.push_back(s);
   };
@@ -293,8 +300,10 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     const Trajectory<8>& x = plan.chomp.trajectory;
     const double dt = plan.chomp.dt;
     const int n = static_cast<int>(std::lround(T / tick));
+    out.planned_swings.emplace_back();
     for (int k = 1; k <= n && !fall; ++k) {
       const double t = k * tick;
+      planned_zmp = plan.body.trajectory.zmp(t);
       Eigen::Vector3d p;
       p.head<2>() = plan.body.trajectory.at(t).position;
       Eigen::Matrix3d R;
@@ -323,6 +332,8 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
                                             Eigen::Vector3d(target.segment<3>(3 * static_cast<int>(leg))), swing_q);
       }
       stance_ik(state.feet, p, R, first.leg, false);
+      if (have_swing_q && k % 10 == 0)
+        out.planned_swings.back().push_back(p + R * dog.foot_position(first.leg, swing_q));
       if (have_swing_q && wp.swing_in_world) {
         // The swing foot's loop: the world point the planned joints give at the planned body,
         // reached from the measured body, so that the body's tracking error does not move it.
@@ -338,6 +349,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       record(p, R);
       fall = fallen();
     }
+    planned_zmp.setConstant(NAN);
     if (fall) break;
     // Touch-down: a foot not yet pressing is lowered further, up to touch_down_reach.
     if (sim.foot_force(first.leg).z() < wp.touch_down_force) {

@@ -71,7 +71,8 @@ struct Pose {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
 };
 
-/// kind: "line" (a polyline), "loop" (closed), "points" (markers of `radius`). One entry in
+/// kind: "line" (a polyline), "loop" (closed), "segments" (point pairs), "points" (markers of
+/// `radius`). One entry in
 /// `frames` draws it throughout; otherwise one entry per frame.
 struct Overlay {
   std::string name, kind = "line";
@@ -132,11 +133,14 @@ struct Scene {
         if (!finite(p.position) || !p.rotation.coeffs().allFinite()) fail("frames[" + std::to_string(k) + "]");
     }
     for (const Overlay& o : overlays) {
-      if (o.kind != "line" && o.kind != "loop" && o.kind != "points") fail("overlay.kind (" + o.kind + ")");
+      if (o.kind != "line" && o.kind != "loop" && o.kind != "points" && o.kind != "segments")
+        fail("overlay.kind (" + o.kind + ")");
       if (o.frames.size() != 1 && o.frames.size() != frames.size()) fail("overlay.frames (" + o.name + ")");
-      for (const auto& f : o.frames)
+      for (const auto& f : o.frames) {
+        if (o.kind == "segments" && f.size() % 2 != 0) fail("overlay.frames (" + o.name + ": odd segment ends)");
         for (const Eigen::Vector3d& p : f)
           if (!finite(p)) fail("overlay (" + o.name + ")");
+      }
     }
   }
 

@@ -108,3 +108,4 @@ fi
 
 echo "demo ($([ $full = 1 ] && echo full || echo quick)) took $(( $(date +%s) - start )) s after the build."
 echo "Tables: out/*.txt; figures: out/fig3_3.png ... out/fig3_6.png, out/wam_shelf*.png, out/pi2_*.png, out/fig4_3a.png, out/fig4_3b.png, out/irl_*.png, out/terrain_classes.png, out/foothold_*.png, out/quadruped_*/quadruped_{plan,swings,ara}.png, out/walk_table.txt, out/littledog_terrains.png, out/littledog_slips_speeds.png, out/littledog_snapshots.png, out/wam_model.png, out/littledog_model.png"
+echo "Animations: out/viewer_*.json; serve the repository (python3 -m http.server 8000) and open http://localhost:8000/viewer/index.html?scene=../out/viewer_littledog_rocks.json (docs/viewer.md)"

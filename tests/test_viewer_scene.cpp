@@ -78,6 +78,10 @@ TEST(ViewerScene, WritesAValidSceneAndRefusesBadOnesNamingTheField) {
   s.overlays[0].kind = "arrow";
   refused(s, "overlay.kind");
   s = two_frames();
+  s.overlays[0].kind = "segments";
+  s.overlays[0].frames[0].push_back(Eigen::Vector3d::Zero());
+  refused(s, "odd segment ends");
+  s = two_frames();
   s.camera_distance = -1.0;
   refused(s, "camera_distance");
 }

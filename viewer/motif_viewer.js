@@ -157,7 +157,8 @@
     const v = points.map((p) => new THREE.Vector3(p[0], p[1], p[2]));
     const g = new THREE.BufferGeometry().setFromPoints(v);
     const m = new THREE.LineBasicMaterial({ color: c });
-    group.add(o.kind === 'loop' && v.length > 2 ? new THREE.LineLoop(g, m) : new THREE.Line(g, m));
+    if (o.kind === 'segments') group.add(new THREE.LineSegments(g, m));
+    else group.add(o.kind === 'loop' && v.length > 2 ? new THREE.LineLoop(g, m) : new THREE.Line(g, m));
   }
 
   function validate(d) {

@@ -3,7 +3,8 @@
 # baseline walking, and the bad arguments exiting 2.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} --out ${OUT} --runs 1 --flat-runs 1 --terrains 1 --trials 1 --classes rocks
-                        --models ${MODELS} --threads 2 RESULT_VARIABLE rc OUTPUT_QUIET)
+                        --models ${MODELS} --swing-durations ${MODELS}/swing_durations.json --threads 2
+                RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "motif_littledog_terrains failed: ${rc}")
 endif()
@@ -22,7 +23,7 @@ foreach(m features_only templates_only templates_features expert hand_tuned)
     endif()
   endforeach()
 endforeach()
-foreach(f terrains trials successes speed_best_two_cm_s slip_mm largest_obstacle_m seed_speed_cm_s)
+foreach(f terrains trials successes speed_best_two_cm_s slip_mm largest_obstacle_m seed_speed_cm_s swing_duration_s)
   string(JSON v ERROR_VARIABLE err GET "${json}" table_5_3 rocks ${f})
   if(err)
     message(FATAL_ERROR "table_5_3.rocks lacks ${f}")
@@ -56,7 +57,8 @@ string(JSON rows LENGTH "${traces}" runs 0 terrain heights)
 if(NOT n EQUAL 2 OR samples LESS 100 OR rows LESS 2)
   message(FATAL_ERROR "walk_traces.json: ${n} runs, ${samples} samples, ${rows} terrain rows")
 endif()
-foreach(bad "--classes;moon" "--runs;0" "--model-file;/nonexistent.xml" "--models;/nonexistent" "--bogus")
+foreach(bad "--classes;moon" "--runs;0" "--model-file;/nonexistent.xml" "--models;/nonexistent" "--bogus"
+            "--models;${MODELS};--swing-durations;/nonexistent.json")
   execute_process(COMMAND ${EXE} --out ${OUT}/bad ${bad} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
   if(NOT rc EQUAL 2)
     message(FATAL_ERROR "'${bad}' exited ${rc}, expected 2")

@@ -10,7 +10,9 @@
 // foothold_model_<name>.txt in --models, default docs/figures), the synthetic expert's own
 // rule (an upper bound) and the hand-tuned slope/step/roughness score. Table 5.3: per class, 3
 // held-out courses x 3 trials with the templates + features reward, the best 2 speeds of 3
-// averaged as the seed did. Writes DIR/locomotion.json. Exit 2 on bad arguments.
+// averaged as the seed did, each class at its swing duration (--swing-durations, default
+// docs/figures/swing_durations.json, tuned on training terrains by --tune-swing). Writes
+// DIR/locomotion.json. Exit 2 on bad arguments.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -42,6 +44,8 @@ namespace sim = motif::examples::sim;
 struct Options {
   std::filesystem::path out = "out", models = "docs/figures";
   std::string model_file = std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml";
+  std::filesystem::path swing_file = "docs/figures/swing_durations.json";
+  bool tune_swing = false;
   int runs = 21, threads = 2, flat_runs = 3, terrains = 3, trials = 3;
   std::vector<terrains::TerrainClass> classes{terrains::rough_classes.begin(), terrains::rough_classes.end()};
 };
@@ -49,7 +53,8 @@ struct Options {
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_littledog_terrains: " << why
             << "\nusage: motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR] "
-               "[--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3]\n";
+               "[--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3] "
+               "[--swing-durations FILE] [--tune-swing]\n";
   std::exit(2);
 }
 
@@ -79,6 +84,10 @@ Options parse(int argc, char** argv) {
       o.models = value();
     } else if (a == "--model-file") {
       o.model_file = value();
+    } else if (a == "--swing-durations") {
+      o.swing_file = value();
+    } else if (a == "--tune-swing") {
+      o.tune_swing = true;
     } else if (a == "--runs") {
       o.runs = positive_int(a, value());
     } else if (a == "--threads") {
@@ -126,14 +135,20 @@ struct Run {
   double wall = 0.0;
 };
 
+// The swing duration per phase (s) for every walk that does not name its own: the planner's.
+const double default_swing = sim::walk_planner_parameters().swing_duration;
+
 template <class Scorer>
-Run run_course(const Options& o, const terrains::Course& course, const Scorer& scorer, const RunSetup& setup) {
+Run run_course(const Options& o, const terrains::Course& course, const Scorer& scorer, const RunSetup& setup,
+               double swing = default_swing) {
   const auto t0 = std::chrono::steady_clock::now();
   const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.001);
   sim::TerrainMjcfParameters tp;
   tp.friction = setup.friction;
   sim::LittleDogSim s(o.model_file, course.scene, course.area, {}, tp);
-  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, sim::walk_planner_parameters());
+  motif::QuadrupedPlannerParameters pp = sim::walk_planner_parameters();
+  pp.swing_duration = swing;
+  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, pp);
   Run r;
   r.setup = setup;
   r.walk = sim::walk(s, planner, map, course.area, setup.start, {course.area.max().x() - 0.25, 0.0});
@@ -329,6 +344,96 @@ void write_viewer_scene(const std::filesystem::path& file, const std::string& ti
   out.write(f);
 }
 
+// Table 5.3's one per-class parameter, tuned on training terrains and frozen (the seed): for
+// every class, each candidate swing duration walks `tuning_terrains` training courses (seeds
+// disjoint from the held-out ones and from the earlier sweeps' 11-20) with the templates +
+// features reward; the most crossings win, then a mean distance more than 5 cm larger, then
+// the shorter (faster) swing. Writes DIR/swing_durations.json, which the table runs read (--swing-durations).
+constexpr double swing_candidates[] = {0.3, 0.35, 0.45, 0.55, 0.65, 0.8};
+constexpr int tuning_terrains = 3;
+constexpr std::uint64_t tuning_seed_base = 21;
+
+int tune_swing(const Options& o, const motif::LinearFootholdScorer& scorer) {
+  constexpr std::size_t n_cand = std::size(swing_candidates);
+  std::map<std::string, std::vector<Run>> runs;
+  std::vector<std::function<void()>> jobs;
+  for (auto c : o.classes) {
+    runs[terrains::name(c)].resize(n_cand * tuning_terrains);
+    for (std::size_t k = 0; k < n_cand; ++k)
+      for (int t = 0; t < tuning_terrains; ++t)
+        jobs.push_back([&, c, k, t] {
+          const terrains::Course course =
+              terrains::make_course(c, c, terrains::Split::Training, tuning_seed_base + static_cast<std::uint64_t>(t));
+          runs.at(terrains::name(c))[k * tuning_terrains + std::size_t(t)] =
+              run_course(o, course, scorer, setup_of(3, t), swing_candidates[k]);
+        });
+  }
+  run_all(jobs, o.threads);
+  std::ofstream json(o.out / "swing_durations.json");
+  json << "{\"protocol\": {\"split\": \"training\", \"seeds\": [";
+  for (int t = 0; t < tuning_terrains; ++t) json << (t ? ", " : "") << tuning_seed_base + std::uint64_t(t);
+  json << "], \"reward\": \"templates_features\", \"candidates_s\": [";
+  for (std::size_t k = 0; k < n_cand; ++k) json << (k ? ", " : "") << swing_candidates[k];
+  json << "], \"rule\": \"most crossings, then a mean distance more than 5 cm larger, then the shorter swing\"},\n "
+          "\"classes\": {";
+  std::map<std::string, double> chosen;
+  bool first = true;
+  for (auto c : o.classes) {
+    const std::string n = terrains::name(c);
+    std::vector<int> ok(n_cand, 0);
+    std::vector<double> dist(n_cand, 0.0);
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < n_cand; ++k) {
+      for (int t = 0; t < tuning_terrains; ++t) {
+        const Run& r = runs[n][k * tuning_terrains + std::size_t(t)];
+        ok[k] += r.walk.success();
+        dist[k] += r.walk.distance / tuning_terrains;
+      }
+      // Distances within 5 cm are a tie (crossed runs differ by millimetres at the goal line).
+      if (ok[k] > ok[best] || (ok[k] == ok[best] && dist[k] > dist[best] + 0.05)) best = k;
+    }
+    chosen[n] = swing_candidates[best];
+    json << (first ? "\n  \"" : ",\n  \"") << n << "\": {\"successes\": [";
+    for (std::size_t k = 0; k < n_cand; ++k) json << (k ? ", " : "") << ok[k];
+    json << "], \"mean_distance_m\": [";
+    for (std::size_t k = 0; k < n_cand; ++k) json << (k ? ", " : "") << dist[k];
+    json << "]}";
+    first = false;
+    std::cout << n << ": crossings";
+    for (std::size_t k = 0; k < n_cand; ++k)
+      std::cout << ' ' << swing_candidates[k] << "s " << ok[k] << '/' << tuning_terrains;
+    std::cout << " -> " << chosen[n] << " s\n";
+  }
+  json << "},\n \"durations\": {";
+  first = true;
+  for (const auto& [n, d] : chosen) {
+    json << (first ? "" : ", ") << '"' << n << "\": " << d;
+    first = false;
+  }
+  json << "}}\n";
+  std::cout << "wrote " << (o.out / "swing_durations.json") << "\n";
+  return 0;
+}
+
+// The frozen per-class durations: the "durations" object of a swing_durations.json.
+std::map<std::string, double> load_swing_durations(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) usage("cannot read the swing durations " + file.string() + " (--tune-swing writes them)");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find("\"durations\"");
+  if (at == std::string::npos) usage(file.string() + " has no \"durations\"");
+  std::map<std::string, double> d;
+  for (auto c : terrains::rough_classes) {
+    const std::string key = '"' + terrains::name(c) + "\": ";
+    const std::size_t k = text.find(key, at);
+    if (k == std::string::npos) continue;
+    const double v = std::strtod(text.c_str() + k + key.size(), nullptr);
+    if (!(v > 0.0) || !std::isfinite(v)) usage(file.string() + ": bad duration for " + terrains::name(c));
+    d[terrains::name(c)] = v;
+  }
+  return d;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -342,6 +447,9 @@ int main(int argc, char** argv) {
     if (!in) usage("cannot read the learned model " + file.string() + " (motif_foothold_learning writes it)");
     models.emplace(name, motif::load_foothold_model(in));
   }
+  if (o.tune_swing) return tune_swing(o, models.at("templates_features"));
+  const std::map<std::string, double> swing = load_swing_durations(o.swing_file);
+  const auto swing_of = [&](const std::string& n) { return swing.count(n) ? swing.at(n) : default_swing; };
   const foothold_expert::Parameters expert_params;
   const foothold_expert::Scorer expert(expert_params);
   const motif::LinearFootholdScorer hand = motif::LinearFootholdScorer::hand_tuned();
@@ -368,12 +476,13 @@ int main(int argc, char** argv) {
       jobs.push_back([&, m, k] {
         const std::string name = m;
         Run& out = table2.at(name)[std::size_t(k)];
+        const double T = swing_of("rocks");
         if (name == "expert")
-          out = run_course(o, table2_course, expert, setup_of(1, k));
+          out = run_course(o, table2_course, expert, setup_of(1, k), T);
         else if (name == "hand_tuned")
-          out = run_course(o, table2_course, hand, setup_of(1, k));
+          out = run_course(o, table2_course, hand, setup_of(1, k), T);
         else
-          out = run_course(o, table2_course, models.at(name), setup_of(1, k));
+          out = run_course(o, table2_course, models.at(name), setup_of(1, k), T);
       });
   const int terrains_per_class = o.terrains, trials = o.trials;
   std::map<std::string, std::vector<Run>> table3;
@@ -386,8 +495,8 @@ int main(int argc, char** argv) {
           const terrains::Course course =
               terrains::make_course(c, c, terrains::Split::HeldOut,
                                     terrains::held_out_seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
-          table3.at(terrains::name(c))[std::size_t(trials * t + k)] =
-              run_course(o, course, models.at("templates_features"), setup_of(2, trials * t + k));
+          table3.at(terrains::name(c))[std::size_t(trials * t + k)] = run_course(
+              o, course, models.at("templates_features"), setup_of(2, trials * t + k), swing_of(terrains::name(c)));
         });
   }
   // The largest obstacle per class: the highest point of its courses' rough modules above
@@ -445,6 +554,8 @@ int main(int argc, char** argv) {
        << ", \"fine_pose_yaw_weight\": " << planner.fine_pose.yaw_weight << ", \"max_tilt_rad\": " << walk.max_tilt
        << ", \"stall_s\": " << walk.stall_seconds << ", \"friction_range\": [0.7, 0.9]"
        << ", \"start_offset_m\": {\"x\": [0.21, 0.23], \"y\": [-0.02, 0.02]}},\n";
+  json << "  \"swing_durations\": {\"file\": \"" << o.swing_file.string() << "\", \"flat_s\": " << default_swing
+       << ", \"table_5_2_s\": " << swing_of("rocks") << "},\n";
   json << "  \"flat_baseline\": ";
   write_runs_summary(json, flat);
   json << ",\n  \"table_5_2\": {\"terrain\": {\"class\": \"rocks\", \"split\": \"held_out\", \"seed\": "
@@ -482,7 +593,8 @@ int main(int argc, char** argv) {
          << ", \"speed_best_two_per_terrain_cm_s\": [";
     for (std::size_t t = 0; t < best_two.size(); ++t) json << (t ? ", " : "") << best_two[t];
     json << "], \"slip_mm\": " << mean(slip) << ", \"largest_obstacle_m\": " << largest[n]
-         << ", \"seed_speed_cm_s\": " << seed_speed.at(n) << ", \"mean_distance_m\": ";
+         << ", \"seed_speed_cm_s\": " << seed_speed.at(n) << ", \"swing_duration_s\": " << swing_of(n)
+         << ", \"mean_distance_m\": ";
     std::vector<double> d;
     for (const Run& r : runs) d.push_back(r.walk.distance);
     json << mean(d) << "}";

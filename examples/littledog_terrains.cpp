@@ -278,8 +278,9 @@ void write_trace(std::ostream& json, const std::string& name, const Run& r, cons
 }
 
 // The same run for viewer/: the simulated model (terrain included) replayed from the trace's
-// qpos, with the planned footholds, the feet's paths, the planned body, and per frame the
-// support polygon of the standing legs, the COG over it and the measured centre of pressure.
+// qpos, with the planned footholds, swing paths and body, the feet's paths, and per frame the
+// support polygon of the standing legs, the COG over it, the planned ZMP and the measured
+// centre of pressure.
 void write_viewer_scene(const std::filesystem::path& file, const std::string& title, const Options& o, const Run& r,
                         const terrains::Course& course) {
   sim::TerrainMjcfParameters tp;

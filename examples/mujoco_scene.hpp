@@ -13,7 +13,7 @@
 
 namespace motif::examples::sim {
 
-/// The model's geometry as a scene without frames; add frames with add_scene_frame. Mesh
+/// The model's geometry as a scene without frames; add frames with add_frame. Mesh
 /// geoms are not drawn (none of the shipped models has one); transparent geoms neither.
 class MujocoScene {
  public:

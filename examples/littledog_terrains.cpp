@@ -4,6 +4,7 @@
 //
 //   motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR]
 //                            [--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3]
+//                            [--swing-durations FILE] [--tune-swing] [--development]
 //
 // Table 5.2: `--runs` paired runs (the same start offset and friction for every method) on one
 // held-out rocks module, for the three learned rewards (motif_foothold_learning's
@@ -12,7 +13,9 @@
 // held-out courses x 3 trials with the templates + features reward, the best 2 speeds of 3
 // averaged as the seed did, each class at its swing duration (--swing-durations, default
 // docs/figures/swing_durations.json, tuned on training terrains by --tune-swing). Writes
-// DIR/locomotion.json. Exit 2 on bad arguments.
+// DIR/locomotion.json. --development runs the same tables on training courses (each held-out
+// seed minus held_out_seed_base): where the walker is changed, so that the held-out courses
+// are only walked for the record. Exit 2 on bad arguments.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -46,6 +49,9 @@ struct Options {
   std::string model_file = std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml";
   std::filesystem::path swing_file = "docs/figures/swing_durations.json";
   bool tune_swing = false;
+  /// --development: the same tables on training courses (the held-out seeds minus
+  /// held_out_seed_base), for changing the walker without looking at held-out terrain.
+  terrains::Split split = terrains::Split::HeldOut;
   int runs = 21, threads = 2, flat_runs = 3, terrains = 3, trials = 3;
   std::vector<terrains::TerrainClass> classes{terrains::rough_classes.begin(), terrains::rough_classes.end()};
 };
@@ -54,7 +60,7 @@ struct Options {
   std::cerr << "motif_littledog_terrains: " << why
             << "\nusage: motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR] "
                "[--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3] "
-               "[--swing-durations FILE] [--tune-swing]\n";
+               "[--swing-durations FILE] [--tune-swing] [--development]\n";
   std::exit(2);
 }
 
@@ -86,6 +92,8 @@ Options parse(int argc, char** argv) {
       o.model_file = value();
     } else if (a == "--swing-durations") {
       o.swing_file = value();
+    } else if (a == "--development") {
+      o.split = terrains::Split::Training;
     } else if (a == "--tune-swing") {
       o.tune_swing = true;
     } else if (a == "--runs") {
@@ -236,8 +244,11 @@ void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
          << "\", \"distance_m\": " << runs[k].walk.distance << ", \"steps\": " << runs[k].walk.steps
          << ", \"recoveries\": " << runs[k].walk.recoveries
          << ", \"swings_without_chomp\": " << runs[k].walk.swings_without_chomp
-         << ", \"ik_misses\": " << runs[k].walk.ik_misses << ", \"start\": [" << runs[k].setup.start.x() << ", "
-         << runs[k].setup.start.y() << "], \"friction\": " << runs[k].setup.friction << "}";
+         << ", \"swing_shin_contacts\": " << runs[k].walk.swing_shin_contacts
+         << ", \"stance_shin_contacts\": " << runs[k].walk.stance_shin_contacts
+         << ", \"max_tilt_error_rad\": " << runs[k].walk.max_tilt_error << ", \"ik_misses\": " << runs[k].walk.ik_misses
+         << ", \"start\": [" << runs[k].setup.start.x() << ", " << runs[k].setup.start.y()
+         << "], \"friction\": " << runs[k].setup.friction << "}";
   json << "]}";
 }
 
@@ -455,21 +466,21 @@ int main(int argc, char** argv) {
   const foothold_expert::Scorer expert(expert_params);
   const motif::LinearFootholdScorer hand = motif::LinearFootholdScorer::hand_tuned();
   const auto t_start = std::chrono::steady_clock::now();
+  const std::uint64_t seed_base = o.split == terrains::Split::HeldOut ? terrains::held_out_seed_base : 0;
+  const char* split_name = o.split == terrains::Split::HeldOut ? "held_out" : "training";
 
   // The jobs: the flat baseline, Table 5.2 (method x run), Table 5.3 (class x terrain x trial).
   std::vector<std::function<void()>> jobs;
   std::vector<Run> flat(static_cast<std::size_t>(o.flat_runs));
   const terrains::Course flat_course =
-      terrains::make_course(terrains::TerrainClass::Flat, terrains::TerrainClass::Flat, terrains::Split::HeldOut,
-                            terrains::held_out_seed_base + 5200);
+      terrains::make_course(terrains::TerrainClass::Flat, terrains::TerrainClass::Flat, o.split, seed_base + 5200);
   for (int k = 0; k < o.flat_runs; ++k)
     jobs.push_back(
         [&, k] { flat[std::size_t(k)] = run_course(o, flat_course, models.at("templates_features"), setup_of(0, k)); });
   const char* methods[5] = {"features_only", "templates_only", "templates_features", "expert", "hand_tuned"};
   // One held-out rocks module, then flat to the goal line.
   const terrains::Course table2_course =
-      terrains::make_course(terrains::TerrainClass::Rocks, terrains::TerrainClass::Flat, terrains::Split::HeldOut,
-                            terrains::held_out_seed_base + 5201);
+      terrains::make_course(terrains::TerrainClass::Rocks, terrains::TerrainClass::Flat, o.split, seed_base + 5201);
   std::map<std::string, std::vector<Run>> table2;
   for (const char* m : methods) table2[m].resize(static_cast<std::size_t>(o.runs));
   for (const char* m : methods)
@@ -494,8 +505,7 @@ int main(int argc, char** argv) {
       for (int k = 0; k < trials; ++k)
         jobs.push_back([&, c, t, k] {
           const terrains::Course course =
-              terrains::make_course(c, c, terrains::Split::HeldOut,
-                                    terrains::held_out_seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
+              terrains::make_course(c, c, o.split, seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
           table3.at(terrains::name(c))[std::size_t(trials * t + k)] = run_course(
               o, course, models.at("templates_features"), setup_of(2, trials * t + k), swing_of(terrains::name(c)));
         });
@@ -505,8 +515,8 @@ int main(int argc, char** argv) {
   for (auto c : o.classes) {
     double top = 0.0;
     for (int t = 0; t < terrains_per_class; ++t) {
-      const terrains::Course course = terrains::make_course(
-          c, c, terrains::Split::HeldOut, terrains::held_out_seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
+      const terrains::Course course =
+          terrains::make_course(c, c, o.split, seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
       const Eigen::AlignedBox2d rough(Eigen::Vector2d(terrains::module_length, course.area.min().y()),
                                       Eigen::Vector2d(3 * terrains::module_length, course.area.max().y()));
       const motif::HeightMap m = motif::rasterise(course.scene, rough, 0.002);
@@ -559,8 +569,8 @@ int main(int argc, char** argv) {
        << ", \"table_5_2_s\": " << swing_of("rocks") << "},\n";
   json << "  \"flat_baseline\": ";
   write_runs_summary(json, flat);
-  json << ",\n  \"table_5_2\": {\"terrain\": {\"class\": \"rocks\", \"split\": \"held_out\", \"seed\": "
-       << terrains::held_out_seed_base + 5201
+  json << ",\n  \"table_5_2\": {\"terrain\": {\"class\": \"rocks\", \"split\": \"" << split_name
+       << "\", \"seed\": " << seed_base + 5201
        << "},\n    \"seed\": {\"features_only\": {\"success_rate\": 0.476, "
           "\"slip_mm\": [24.8, 5.9]}, \"templates_only\": {\"success_rate\": 0.762, \"slip_mm\": [20.2, 5.1]}, "
           "\"templates_features\": {\"success_rate\": 1.0, \"slip_mm\": [17.3, 3.3]}, \"flat_slip_mm\": [13.4, 0.4]}";
@@ -626,7 +636,7 @@ int main(int argc, char** argv) {
                        "LittleDog, Table 5.2 rocks, templates + features, run " + std::to_string(far - t2.begin()), o,
                        *far, table2_course);
   }
-  std::cout << "flat: " << flat.size() << " runs; Table 5.2 (" << o.runs << " runs, held-out rocks):";
+  std::cout << "flat: " << flat.size() << " runs; Table 5.2 (" << o.runs << " runs, " << split_name << " rocks):";
   for (const char* m : methods) {
     int ok = 0;
     for (const Run& r : table2[m]) ok += r.walk.success();

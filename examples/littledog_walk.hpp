@@ -33,6 +33,15 @@ struct WalkParameters {
   double settle = 0.5;             ///< s standing before the start-up
   double trace_every = 0.02;       ///< s between trace samples (figures, the viewer)
   bool swing_in_world = true;      ///< the swing foot tracks its planned world path from the measured body
+  /// The body-pose loop on the stance legs: their inverse kinematics is solved for the planned
+  /// body pose moved by kp e + ki (integral of e), e the planned minus the measured pose
+  /// (position and rotation vector), each part limited to body_limit m / rad. 0, 0: off.
+  /// On the training courses of `motif_littledog_terrains --development` (docs/robots.md)
+  /// kp = 1 took Table 5.3's crossings from 27 to 42 of 90; an integral (ki 1-2 /s) and
+  /// kp 2 did no better on a subset.
+  double body_kp = 1.0, body_ki = 0.0;
+  double body_limit = 0.03;
+  double shin_contact_force = 2.0;  ///< N: a shin pressing the terrain this hard counts as a contact
   void validate() const {
     for (const auto& [name, v] : {std::pair{"max_tilt", max_tilt},
                                   {"stall_seconds", stall_seconds},
@@ -45,6 +54,13 @@ struct WalkParameters {
                                   {"trace_every", trace_every}})
       if (!(v > 0.0) || !std::isfinite(v))
         throw std::invalid_argument(std::string("walk: argument 'params.") + name + "' must be finite and positive");
+    for (const auto& [name, v] : {std::pair{"body_kp", body_kp},
+                                  {"body_ki", body_ki},
+                                  {"body_limit", body_limit},
+                                  {"shin_contact_force", shin_contact_force}})
+      if (!(v >= 0.0) || !std::isfinite(v))
+        throw std::invalid_argument(std::string("walk: argument 'params.") + name +
+                                    "' must be finite and non-negative");
     if (max_steps < 1) throw std::invalid_argument("walk: argument 'params.max_steps' must be at least 1");
   }
 };
@@ -83,6 +99,9 @@ struct WalkResult {
   int recoveries = 0;                     ///< four-leg shifts after an infeasible body plan
   int from_planned_body = 0;              ///< plans made from the planned body (none from the measured)
   int swings_without_chomp = 0;           ///< swings whose CHOMP had an end out of reach (the initial path by IK)
+  int swing_shin_contacts = 0;            ///< swings whose swinging shin touched the terrain
+  int stance_shin_contacts = 0;           ///< swings during which a standing leg's shin did
+  double max_tilt_error = 0.0;            ///< rad, the largest planned-to-measured body rotation in a swing
   long ik_misses = 0;                     ///< control ticks x legs whose target was out of reach (kept)
   double peak_torque = 0.0;
   std::vector<WalkSample> trace;
@@ -173,6 +192,28 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
         ++out.ik_misses;
     }
   };
+  // The body-pose loop (wp.body_kp, wp.body_ki): the pose the stance legs are solved for.
+  Eigen::Matrix<double, 6, 1> body_integral = Eigen::Matrix<double, 6, 1>::Zero();
+  const auto looped = [&](Eigen::Vector3d& p, Eigen::Matrix3d& R) {
+    if (wp.body_kp == 0.0 && wp.body_ki == 0.0) return;
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = p - sim.body_position();
+    const Eigen::AngleAxisd a(R * sim.body_rotation().toRotationMatrix().transpose());
+    e.tail<3>() = a.angle() * a.axis();
+    const auto limited = [&](const Eigen::Vector3d& v) {
+      const double n = v.norm();
+      return n > wp.body_limit ? Eigen::Vector3d(v * (wp.body_limit / n)) : v;
+    };
+    if (wp.body_ki > 0.0) {
+      body_integral += tick * e;
+      body_integral.head<3>() = limited(wp.body_ki * body_integral.head<3>()) / wp.body_ki;
+      body_integral.tail<3>() = limited(wp.body_ki * body_integral.tail<3>()) / wp.body_ki;
+    }
+    const Eigen::Matrix<double, 6, 1> u = wp.body_kp * e + wp.body_ki * body_integral;
+    p += limited(u.head<3>());
+    const Eigen::Vector3d w = limited(u.tail<3>());
+    if (w.norm() > 0.0) R = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * R;
+  };
   double last_trace = -1e9;
   Eigen::Vector2d planned_zmp = Eigen::Vector2d::Constant(NAN);
   const auto record = [&](const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
@@ -207,25 +248,31 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     return nullptr;
   };
 
-  bool have_planned = false;  // a planned body at the last touch-down
+  const char* fall = nullptr;  // how the run fell, once it has
+  bool have_planned = false;   // a planned body at the last touch-down
   Eigen::Vector2d planned_body = Eigen::Vector2d::Zero();
-  // A four-leg shift of the body over the next support triangle's centroid, ending at rest:
-  // the start-up, and the recovery when no body trajectory exists from the state a step left.
+  // A four-leg shift of the body over the next support triangle's in-centre (the point
+  // farthest inside it, where the ZMP margin is largest), ending at rest: the start-up, and
+  // the recovery when no body trajectory exists from the state a step left.
   const auto shift = [&](double seconds) {
     const auto tri = motif::detail::support_without(state.feet, state.next);
-    const Eigen::Vector2d to = (tri[0] + tri[1] + tri[2]) / 3.0;
+    const Eigen::Vector2d to = motif::detail::incentre(tri[0], tri[1], tri[2]);
     const Eigen::Vector3d p0 = sim.body_position();
     const Eigen::Matrix3d R0 = sim.body_rotation().toRotationMatrix();
     stance.fill(true);
     const int n = static_cast<int>(std::lround(seconds / tick));
-    for (int k = 1; k <= n; ++k) {
+    for (int k = 1; k <= n && !fall; ++k) {
       const double s = static_cast<double>(k) / n, blend = s * s * (3.0 - 2.0 * s);
       Eigen::Vector3d p = p0;
       p.head<2>() = (1.0 - blend) * p0.head<2>() + blend * to;
-      stance_ik(state.feet, p, R0, state.next, true);
+      Eigen::Vector3d pc = p;
+      Eigen::Matrix3d Rc = R0;
+      looped(pc, Rc);
+      stance_ik(state.feet, pc, Rc, state.next, true);
       sim.command(target, stance);
       sim.run(tick);
       record(p, R0);
+      fall = fallen();
     }
     state.body = PlanarState{};
     state.body.position = sim.body_position().head<2>();
@@ -233,6 +280,10 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
   };
   state.feet = measured_feet();
   shift(wp.start_shift);
+  if (fall) {
+    out.outcome = fall;
+    return out;
+  }
   if (planner.prepare(map, area, state.feet, goal) != Status::Converged) {
     out.outcome = "no_body_path";
     return out;
@@ -241,7 +292,6 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
   std::array<Eigen::Vector3d, 4> touch_down;
   for (Leg l : robots::all_legs) touch_down[static_cast<std::size_t>(l)] = sim.foot_position(l);
   double progress_x = x_start, progress_t = t_start;
-  const char* fall = nullptr;
   bool recovering = false;
 
   while (out.steps < wp.max_steps) {
@@ -262,6 +312,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       // triangle on four feet and plan again from rest.
       ++out.recoveries;
       shift(wp.recovery_shift);
+      if (fall) break;  // the shift could not stop a fall under way
       recovering = true;
       continue;
     }
@@ -301,6 +352,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     const double dt = plan.chomp.dt;
     const int n = static_cast<int>(std::lround(T / tick));
     out.planned_swings.emplace_back();
+    bool shin_hit = false, stance_shin_hit = false;
     for (int k = 1; k <= n && !fall; ++k) {
       const double t = k * tick;
       planned_zmp = plan.body.trajectory.zmp(t);
@@ -331,7 +383,12 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
         have_swing_q = nearest_leg_solution(dog, first.leg, R.transpose() * (foot - p),
                                             Eigen::Vector3d(target.segment<3>(3 * static_cast<int>(leg))), swing_q);
       }
-      stance_ik(state.feet, p, R, first.leg, false);
+      {
+        Eigen::Vector3d pc = p;
+        Eigen::Matrix3d Rc = R;
+        looped(pc, Rc);
+        stance_ik(state.feet, pc, Rc, first.leg, false);
+      }
       if (have_swing_q && k % 10 == 0)
         out.planned_swings.back().push_back(p + R * dog.foot_position(first.leg, swing_q));
       if (have_swing_q && wp.swing_in_world) {
@@ -348,7 +405,14 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       sim.run(tick);
       record(p, R);
       fall = fallen();
+      shin_hit = shin_hit || sim.shin_contact(first.leg) > wp.shin_contact_force;
+      for (Leg l : robots::all_legs)
+        stance_shin_hit = stance_shin_hit || (l != first.leg && sim.shin_contact(l) > wp.shin_contact_force);
+      out.max_tilt_error = std::max(out.max_tilt_error,
+                                    Eigen::AngleAxisd(sim.body_rotation().toRotationMatrix().transpose() * R).angle());
     }
+    out.swing_shin_contacts += shin_hit;
+    out.stance_shin_contacts += stance_shin_hit;
     planned_zmp.setConstant(NAN);
     if (fall) break;
     // Touch-down: a foot not yet pressing is lowered further, up to touch_down_reach.

@@ -5,6 +5,7 @@
 // learned reward too; the same run twice is bit-identical.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/foothold_model.hpp>
@@ -97,6 +98,36 @@ TEST(LittleDogWalk, TheSameWalkIsBitIdentical) {
   EXPECT_EQ(a.slips, b.slips);
 }
 
+// The root-mean-square angle between the planned and the measured body orientation, and the
+// same for the horizontal position, over a run's trace.
+std::pair<double, double> tracking_errors(const sim::WalkResult& r) {
+  double angle = 0.0, position = 0.0;
+  for (const sim::WalkSample& t : r.trace) {
+    angle += std::pow(t.rotation.angularDistance(t.planned_rotation), 2);
+    position += (t.body - t.planned_body).head<2>().squaredNorm();
+  }
+  const double n = static_cast<double>(r.trace.size());
+  return {std::sqrt(angle / n), std::sqrt(position / n)};
+}
+
+// The body-pose loop on the stance legs (WalkParameters::body_kp): the measured body keeps
+// closer to the plan than with the loop off.
+TEST(LittleDogWalk, TheBodyLoopHoldsThePlannedPose) {
+  const sim::WalkResult on = flat_walk();
+  sim::WalkParameters wp;
+  wp.body_kp = 0.0;
+  const sim::WalkResult off = flat_walk(wp);
+  ASSERT_EQ(on.outcome, "goal");
+  ASSERT_EQ(off.outcome, "goal");
+  const auto [angle_on, position_on] = tracking_errors(on);
+  const auto [angle_off, position_off] = tracking_errors(off);
+  std::printf("rms body error: %.4f rad, %.2f mm with the loop; %.4f rad, %.2f mm without\n", angle_on,
+              1000 * position_on, angle_off, 1000 * position_off);
+  EXPECT_LT(angle_on, 0.8 * angle_off);
+  EXPECT_LT(position_on, 0.8 * position_off);
+  EXPECT_EQ(on.stance_shin_contacts, 0);  // flat ground: no shin touches it
+}
+
 TEST(LittleDogWalk, BadParametersAreNamed) {
   const auto message = [](const sim::WalkParameters& wp) {
     try {
@@ -115,6 +146,12 @@ TEST(LittleDogWalk, BadParametersAreNamed) {
   wp = {};
   wp.max_steps = 0;
   EXPECT_NE(message(wp).find("params.max_steps"), std::string::npos);
+  wp = {};
+  wp.body_kp = -1.0;
+  EXPECT_NE(message(wp).find("params.body_kp"), std::string::npos);
+  wp = {};
+  wp.body_limit = std::nan("");
+  EXPECT_NE(message(wp).find("params.body_limit"), std::string::npos);
 }
 
 }  // namespace

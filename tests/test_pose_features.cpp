@@ -206,4 +206,28 @@ TEST(PoseFeatures, UnreachableAndBadInput) {
   EXPECT_EQ(at("foot_separation"), 25);
 }
 
+// The in-centre is the point farthest inside a triangle: at the in-radius from every edge,
+// and no point of a fine grid over the triangle is farther inside (brute force).
+TEST(PoseFeatures, TheInCentreIsTheDeepestPoint) {
+  motif::Xoshiro256 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector2d a(rng.uniform(), rng.uniform()), b(rng.uniform(), rng.uniform()),
+        c(rng.uniform(), rng.uniform());
+    const double r = motif::detail::inradius(a, b, c);
+    const Eigen::Vector2d i = motif::detail::incentre(a, b, c);
+    EXPECT_NEAR(motif::detail::triangle_margin(i, a, b, c), r, 1e-12);
+    double best = -1.0;
+    for (int u = 0; u <= 200; ++u)
+      for (int v = 0; u + v <= 200; ++v) {
+        const Eigen::Vector2d p = a + (b - a) * (u / 200.0) + (c - a) * (v / 200.0);
+        best = std::max(best, motif::detail::triangle_margin(p, a, b, c));
+      }
+    EXPECT_LE(best, r + 1e-12);
+    EXPECT_GT(best, r - 0.01);
+  }
+  // Degenerate: the centroid, and no division by zero.
+  const Eigen::Vector2d p(1.0, 2.0);
+  EXPECT_EQ(motif::detail::incentre(p, p, p), p);
+}
+
 }  // namespace

@@ -233,6 +233,13 @@ inline double inradius(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const
   return perimeter > 0.0 ? 2.0 * area / perimeter : 0.0;
 }
 
+// Centre of the in-circle of a, b, c: the point farthest inside (the in-radius from every
+// edge); the vertices weighted by the opposite edges' lengths (the centroid if degenerate).
+inline Eigen::Vector2d incentre(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const double la = (c - b).norm(), lb = (c - a).norm(), lc = (b - a).norm(), sum = la + lb + lc;
+  return sum > 0.0 ? Eigen::Vector2d((la * a + lb * b + lc * c) / sum) : Eigen::Vector2d((a + b + c) / 3.0);
+}
+
 // Signed distance from p to the boundary of triangle a, b, c (positive inside).
 inline double triangle_margin(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                               const Eigen::Vector2d& c) {

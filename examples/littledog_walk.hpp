@@ -129,7 +129,12 @@ struct WalkResult {
 ///   narrowed step by step until the dog rolled over (0.88 m on the flat course);
 /// - the body following its fine poses during a swing (chomp.move_body false): CHOMP moving
 ///   the body tilts it 0.3 rad mid-swing on flat ground to lift the swing shin, and the
-///   simulated dog follows that tilt (0.32 rad measured against 0.12 without).
+///   simulated dog follows that tilt (0.32 rad measured against 0.12 without);
+/// - the ZMP margin ramped over 0.1 s either side of a phase switch (the planner's 0.05 s):
+///   from rest after a four-leg recovery, 12 of 12 body QPs met on training courses were
+///   infeasible at 0.05 s and 10 feasible at 0.1 s (one phase alone: 10 of 12 at 0.05 s, so
+///   the switch is what fails); on the training tables Table 5.2's crossings went from 64 to
+///   74 of 105, Table 5.3's stayed at 41-42 of 90.
 /// Measurements in docs/robots.md, "Walking".
 inline QuadrupedPlannerParameters walk_planner_parameters() {
   QuadrupedPlannerParameters p;
@@ -138,6 +143,7 @@ inline QuadrupedPlannerParameters walk_planner_parameters() {
   p.footsteps.stance_weight = 1e5;
   p.fine_pose.yaw_weight = 100.0;
   p.chomp.move_body = false;
+  p.body.transition = 0.1;
   return p;
 }
 
@@ -276,7 +282,10 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     }
     state.body = PlanarState{};
     state.body.position = sim.body_position().head<2>();
-    have_planned = false;
+    // The shift's target is the planned body: a plan that the measured position does not
+    // allow (the body a few mm off, outside the shrunk triangle) is made from it instead.
+    planned_body = to;
+    have_planned = true;
   };
   state.feet = measured_feet();
   shift(wp.start_shift);

@@ -95,7 +95,6 @@ class LittleDogSim {
       foot_site_[i] = id_of(model_.get(), mjOBJ_SITE, (std::string(robots::leg_name(l)) + "_foot").c_str());
       foot_sensor_[i] = id_of(model_.get(), mjOBJ_SENSOR, (std::string(robots::leg_name(l)) + "_foot_force").c_str());
       shin_geom_[i] = id_of(model_.get(), mjOBJ_GEOM, (std::string(robots::leg_name(l)) + "_shin").c_str());
-      foot_geom_[i] = id_of(model_.get(), mjOBJ_GEOM, (std::string(robots::leg_name(l)) + "_foot").c_str());
     }
     target_.setZero();
     feed_forward_.setZero();
@@ -161,9 +160,8 @@ class LittleDogSim {
     return -(r * vec_at(data_->sensordata + model_->sensor_adr[foot_sensor_[i]]));
   }
   double peak_torque() const { return peak_torque_; }
-  /// The normal force (N) of the terrain's contacts on a leg's shin, or on its foot.
+  /// The normal force (N) of the terrain's contacts on a leg's shin.
   double shin_contact(robots::Leg l) const { return contact_normal(shin_geom_[static_cast<std::size_t>(l)]); }
-  double foot_contact(robots::Leg l) const { return contact_normal(foot_geom_[static_cast<std::size_t>(l)]); }
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }
 
@@ -216,7 +214,7 @@ class LittleDogSim {
   DataPtr data_;
   int pd_every_ = 1, ff_every_ = 1, body_ = 0;
   long steps_ = 0;
-  std::array<int, 4> foot_site_{}, foot_sensor_{}, shin_geom_{}, foot_geom_{};
+  std::array<int, 4> foot_site_{}, foot_sensor_{}, shin_geom_{};
   Joints12 target_, feed_forward_;
   std::array<bool, 4> stance_{};
   double peak_torque_ = 0.0;

@@ -110,8 +110,8 @@ std::pair<double, double> tracking_errors(const sim::WalkResult& r) {
   return {std::sqrt(angle / n), std::sqrt(position / n)};
 }
 
-// The body-pose loop on the stance legs (WalkParameters::body_kp): the measured body keeps
-// closer to the plan than with the loop off.
+// The body-pose loop on the stance legs (WalkParameters::body_kp, body_ki): the measured body
+// keeps closer to the plan than with the loop off.
 TEST(LittleDogWalk, TheBodyLoopHoldsThePlannedPose) {
   const sim::WalkResult on = flat_walk();
   sim::WalkParameters wp;
@@ -126,6 +126,15 @@ TEST(LittleDogWalk, TheBodyLoopHoldsThePlannedPose) {
   EXPECT_LT(angle_on, 0.8 * angle_off);
   EXPECT_LT(position_on, 0.8 * position_off);
   EXPECT_EQ(on.stance_shin_contacts, 0);  // flat ground: no shin touches it
+  // The integral part alone (body_ki) pulls the orientation towards the plan too; not the
+  // horizontal position, which moves along the COG plan faster than an integral follows
+  // (1.96 against 1.77 mm measured): one reason the walk uses kp alone.
+  wp.body_ki = 5.0;
+  const sim::WalkResult integral = flat_walk(wp);
+  ASSERT_EQ(integral.outcome, "goal");
+  const auto [angle_i, position_i] = tracking_errors(integral);
+  std::printf("integral alone (ki 5 /s): %.4f rad, %.2f mm\n", angle_i, 1000 * position_i);
+  EXPECT_LT(angle_i, angle_off);
 }
 
 TEST(LittleDogWalk, BadParametersAreNamed) {

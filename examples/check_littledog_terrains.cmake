@@ -1,9 +1,9 @@
 # Runs motif_littledog_terrains at its smallest (one flat run, one Table 5.2 run per method,
-# one rocks trial for Table 5.3) and checks its JSON: every field issue 14 names, the flat
-# baseline walking, and the bad arguments exiting 2.
+# one rocks trial for Table 5.3, every run traced) and checks its JSON: every field issue 14
+# names, the flat baseline walking, the traces, and the bad arguments exiting 2.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} --out ${OUT} --runs 1 --flat-runs 1 --terrains 1 --trials 1 --classes rocks
-                        --models ${MODELS} --swing-durations ${MODELS}/swing_durations.json --threads 2
+                        --models ${MODELS} --swing-durations ${MODELS}/swing_durations.json --threads 2 --traces
                 RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "motif_littledog_terrains failed: ${rc}")
@@ -44,6 +44,26 @@ if(NOT ok EQUAL 1 OR flat LESS 1.9)
 endif()
 foreach(m features_only templates_only templates_features expert hand_tuned)
   string(JSON d GET "${json}" table_5_2 ${m} outcomes 0 detail)  # why a planner stop happened
+  foreach(f stance_shin_contacts max_tilt_error_rad swing_tracking_rms_mm touch_down_error_mm)
+    string(JSON v ERROR_VARIABLE err GET "${json}" table_5_2 ${m} outcomes 0 ${f})
+    if(err)
+      message(FATAL_ERROR "table_5_2.${m}.outcomes[0] lacks ${f}")
+    endif()
+  endforeach()
+endforeach()
+# --traces: every table run's trace, with what the diagnosis reads per sample.
+foreach(run table_5_2_features_only_0 table_5_2_hand_tuned_0 table_5_3_rocks_0_0)
+  if(NOT EXISTS ${OUT}/traces/${run}.json)
+    message(FATAL_ERROR "--traces wrote no ${run}.json")
+  endif()
+endforeach()
+file(READ ${OUT}/traces/table_5_3_rocks_0_0.json run)
+string(JSON outcome GET "${run}" outcome)
+foreach(f t body q planned_body planned_q feet stance shin_force_n planned_zmp pressure_centre)
+  string(JSON v ERROR_VARIABLE err GET "${run}" trace 10 ${f})
+  if(err)
+    message(FATAL_ERROR "traces/table_5_3_rocks_0_0.json: sample 10 lacks ${f}")
+  endif()
 endforeach()
 # Every stance's slip for the histograms, and the two traced runs for the snapshots.
 string(JSON n LENGTH "${json}" flat_baseline slips_all_mm)

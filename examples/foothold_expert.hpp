@@ -25,6 +25,7 @@
 #include <cstring>
 #include <limits>
 #include <motif/core/random.hpp>
+#include <motif/locomotion/foot_contact.hpp>
 #include <motif/locomotion/foothold_scorer.hpp>
 #include <motif/locomotion/pose_features.hpp>
 #include <numbers>
@@ -100,20 +101,7 @@ struct Parameters {
 /// slope, on an edge that the sphere straddles zero (it rests on the top), and in a V the
 /// side it touches first.
 inline Eigen::Vector2d contact_normal_slope(const motif::HeightMap& map, const Eigen::Vector2d& f) {
-  const double res = map.resolution(), r = motif::LittleDog::foot_radius;
-  const int n = static_cast<int>(std::ceil(r / res));
-  double top = -std::numeric_limits<double>::infinity();
-  Eigen::Vector2d at = Eigen::Vector2d::Zero();
-  double lift = r;
-  for (int i = -n; i <= n; ++i)
-    for (int j = -n; j <= n; ++j) {
-      const Eigen::Vector2d d(i * res, j * res);
-      const double d2 = d.squaredNorm();
-      if (d2 > r * r) continue;
-      const double l = std::sqrt(r * r - d2), c = map.height(f + d) + l;
-      if (c > top) top = c, at = d, lift = l;
-    }
-  return -at / std::max(lift, 1e-9);  // from the contact towards the centre, horizontally
+  return motif::foot_contact_slope(map, f, motif::LittleDog::foot_radius);
 }
 
 /// Tangent of the contact's tilt (contact_normal_slope's length).

@@ -33,12 +33,18 @@ struct LittleDogControl {
   double pd_rate = 400.0;  ///< Hz (the seed's joint loop)
   double ff_rate = 100.0;  ///< Hz (the seed's planning-rate feed-forward)
   double gravity = 9.81;   ///< m / s^2, as the model's
+  /// The force distribution's cost of a foot force's part along its contact (the measured
+  /// contact normal; vertical without contact) relative to its part along the normal: above 0
+  /// the least-norm forces lean towards each contact's normal, away from its friction cone's rim.
+  double tangential_weight = 0.0;
   void validate() const {
     for (const auto& [name, v] :
          {std::pair{"kp", kp}, {"kd", kd}, {"pd_rate", pd_rate}, {"ff_rate", ff_rate}, {"gravity", gravity}})
       if (!(v > 0.0) || !std::isfinite(v))
         throw std::invalid_argument(std::string("LittleDogSim: argument 'control.") + name +
                                     "' must be finite and positive");
+    if (!(tangential_weight >= 0.0) || !std::isfinite(tangential_weight))
+      throw std::invalid_argument("LittleDogSim: argument 'control.tangential_weight' must be finite and non-negative");
   }
 };
 
@@ -95,6 +101,7 @@ class LittleDogSim {
       foot_site_[i] = id_of(model_.get(), mjOBJ_SITE, (std::string(robots::leg_name(l)) + "_foot").c_str());
       foot_sensor_[i] = id_of(model_.get(), mjOBJ_SENSOR, (std::string(robots::leg_name(l)) + "_foot_force").c_str());
       shin_geom_[i] = id_of(model_.get(), mjOBJ_GEOM, (std::string(robots::leg_name(l)) + "_shin").c_str());
+      foot_geom_[i] = id_of(model_.get(), mjOBJ_GEOM, (std::string(robots::leg_name(l)) + "_foot").c_str());
     }
     target_.setZero();
     feed_forward_.setZero();
@@ -162,6 +169,21 @@ class LittleDogSim {
   double peak_torque() const { return peak_torque_; }
   /// The normal force (N) of the terrain's contacts on a leg's shin.
   double shin_contact(robots::Leg l) const { return contact_normal(shin_geom_[static_cast<std::size_t>(l)]); }
+  /// The unit normal of the terrain's contacts on a foot (towards the foot; the force-weighted
+  /// mean over its contacts), vertical while it has none.
+  Eigen::Vector3d foot_contact_normal(robots::Leg l) const {
+    const int geom = foot_geom_[static_cast<std::size_t>(l)];
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (int c = 0; c < data_->ncon; ++c) {
+      const mjContact& k = data_->contact[c];
+      if (k.geom1 != geom && k.geom2 != geom) continue;
+      mjtNum f[6];
+      mj_contactForce(model_.get(), data_.get(), c, f);
+      const Eigen::Vector3d frame_x(k.frame[0], k.frame[1], k.frame[2]);  // from geom1 to geom2
+      n += std::abs(f[0]) * (k.geom2 == geom ? frame_x : Eigen::Vector3d(-frame_x));
+    }
+    return n.norm() > 1e-9 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
+  }
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }
 
@@ -177,7 +199,8 @@ class LittleDogSim {
     }
     return sum;
   }
-  // Least-norm forces f (3 per stance foot) with sum f = m g z and sum (p - c) x f = 0,
+  // Forces f (3 per stance foot) with sum f = m g z and sum (p - c) x f = 0 of least
+  // sum f' W f, W = n n' + (1 + tangential_weight)(I - n n') per foot (n its contact normal),
   // then tau = -J' f per stance leg (the foot pushes the ground with -f).
   void update_feed_forward() {
     feed_forward_.setZero();
@@ -185,18 +208,27 @@ class LittleDogSim {
     for (bool s : stance_) n += s;
     if (n < 2) return;
     const Eigen::Vector3d c = vec_at(data_->subtree_com + 3 * body_);
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(6, 3 * n);
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(6, 3 * n), w_inv = Eigen::MatrixXd::Zero(3 * n, 3 * n);
     int k = 0;
     for (robots::Leg l : robots::all_legs) {
       if (!stance_[static_cast<std::size_t>(l)]) continue;
       const Eigen::Vector3d p = foot_position(l) - c;
       a.block<3, 3>(0, 3 * k).setIdentity();
       a.block<3, 3>(3, 3 * k) << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+      if (control_.tangential_weight > 0.0) {
+        const Eigen::Vector3d u = foot_contact_normal(l);
+        const Eigen::Matrix3d nn = u * u.transpose();
+        w_inv.block<3, 3>(3 * k, 3 * k) = nn + (Eigen::Matrix3d::Identity() - nn) / (1.0 + control_.tangential_weight);
+      }
       ++k;
     }
     Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
     b(2) = mj_getTotalmass(model_.get()) * control_.gravity;
-    const Eigen::VectorXd f = a.transpose() * (a * a.transpose()).ldlt().solve(b);
+    // Unweighted, the plain least-norm formula (its rounding, so that the walks of earlier
+    // runs repeat bit for bit).
+    const Eigen::VectorXd f = control_.tangential_weight > 0.0
+                                  ? Eigen::VectorXd(w_inv * a.transpose() * (a * w_inv * a.transpose()).ldlt().solve(b))
+                                  : Eigen::VectorXd(a.transpose() * (a * a.transpose()).ldlt().solve(b));
     Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac(3, model_->nv);
     k = 0;
     for (robots::Leg l : robots::all_legs) {
@@ -214,7 +246,7 @@ class LittleDogSim {
   DataPtr data_;
   int pd_every_ = 1, ff_every_ = 1, body_ = 0;
   long steps_ = 0;
-  std::array<int, 4> foot_site_{}, foot_sensor_{}, shin_geom_{};
+  std::array<int, 4> foot_site_{}, foot_sensor_{}, shin_geom_{}, foot_geom_{};
   Joints12 target_, feed_forward_;
   std::array<bool, 4> stance_{};
   double peak_torque_ = 0.0;

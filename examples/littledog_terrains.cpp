@@ -49,6 +49,7 @@ struct Options {
   std::string model_file = std::string(MOTIF_MUJOCO_MODELS) + "/littledog.xml";
   std::filesystem::path swing_file = "docs/figures/swing_durations.json";
   bool tune_swing = false;
+  bool traces = false;  ///< --traces: every table run's trace into DIR/traces/ (diagnosis)
   /// --development: the same tables on training courses (the held-out seeds minus
   /// held_out_seed_base), for changing the walker without looking at held-out terrain.
   terrains::Split split = terrains::Split::HeldOut;
@@ -60,7 +61,7 @@ struct Options {
   std::cerr << "motif_littledog_terrains: " << why
             << "\nusage: motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR] "
                "[--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3] "
-               "[--swing-durations FILE] [--tune-swing] [--development]\n";
+               "[--swing-durations FILE] [--tune-swing] [--development] [--traces]\n";
   std::exit(2);
 }
 
@@ -94,6 +95,8 @@ Options parse(int argc, char** argv) {
       o.swing_file = value();
     } else if (a == "--development") {
       o.split = terrains::Split::Training;
+    } else if (a == "--traces") {
+      o.traces = true;
     } else if (a == "--tune-swing") {
       o.tune_swing = true;
     } else if (a == "--runs") {
@@ -246,9 +249,11 @@ void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
          << ", \"swings_without_chomp\": " << runs[k].walk.swings_without_chomp
          << ", \"swing_shin_contacts\": " << runs[k].walk.swing_shin_contacts
          << ", \"stance_shin_contacts\": " << runs[k].walk.stance_shin_contacts
-         << ", \"max_tilt_error_rad\": " << runs[k].walk.max_tilt_error << ", \"ik_misses\": " << runs[k].walk.ik_misses
-         << ", \"start\": [" << runs[k].setup.start.x() << ", " << runs[k].setup.start.y()
-         << "], \"friction\": " << runs[k].setup.friction << "}";
+         << ", \"max_tilt_error_rad\": " << runs[k].walk.max_tilt_error
+         << ", \"swing_tracking_rms_mm\": " << 1000.0 * runs[k].walk.swing_tracking_rms
+         << ", \"touch_down_error_mm\": " << 1000.0 * mean(runs[k].walk.touch_down_errors)
+         << ", \"ik_misses\": " << runs[k].walk.ik_misses << ", \"start\": [" << runs[k].setup.start.x() << ", "
+         << runs[k].setup.start.y() << "], \"friction\": " << runs[k].setup.friction << "}";
   json << "]}";
 }
 
@@ -256,7 +261,7 @@ void write_runs_summary(std::ostream& json, const std::vector<Run>& runs) {
 // trace (measured body, rotation and feet, and the planned body), the planned footholds.
 void write_trace(std::ostream& json, const std::string& name, const Run& r, const terrains::Course& course) {
   const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.02);
-  json << "{\"name\": \"" << name << "\", \"outcome\": \"" << r.walk.outcome
+  json << "{\"name\": \"" << name << "\", \"outcome\": \"" << r.walk.outcome << "\", \"detail\": \"" << r.walk.detail
        << "\", \"distance_m\": " << r.walk.distance << ", \"terrain\": {\"origin\": [" << map.origin().x() << ", "
        << map.origin().y() << "], \"resolution\": 0.02, \"heights\": [";
   for (Eigen::Index i = 0; i < map.heights().rows(); ++i) {
@@ -278,12 +283,28 @@ void write_trace(std::ostream& json, const std::string& name, const Run& r, cons
     json << ", \"q\": [" << t.rotation.w() << ", " << t.rotation.x() << ", " << t.rotation.y() << ", " << t.rotation.z()
          << "], \"planned_body\": ";
     v(t.planned_body);
-    json << ", \"feet\": [";
+    json << ", \"planned_q\": [" << t.planned_rotation.w() << ", " << t.planned_rotation.x() << ", "
+         << t.planned_rotation.y() << ", " << t.planned_rotation.z() << "], \"feet\": [";
     for (std::size_t l = 0; l < 4; ++l) {
       if (l) json << ", ";
       v(t.feet[l]);
     }
-    json << "]}";
+    json << "], \"stance\": [";
+    for (std::size_t l = 0; l < 4; ++l) json << (l ? ", " : "") << (t.stance[l] ? "true" : "false");
+    json << "], \"shin_force_n\": [";
+    for (std::size_t l = 0; l < 4; ++l) json << (l ? ", " : "") << t.shin_force[l];
+    // NaN (no swing, no foot pushing) is null in JSON.
+    json << "], \"planned_zmp\": ";
+    if (std::isfinite(t.planned_zmp.x()))
+      json << "[" << t.planned_zmp.x() << ", " << t.planned_zmp.y() << "]";
+    else
+      json << "null";
+    json << ", \"pressure_centre\": ";
+    if (std::isfinite(t.pressure_centre.x()))
+      v(t.pressure_centre);
+    else
+      json << "null";
+    json << "}";
   }
   json << "]}";
 }
@@ -635,6 +656,31 @@ int main(int argc, char** argv) {
     write_viewer_scene(o.out / "viewer_littledog_rocks.json",
                        "LittleDog, Table 5.2 rocks, templates + features, run " + std::to_string(far - t2.begin()), o,
                        *far, table2_course);
+  }
+  if (o.traces) {  // every table run, for diagnosing its failures (the JSON above summarises them)
+    const std::filesystem::path dir = o.out / "traces";
+    std::filesystem::create_directories(dir);
+    const auto write = [&](const std::string& file, const std::string& name, const Run& r,
+                           const terrains::Course& course) {
+      std::ofstream out(dir / file);
+      out.precision(5);
+      write_trace(out, name, r, course);
+      out << "\n";
+    };
+    for (const char* m : methods)
+      for (int k = 0; k < o.runs; ++k)
+        write(std::string("table_5_2_") + m + "_" + std::to_string(k) + ".json",
+              std::string("Table 5.2, ") + m + ", run " + std::to_string(k), table2.at(m)[std::size_t(k)],
+              table2_course);
+    for (auto c : o.classes)
+      for (int t = 0; t < terrains_per_class; ++t) {
+        const terrains::Course course =
+            terrains::make_course(c, c, o.split, seed_base + 5300 + 10 * static_cast<std::uint64_t>(c) + t);
+        for (int k = 0; k < trials; ++k)
+          write("table_5_3_" + terrains::name(c) + "_" + std::to_string(t) + "_" + std::to_string(k) + ".json",
+                "Table 5.3, " + terrains::name(c) + ", terrain " + std::to_string(t) + ", trial " + std::to_string(k),
+                table3.at(terrains::name(c))[std::size_t(trials * t + k)], course);
+      }
   }
   std::cout << "flat: " << flat.size() << " runs; Table 5.2 (" << o.runs << " runs, " << split_name << " rocks):";
   for (const char* m : methods) {

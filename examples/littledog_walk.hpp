@@ -42,6 +42,12 @@ struct WalkParameters {
   double body_kp = 1.0, body_ki = 0.0;
   double body_limit = 0.03;
   double shin_contact_force = 2.0;  ///< N: a shin pressing the terrain this hard counts as a contact
+  /// The swing-foot loop: the swing foot's world target moved by swing_ki (integral of e), e
+  /// the target minus the measured foot, limited to swing_limit m and reset at every lift-off,
+  /// against the joint loop's steady lag under the leg's weight and the body's motion.
+  /// 0: off.
+  double swing_ki = 0.0;
+  double swing_limit = 0.01;
   void validate() const {
     for (const auto& [name, v] : {std::pair{"max_tilt", max_tilt},
                                   {"stall_seconds", stall_seconds},
@@ -57,7 +63,9 @@ struct WalkParameters {
     for (const auto& [name, v] : {std::pair{"body_kp", body_kp},
                                   {"body_ki", body_ki},
                                   {"body_limit", body_limit},
-                                  {"shin_contact_force", shin_contact_force}})
+                                  {"shin_contact_force", shin_contact_force},
+                                  {"swing_ki", swing_ki},
+                                  {"swing_limit", swing_limit}})
       if (!(v >= 0.0) || !std::isfinite(v))
         throw std::invalid_argument(std::string("walk: argument 'params.") + name +
                                     "' must be finite and non-negative");
@@ -80,6 +88,7 @@ struct WalkSample {
   Eigen::Vector2d planned_zmp = Eigen::Vector2d::Constant(NAN);
   Eigen::Vector3d pressure_centre =    ///< the measured feet forces' centre of pressure (the ZMP on
       Eigen::Vector3d::Constant(NAN);  ///< level ground); NaN while no foot pushes
+  std::array<double, 4> shin_force{};  ///< N, each shin's normal contact force on the terrain
 };
 
 struct WalkResult {
@@ -102,7 +111,10 @@ struct WalkResult {
   int swing_shin_contacts = 0;            ///< swings whose swinging shin touched the terrain
   int stance_shin_contacts = 0;           ///< swings during which a standing leg's shin did
   double max_tilt_error = 0.0;            ///< rad, the largest planned-to-measured body rotation in a swing
-  long ik_misses = 0;                     ///< control ticks x legs whose target was out of reach (kept)
+  /// m, the root-mean-square distance of the swing foot from its world target over every swing
+  /// tick (with swing_in_world; the target is the planned path, before the swing-foot loop)
+  double swing_tracking_rms = 0.0;
+  long ik_misses = 0;  ///< control ticks x legs whose target was out of reach (kept)
   double peak_torque = 0.0;
   std::vector<WalkSample> trace;
   std::vector<Eigen::Vector3d> footholds;  ///< planned touch-downs, in order
@@ -241,6 +253,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       moment += fz * (s.feet[i] - Eigen::Vector3d(0.0, 0.0, r_foot));
     }
     if (push > 1e-6) s.pressure_centre = moment / push;
+    for (Leg l : robots::all_legs) s.shin_force[static_cast<std::size_t>(l)] = sim.shin_contact(l);
     s.stance = stance;
     s.planned_zmp = planned_zmp;
     s.qpos.assign(sim.data()->qpos, sim.data()->qpos + sim.model()->nq);
@@ -302,6 +315,8 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
   for (Leg l : robots::all_legs) touch_down[static_cast<std::size_t>(l)] = sim.foot_position(l);
   double progress_x = x_start, progress_t = t_start;
   bool recovering = false;
+  double swing_square_sum = 0.0;
+  long swing_ticks = 0;
 
   while (out.steps < wp.max_steps) {
     state.feet = measured_feet();
@@ -335,7 +350,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
                      robots::leg_name(c.leg) + "): " + std::to_string(c.candidates) + " candidates, " +
                      std::to_string(c.unreachable) + " unreachable, " + std::to_string(c.off_map) + " off the map, " +
                      std::to_string(c.too_thin) + " too thin, " + std::to_string(c.in_collision) + " in collision, " +
-                     std::to_string(c.off_path) + " off the body path";
+                     std::to_string(c.off_path) + " off the body path, " + std::to_string(c.too_steep) + " too steep";
       } else {
         const auto t = motif::detail::support_without(state.feet, state.next);
         out.detail = "no body trajectory after a recovery (first support triangle's in-radius " +
@@ -362,6 +377,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     const int n = static_cast<int>(std::lround(T / tick));
     out.planned_swings.emplace_back();
     bool shin_hit = false, stance_shin_hit = false;
+    Eigen::Vector3d swing_integral = Eigen::Vector3d::Zero();
     for (int k = 1; k <= n && !fall; ++k) {
       const double t = k * tick;
       planned_zmp = plan.body.trajectory.zmp(t);
@@ -403,7 +419,16 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       if (have_swing_q && wp.swing_in_world) {
         // The swing foot's loop: the world point the planned joints give at the planned body,
         // reached from the measured body, so that the body's tracking error does not move it.
-        const Eigen::Vector3d world = p + R * dog.foot_position(first.leg, swing_q);
+        Eigen::Vector3d world = p + R * dog.foot_position(first.leg, swing_q);
+        const Eigen::Vector3d e = world - sim.foot_position(first.leg);
+        swing_square_sum += e.squaredNorm();
+        ++swing_ticks;
+        if (wp.swing_ki > 0.0) {  // the integral kept within swing_limit (anti-windup)
+          swing_integral += tick * e;
+          const double n = wp.swing_ki * swing_integral.norm();
+          if (n > wp.swing_limit) swing_integral *= wp.swing_limit / n;
+          world += wp.swing_ki * swing_integral;
+        }
         const Eigen::Matrix3d Rm = sim.body_rotation().toRotationMatrix();
         Eigen::Vector3d q;
         if (nearest_leg_solution(dog, first.leg, Rm.transpose() * (world - sim.body_position()), swing_q, q))
@@ -475,6 +500,7 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
   out.seconds = sim.time() - t_start;
   out.distance = sim.body_position().x() - x_start;
   out.peak_torque = sim.peak_torque();
+  out.swing_tracking_rms = swing_ticks > 0 ? std::sqrt(swing_square_sum / static_cast<double>(swing_ticks)) : 0.0;
   return out;
 }
 

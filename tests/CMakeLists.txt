@@ -21,7 +21,7 @@ motif_test(test_locomotion test_terrain_templates.cpp test_foothold_ranking.cpp 
 motif_test(test_body_trajectory test_body_trajectory.cpp)
 motif_test(test_swing_trajectory test_swing_trajectory.cpp)
 motif_test(test_body_path test_body_path.cpp)
-motif_test(test_footstep_planner test_footstep_planner.cpp)
+motif_test(test_footstep_planner test_footstep_planner.cpp test_foot_contact.cpp)
 motif_test(test_quadruped_planner test_quadruped_planner.cpp)
 motif_test(test_quadruped_model test_quadruped_model.cpp)
 motif_test(test_swing_chomp test_swing_chomp.cpp)

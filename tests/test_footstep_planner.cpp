@@ -206,6 +206,53 @@ TEST(FootstepPlanner, StanceWeightHoldsTheFootprint) {
   }
 }
 
+// The contact-tilt filter (params.max_contact_tilt): on rocks every chosen foothold rests on a
+// contact within the bound, candidates are dropped for it, and each step is still the argmax
+// of the rest (the hand-tuned reward's own choices here are flat: the filter removes only
+// candidates it would not have taken); at infinity the plan is the unfiltered one.
+TEST(FootstepPlanner, ContactTiltFilterDropsSteepFootholds) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  const motif::HeightMap map = rough_map();
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
+  motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
+  motif::FootstepParameters p;
+  p.steps = 8;
+  const auto plain = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+  p.max_contact_tilt = std::numeric_limits<double>::infinity();
+  const auto same = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+  ASSERT_EQ(plain.steps.size(), same.steps.size());
+  for (std::size_t k = 0; k < plain.steps.size(); ++k) EXPECT_EQ(plain.steps[k].foothold, same.steps[k].foothold);
+  p.max_contact_tilt = 0.2;
+  const auto filtered = motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+  ASSERT_EQ(filtered.status, motif::Status::Converged);
+  int dropped = 0;
+  double steepest_plain = 0.0;
+  for (const auto& st : plain.steps)
+    steepest_plain = std::max(steepest_plain, motif::foot_contact_tilt(map, st.foothold.head<2>(), dog.foot_radius));
+  motif::FootSet now = feet;
+  for (const auto& st : filtered.steps) {
+    EXPECT_LE(motif::foot_contact_tilt(map, st.foothold.head<2>(), dog.foot_radius), 0.2);
+    dropped += st.too_steep;
+    // The best-rewarded clear candidate among those within the bound.
+    const auto set = motif::foothold_candidates(dog, map, now, st.leg, 0.0, scorer.scales(), scorer.library());
+    double best = -std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < static_cast<Index>(set.positions.size()); ++i) {
+      if (motif::foot_contact_tilt(map, set.positions[std::size_t(i)].head<2>(), dog.foot_radius) > 0.2) continue;
+      const auto& pose = set.poses[std::size_t(i)];
+      const Eigen::Vector3d q = pose.joints.segment<3>(3 * static_cast<Index>(st.leg));
+      if (motif::leg_terrain_clearance(dog, map, st.leg, pose.position, pose.rotation(), q, 0.005) <
+          p.min_leg_clearance)
+        continue;
+      best = std::max(best, set.features.row(i).dot(scorer.weights(st.leg)));
+    }
+    EXPECT_DOUBLE_EQ(st.reward, best);
+    now[static_cast<std::size_t>(st.leg)] = st.foothold;
+  }
+  std::printf("steepest unfiltered foothold: tan %.3f; %d candidates dropped over %zu steps\n", steepest_plain, dropped,
+              filtered.steps.size());
+  EXPECT_GT(dropped, 0);
+}
+
 TEST(FootstepPlanner, BadInputNamesTheArgument) {
   const motif::LittleDog dog = motif::robots::littledog();
   const motif::HeightMap map = rough_map();
@@ -223,6 +270,12 @@ TEST(FootstepPlanner, BadInputNamesTheArgument) {
   EXPECT_NE(message([&] {
               motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
             }).find("params.min_leg_clearance"),
+            std::string::npos);
+  p = {};
+  p.max_contact_tilt = 0.0;
+  EXPECT_NE(message([&] {
+              motif::plan_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, nullptr, nullptr, p);
+            }).find("params.max_contact_tilt"),
             std::string::npos);
   p = {};
   p.stance_weight = -1.0;

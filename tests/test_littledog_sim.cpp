@@ -67,6 +67,64 @@ TEST(LittleDogSim, StandsStillForTenSecondsWithinTwoMillimetres) {
               s.body_position().z(), s.peak_torque());
 }
 
+// Standing in a V-shaped valley (two boards tilted 20 degrees about x, meeting under the body):
+// the least-norm force distribution asks each foot for a vertical force, a third of it along
+// the tilted contact (sin 20 = 0.34); weighting the forces along each contact
+// (control.tangential_weight) leans them towards their contact normals, which here can
+// carry the weight together (the horizontal parts cancel).
+double tangential_share_in_a_valley(double tangential_weight) {
+  constexpr double tilt = 20.0 * 3.14159265358979 / 180.0;
+  motif::TerrainScene scene;
+  for (double side : {1.0, -1.0}) {
+    motif::TerrainBox b;
+    b.half_extents = Eigen::Vector3d(0.5, 0.25, 0.05);
+    b.rotation = Eigen::AngleAxisd(side * tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    // The box's top face passes through the line y = 0, z = 0.
+    b.centre = b.rotation * Eigen::Vector3d(0.0, side * 0.25, -0.05);
+    scene.boxes.push_back(b);
+  }
+  sim::LittleDogControl c;
+  c.tangential_weight = tangential_weight;
+  sim::LittleDogSim s(model_file, scene, area, c);
+  const LittleDog dog = motif::robots::littledog();
+  Eigen::Vector3d body(0.0, 0.0, 0.0);
+  std::array<Eigen::Vector3d, 4> feet;
+  for (Leg l : motif::robots::all_legs) {
+    Eigen::Vector3d f = dog.foot_position(l, dog.stance(l));
+    // The sphere touching the tilted plane: its centre r above it along the normal.
+    f.z() = std::abs(f.y()) * std::tan(tilt) + LittleDog::foot_radius / std::cos(tilt);
+    feet[static_cast<std::size_t>(l)] = f;
+    body.z() += f.z() / 4.0;
+  }
+  body.z() += LittleDog::nominal_height + 0.001;
+  sim::Joints12 q = stance();
+  for (Leg l : motif::robots::all_legs) {
+    Eigen::Vector3d qi;
+    EXPECT_TRUE(
+        motif::robots::nearest_leg_solution(dog, l, feet[static_cast<std::size_t>(l)] - body, dog.stance(l), qi));
+    q.segment<3>(3 * static_cast<int>(l)) = qi;
+  }
+  s.reset(body, Eigen::Quaterniond::Identity(), q);
+  s.command(q, {true, true, true, true});
+  s.run(1.0);
+  double tangential = 0.0, total = 0.0;
+  for (Leg l : motif::robots::all_legs) {
+    const Eigen::Vector3d f = s.foot_force(l), n = s.foot_contact_normal(l);
+    EXPECT_NEAR(n.z(), std::cos(tilt), 0.01);  // the boards' normals
+    tangential += (f - f.dot(n) * n).norm();
+    total += f.norm();
+  }
+  EXPECT_LT((s.body_position() - body).norm(), 0.01);  // still standing
+  return tangential / total;
+}
+
+TEST(LittleDogSim, WeightingTangentialForcesLeansTheFeetOnTheirNormals) {
+  const double plain = tangential_share_in_a_valley(0.0), weighted = tangential_share_in_a_valley(10.0);
+  std::printf("tangential share of the foot forces in a 20 degree valley: %.3f plain, %.3f weighted\n", plain,
+              weighted);
+  EXPECT_LT(weighted, 0.5 * plain);
+}
+
 TEST(LittleDogSim, TheSameRunIsBitIdentical) {
   sim::LittleDogSim a = standing(), b = standing();
   a.run(0.5);
@@ -88,6 +146,10 @@ TEST(LittleDogSim, BadInputIsNamed) {
   sim::LittleDogControl c;
   c.kp = -1.0;
   EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.kp"), std::string::npos);
+  c = {};
+  c.tangential_weight = -1.0;
+  EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.tangential_weight"),
+            std::string::npos);
   c = {};
   c.pd_rate = 300.0;  // 2000 Hz steps do not divide into 300 Hz
   EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.pd_rate"),

@@ -137,6 +137,24 @@ TEST(LittleDogWalk, TheBodyLoopHoldsThePlannedPose) {
   EXPECT_LT(angle_i, angle_off);
 }
 
+// The swing-foot loop (WalkParameters::swing_ki): the swing foot keeps closer to its world
+// target than with the loop off, and lands nearer its foothold (measured: 6.3 against 13.0 mm
+// rms, 1.0 against 2.3 mm at touch-down).
+TEST(LittleDogWalk, TheSwingFootLoopReducesTheSwingFootsLag) {
+  const sim::WalkResult off = flat_walk();
+  sim::WalkParameters wp;
+  wp.swing_ki = 80.0;
+  const sim::WalkResult on = flat_walk(wp);
+  ASSERT_EQ(off.outcome, "goal");
+  ASSERT_EQ(on.outcome, "goal");
+  std::printf("swing foot rms %.2f mm with the loop, %.2f without; touch-down %.2f against %.2f mm\n",
+              1000 * on.swing_tracking_rms, 1000 * off.swing_tracking_rms, 1000 * mean(on.touch_down_errors),
+              1000 * mean(off.touch_down_errors));
+  EXPECT_GT(off.swing_tracking_rms, 0.0);
+  EXPECT_LT(on.swing_tracking_rms, 0.7 * off.swing_tracking_rms);
+  EXPECT_LT(mean(on.touch_down_errors), 0.7 * mean(off.touch_down_errors));
+}
+
 TEST(LittleDogWalk, BadParametersAreNamed) {
   const auto message = [](const sim::WalkParameters& wp) {
     try {
@@ -161,6 +179,9 @@ TEST(LittleDogWalk, BadParametersAreNamed) {
   wp = {};
   wp.body_limit = std::nan("");
   EXPECT_NE(message(wp).find("params.body_limit"), std::string::npos);
+  wp = {};
+  wp.swing_ki = -1.0;
+  EXPECT_NE(message(wp).find("params.swing_ki"), std::string::npos);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
 #include "motif/locomotion/body_path.hpp"
+#include "motif/locomotion/foot_contact.hpp"
 #include "motif/locomotion/foothold_features.hpp"
 #include "motif/locomotion/foothold_scorer.hpp"
 #include "motif/locomotion/leg_clearance.hpp"
@@ -70,6 +71,10 @@ struct FootstepParameters {
   /// resolution by default): the swing could not end there collision-free, nor the next one
   /// start. -infinity: no check.
   double min_leg_clearance = -0.001;
+  /// A candidate is dropped when the foot sphere set down there rests on a contact tilted
+  /// more than this (tangent, foot_contact.hpp): beyond the friction coefficient a vertical
+  /// load slides it, as on a rock's rim. Infinity: no check, the seed's planner.
+  double max_contact_tilt = std::numeric_limits<double>::infinity();
 
   void validate(std::string_view where) const {
     detail::require_at_least(where, "params.steps", steps, 1);
@@ -79,6 +84,9 @@ struct FootstepParameters {
     detail::require_non_negative(where, "params.stance_weight", stance_weight);
     detail::require_non_negative(where, "params.stance_free_along", stance_free_along);
     detail::require_non_negative(where, "params.min_inradius", min_inradius);
+    if (!(max_contact_tilt > 0.0))
+      detail::fail_argument(where, "params.max_contact_tilt",
+                            "must be positive (or infinity), got " + detail::describe(max_contact_tilt));
     if (std::isnan(min_leg_clearance) || min_leg_clearance > 0.01)
       detail::fail_argument(where, "params.min_leg_clearance",
                             "must be at most 0.01 m (or -infinity), got " + detail::describe(min_leg_clearance));
@@ -94,6 +102,7 @@ struct PlannedStep {
   int candidates = 0, unreachable = 0, off_map = 0, too_thin = 0;  ///< too_thin: dropped by params.min_inradius
   int in_collision = 0;  ///< better-scored candidates dropped by params.min_leg_clearance
   int off_path = 0;      ///< candidates whose body position is off the body path's reachable cells
+  int too_steep = 0;     ///< candidates dropped by params.max_contact_tilt
 };
 
 namespace detail {
@@ -151,7 +160,7 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
         previous->steps[static_cast<std::size_t>(k + 1)].leg == leg)
       before = &previous->steps[static_cast<std::size_t>(k + 1)].foothold;
     const double value_now = path ? path->value(feet_centroid(now)) : 0.0;
-    int thin = 0, off_path = 0;
+    int thin = 0, off_path = 0, steep = 0;
     struct Scored {
       double score, reward;
       Index i;
@@ -167,6 +176,11 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
                               heading};
       FootSet after = now;
       after[li] = set.positions[static_cast<std::size_t>(i)];
+      if (params.max_contact_tilt < std::numeric_limits<double>::infinity() &&
+          foot_contact_tilt(map, after[li].head<2>(), Robot::foot_radius) > params.max_contact_tilt) {
+        ++steep;
+        continue;
+      }
       if (params.min_inradius > 0.0) {
         const auto t = detail::support_without(after, next_in_gait(leg));
         if (detail::inradius(t[0], t[1], t[2]) < params.min_inradius) {
@@ -217,6 +231,7 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
     step.too_thin = thin;
     step.in_collision = colliding;
     step.off_path = off_path;
+    step.too_steep = steep;
     if (best < 0) {
       plan.status = Status::Infeasible;
       plan.failed = step;

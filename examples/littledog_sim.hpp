@@ -36,6 +36,8 @@ struct LittleDogControl {
   /// The force distribution's cost of a foot force's part along its contact (the measured
   /// contact normal; vertical without contact) relative to its part along the normal: above 0
   /// the least-norm forces lean towards each contact's normal, away from its friction cone's rim.
+  /// 0 (the walk's): at 10 the training tables moved by no more than rounding does
+  /// (docs/robots.md, "Walking").
   double tangential_weight = 0.0;
   void validate() const {
     for (const auto& [name, v] :

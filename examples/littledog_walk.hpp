@@ -45,7 +45,9 @@ struct WalkParameters {
   /// The swing-foot loop: the swing foot's world target moved by swing_ki (integral of e), e
   /// the target minus the measured foot, limited to swing_limit m and reset at every lift-off,
   /// against the joint loop's steady lag under the leg's weight and the body's motion.
-  /// 0: off.
+  /// 0: off. On the flat course ki 80 halves the swing foot's lag; on the training courses it
+  /// took Table 5.2 from 74 to 57 of 105 crossings (Table 5.3: 41 to 48 of 90), so it stays off
+  /// (docs/robots.md, "Walking").
   double swing_ki = 0.0;
   double swing_limit = 0.01;
   void validate() const {

@@ -176,29 +176,30 @@ class LittleDogSim {
   Eigen::Vector3d foot_contact_normal(robots::Leg l) const {
     const int geom = foot_geom_[static_cast<std::size_t>(l)];
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    for (int c = 0; c < data_->ncon; ++c) {
-      const mjContact& k = data_->contact[c];
-      if (k.geom1 != geom && k.geom2 != geom) continue;
-      mjtNum f[6];
-      mj_contactForce(model_.get(), data_.get(), c, f);
+    for_contacts(geom, [&](const mjContact& k, double normal_force) {
       const Eigen::Vector3d frame_x(k.frame[0], k.frame[1], k.frame[2]);  // from geom1 to geom2
-      n += std::abs(f[0]) * (k.geom2 == geom ? frame_x : Eigen::Vector3d(-frame_x));
-    }
+      n += normal_force * (k.geom2 == geom ? frame_x : Eigen::Vector3d(-frame_x));
+    });
     return n.norm() > 1e-9 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
   }
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }
 
  private:
-  double contact_normal(int geom) const {
-    double sum = 0.0;
+  // visit(contact, |normal force|) for each of the terrain's contacts on `geom`.
+  template <class Visit>
+  void for_contacts(int geom, Visit&& visit) const {
     for (int c = 0; c < data_->ncon; ++c) {
       const mjContact& k = data_->contact[c];
       if (k.geom1 != geom && k.geom2 != geom) continue;
       mjtNum f[6];
       mj_contactForce(model_.get(), data_.get(), c, f);
-      sum += std::abs(f[0]);
+      visit(k, std::abs(f[0]));
     }
+  }
+  double contact_normal(int geom) const {
+    double sum = 0.0;
+    for_contacts(geom, [&](const mjContact&, double normal_force) { sum += normal_force; });
     return sum;
   }
   // Forces f (3 per stance foot) with sum f = m g z and sum (p - c) x f = 0 of least
@@ -210,14 +211,16 @@ class LittleDogSim {
     for (bool s : stance_) n += s;
     if (n < 2) return;
     const Eigen::Vector3d c = vec_at(data_->subtree_com + 3 * body_);
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(6, 3 * n), w_inv = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+    const bool weighted = control_.tangential_weight > 0.0;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(6, 3 * n), w_inv;
+    if (weighted) w_inv = Eigen::MatrixXd::Zero(3 * n, 3 * n);
     int k = 0;
     for (robots::Leg l : robots::all_legs) {
       if (!stance_[static_cast<std::size_t>(l)]) continue;
       const Eigen::Vector3d p = foot_position(l) - c;
       a.block<3, 3>(0, 3 * k).setIdentity();
       a.block<3, 3>(3, 3 * k) << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
-      if (control_.tangential_weight > 0.0) {
+      if (weighted) {
         const Eigen::Vector3d u = foot_contact_normal(l);
         const Eigen::Matrix3d nn = u * u.transpose();
         w_inv.block<3, 3>(3 * k, 3 * k) = nn + (Eigen::Matrix3d::Identity() - nn) / (1.0 + control_.tangential_weight);
@@ -228,7 +231,7 @@ class LittleDogSim {
     b(2) = mj_getTotalmass(model_.get()) * control_.gravity;
     // Unweighted, the plain least-norm formula (its rounding, so that the walks of earlier
     // runs repeat bit for bit).
-    const Eigen::VectorXd f = control_.tangential_weight > 0.0
+    const Eigen::VectorXd f = weighted
                                   ? Eigen::VectorXd(w_inv * a.transpose() * (a * w_inv * a.transpose()).ldlt().solve(b))
                                   : Eigen::VectorXd(a.transpose() * (a * a.transpose()).ldlt().solve(b));
     Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac(3, model_->nv);

@@ -2,9 +2,13 @@
 // cost maps), Figs 3.4-3.5 (noise adaptation on MAZE) and Fig 3.6 (number of rollouts).
 //
 //   motif_stomp_2d [--out DIR] [--runs R] [--threads T] [--smoothness velocity|acceleration]
+//                  [--variant original|plain]
 //
-// The seed's text puts the control cost on squared velocities (the default); the original
-// code sampled with an acceleration-based R, which --smoothness acceleration selects.
+// The seed's text puts the control cost on squared velocities (the default); an acceleration
+// R, which the original code used later, is --smoothness acceleration. --variant original (the
+// default) runs STOMP as the authors' code of the seed's 2-D experiments did (usc-clmc stomp,
+// June 2012): rollouts evaluated at theta + M eps, the noiseless mean among the rollouts,
+// sigma_min 0.01. --variant plain evaluates theta + eps, without the mean (docs/stomp.md).
 //
 // Writes DIR/stomp_2d.json (the summary the issue asks for) and DIR/stomp_2d_curves.json
 // (full curves, trajectories and map rasters for examples/plot_stomp_2d.py).
@@ -27,6 +31,7 @@ namespace {
 using Traj = motif::Trajectory<2>;
 
 bool g_acceleration = false;  // set once from the command line, before any run
+bool g_original = true;       // --variant original (default) or plain
 
 motif::Problem<2> seed_problem() {
   motif::Problem<2> p;
@@ -40,14 +45,38 @@ motif::Problem<2> seed_problem() {
   return p;
 }
 
-motif::StompParameters seed_stomp(double sigma0, bool adapt, int rollouts) {
+motif::StompParameters seed_stomp(double sigma0, bool adapt, int rollouts, bool original = g_original) {
   motif::StompParameters sp;
   sp.rollouts = rollouts;
   sp.sigma0 = sigma0;
   sp.max_iterations = 500;
   sp.noise_update = adapt ? motif::NoiseUpdate::Adaptive : motif::NoiseUpdate::GeometricDecay;
   sp.decay = 1.0;  // without adaptation the seed keeps sigma fixed (Fig 3.4a)
+  if (original) {  // stomp/src/policy_improvement.cpp of the seed's 2-D experiments
+    sp.evaluate_projected = true;
+    sp.include_mean = true;
+    sp.min_sigma = 0.01;
+  }
   return sp;
+}
+
+// How deep the path x enters an ellipse: over 20 points per segment, the largest distance
+// from a point inside to the rim along the ray from the ellipse's centre (an upper bound of
+// its distance to the rim). 0 when collision-free. On the smooth maps the cost 1 - d2 has
+// zero slope at the rim, so an optimum sits a hair inside (docs/stomp.md): this says by how
+// much.
+double penetration(const motif::CostMap2D& map, const Traj& x) {
+  double worst = 0.0;
+  for (Eigen::Index t = 1; t < x.cols(); ++t)
+    for (int s = 0; s <= 20; ++s) {
+      const double a = s / 20.0;
+      const Eigen::Vector2d p = (1.0 - a) * x.col(t - 1) + a * x.col(t);
+      for (const auto& e : map.ellipses()) {
+        const double d2 = e.normalised_distance_sq(p);
+        if (d2 < 1.0) worst = std::max(worst, (p - e.center).norm() * (1.0 / std::sqrt(std::max(d2, 1e-300)) - 1.0));
+      }
+    }
+  return worst;
 }
 
 // Map-cost part of a trajectory: the line integral of the map along it.
@@ -74,18 +103,67 @@ std::string json_traj(const Traj& x) {
   return "[" + json_array(xs) + "," + json_array(ys) + "]";
 }
 
+// Free cells of a grid at 1/200 resolution, 4-connected from start to goal: whether a
+// collision-free path exists at all (a blocked map says nothing about STOMP).
+bool solvable(const motif::CostMap2D& map) {
+  constexpr int n = 200;
+  auto free_cell = [&](int i, int j) {
+    const Eigen::Vector2d p((i + 0.5) / n, (j + 0.5) / n);
+    for (const auto& e : map.ellipses())
+      if (e.normalised_distance_sq(p) < 1.05) return false;  // a small margin around each
+    return true;
+  };
+  std::vector<char> seen(n * n, 0);
+  std::vector<int> queue{0};
+  seen[0] = free_cell(0, 0);
+  if (!seen[0]) return false;
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const int i = queue[q] % n, j = queue[q] / n;
+    if (i == n - 1 && j == n - 1) return true;
+    const int di[] = {1, -1, 0, 0}, dj[] = {0, 0, 1, -1};
+    for (int d = 0; d < 4; ++d) {
+      const int a = i + di[d], b = j + dj[d];
+      if (a < 0 || b < 0 || a >= n || b >= n || seen[b * n + a] || !free_cell(a, b)) continue;
+      seen[b * n + a] = 1;
+      queue.push_back(b * n + a);
+    }
+  }
+  return false;
+}
+
+// `count` random smooth maps from seeds 1000, 1001, ...: 1-3 ellipses (centres in
+// [0.15, 0.85]^2, semi-axes 0.05-0.3), kept when the straight line from start to goal enters
+// one and a collision-free path exists.
+std::vector<motif::CostMap2D> held_out_maps(int count) {
+  std::vector<motif::CostMap2D> maps;
+  for (std::uint64_t seed = 1000; static_cast<int>(maps.size()) < count; ++seed) {
+    motif::Xoshiro256 gen(seed);
+    auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * gen.uniform(); };
+    std::vector<motif::Ellipse> es(1 + static_cast<std::size_t>(gen.uniform() * 3.0) % 3);
+    for (auto& e : es) {
+      e.center = Eigen::Vector2d(uniform(0.15, 0.85), uniform(0.15, 0.85));
+      e.radii = Eigen::Vector2d(uniform(0.05, 0.3), uniform(0.05, 0.3));
+    }
+    motif::CostMap2D map(es, false);
+    const Traj line = seed_problem().minimum_control();
+    if (!motif::PathCost2D(map).collision_free(line) && solvable(map)) maps.push_back(std::move(map));
+  }
+  return maps;
+}
+
 struct Curves {
   std::vector<double> mean, sd;  // over runs, per iteration 0..500
   std::vector<double> sigma_mean;
   int collision_free = 0, runs = 0;
+  int within_1mm = 0;  // runs whose path enters no ellipse deeper than 1 mm
 };
 
 // R runs of STOMP on `map` with seeds 0..R-1, in parallel over runs.
-Curves run_many(motif::ThreadPool& pool, const std::string& map, const motif::StompParameters& sp, int runs) {
+Curves run_many(motif::ThreadPool& pool, const motif::CostMap2D& map, const motif::StompParameters& sp, int runs) {
   const auto problem = seed_problem();
-  const motif::PathCost2D cost(motif::CostMap2D::named(map));
+  const motif::PathCost2D cost(map);
   std::vector<std::vector<double>> costs(static_cast<std::size_t>(runs)), sigmas(costs.size());
-  std::vector<int> free(costs.size(), 0);
+  std::vector<int> free(costs.size(), 0), shallow(costs.size(), 0);
   pool.parallel_for(costs.size(), [&](std::size_t r, std::size_t) {
     motif::Stomp<2, motif::PathCost2D> stomp(problem, cost, sp);
     const auto result = stomp.solve(problem.minimum_control(), r);
@@ -93,6 +171,7 @@ Curves run_many(motif::ThreadPool& pool, const std::string& map, const motif::St
     for (const auto& s : result.sigma_history) sigmas[r].push_back(s.mean());
     sigmas[r].push_back(stomp.sigma().mean());
     free[r] = cost.collision_free(result.trajectory);
+    shallow[r] = penetration(map, result.trajectory) <= 1e-3;
   });
   Curves c;
   c.runs = runs;
@@ -102,6 +181,7 @@ Curves run_many(motif::ThreadPool& pool, const std::string& map, const motif::St
   c.sigma_mean.assign(len, 0.0);
   for (std::size_t r = 0; r < costs.size(); ++r) {
     c.collision_free += free[r];
+    c.within_1mm += shallow[r];
     for (std::size_t i = 0; i < len; ++i) {
       c.mean[i] += costs[r][i] / runs;
       c.sigma_mean[i] += sigmas[r][i] / runs;
@@ -139,12 +219,15 @@ int main(int argc, char** argv) {
       runs = std::atoi(argv[++i]);
     else if (a == "--threads" && i + 1 < argc)
       threads = std::atoi(argv[++i]);
+    else if (a == "--variant" && i + 1 < argc &&
+             (std::string(argv[i + 1]) == "original" || std::string(argv[i + 1]) == "plain"))
+      g_original = std::string(argv[++i]) == "original";
     else if (a == "--smoothness" && i + 1 < argc &&
              (std::string(argv[i + 1]) == "velocity" || std::string(argv[i + 1]) == "acceleration"))
       g_acceleration = std::string(argv[++i]) == "acceleration";
     else {
       std::cerr << "usage: motif_stomp_2d [--out DIR] [--runs R] [--threads T] "
-                   "[--smoothness velocity|acceleration]\n";
+                   "[--smoothness velocity|acceleration] [--variant original|plain]\n";
       return 2;
     }
   }
@@ -159,7 +242,8 @@ int main(int argc, char** argv) {
 
   std::ostringstream summary, curves;
   summary << std::setprecision(6) << "{\n  \"runs\": " << runs << ",\n  \"smoothness\": \""
-          << (g_acceleration ? "acceleration" : "velocity") << "\",\n  \"fig3_3\": [\n";
+          << (g_acceleration ? "acceleration" : "velocity") << "\",\n  \"variant\": \""
+          << (g_original ? "original" : "plain") << "\",\n  \"fig3_3\": [\n";
   curves << std::setprecision(6) << "{\n  \"maps\": {\n";
 
   // Fig 3.3: one run (seed 0) of each method on each map, as drawn in the seed; plus STOMP's
@@ -180,25 +264,25 @@ int main(int argc, char** argv) {
     cp.max_iterations = 500;
     motif::Chomp<2, motif::PathCost2D> chomp(problem, cost, cp);
     const auto rc = chomp.solve(problem.minimum_control());
-    const Curves many = run_many(pool, name, seed_stomp(1.0, true, 50), runs);
+    const Curves many = run_many(pool, motif::CostMap2D::named(name), seed_stomp(1.0, true, 50), runs);
     // Ablation: how the probability scaling of eq 3.23, and rollout reuse (not used in the
     // seed's 2-D runs), change the outcome.
     const int ablation_runs = std::min(runs, 20);
-    for (int v = 0; v < 4; ++v) {
-      auto sp = seed_stomp(1.0, true, 50);
-      sp.scaling = v >= 2 ? motif::ProbabilityScaling::Global : motif::ProbabilityScaling::PerTimestep;
-      sp.weight_by_cost_spread = v == 0;
-      sp.reused_rollouts = v == 3 ? 10 : 0;
-      const Curves c = run_many(pool, name, sp, ablation_runs);
-      const char* label = v == 0   ? "per-timestep+spread"
-                          : v == 1 ? "per-timestep"
-                          : v == 2 ? "global"
-                                   : "global+reuse10";
-      ablation << (ablation.tellp() > 0 ? ",\n" : "") << "    {\"map\": \"" << name << "\", \"scaling\": \"" << label
-               << "\", \"collision_free_runs\": " << c.collision_free << ", \"runs\": " << ablation_runs
-               << ", \"cost_500_mean\": " << c.mean.back() << "}";
-      ablation_table << "  " << std::setw(15) << name << std::setw(22) << label << " " << c.collision_free << "/"
-                     << ablation_runs << "   mean cost " << c.mean.back() << "\n";
+    for (int v = 0; v < 5; ++v) {
+      auto sp = seed_stomp(1.0, true, 50, v >= 3);  // v >= 3: as the authors' code
+      sp.scaling = v == 0 ? motif::ProbabilityScaling::PerTimestep : motif::ProbabilityScaling::Global;
+      sp.reused_rollouts = v == 2 || v == 4 ? 10 : 0;
+      const Curves c = run_many(pool, motif::CostMap2D::named(name), sp, ablation_runs);
+      const char* label = v == 0   ? "plain per-timestep+spread"
+                          : v == 1 ? "plain global"
+                          : v == 2 ? "plain global+reuse10"
+                          : v == 3 ? "original"
+                                   : "original+reuse10";
+      ablation << (ablation.tellp() > 0 ? ",\n" : "") << "    {\"map\": \"" << name << "\", \"variant\": \"" << label
+               << "\", \"collision_free_runs\": " << c.collision_free << ", \"within_1mm_runs\": " << c.within_1mm
+               << ", \"runs\": " << ablation_runs << ", \"cost_500_mean\": " << c.mean.back() << "}";
+      ablation_table << "  " << std::setw(15) << name << std::setw(27) << label << " " << c.collision_free << "/"
+                     << ablation_runs << " (within 1 mm " << c.within_1mm << ")   mean cost " << c.mean.back() << "\n";
     }
 
     for (int method = 0; method < 2; ++method) {
@@ -208,12 +292,14 @@ int main(int argc, char** argv) {
               << (method == 0 ? "STOMP" : "CHOMP") << "\", \"final_cost\": " << r.cost
               << ", \"obstacle_cost\": " << obstacle_cost(cost, r.trajectory)
               << ", \"collision_free\": " << (free ? "true" : "false");
-      if (method == 0) summary << ", \"collision_free_runs\": " << many.collision_free << ", \"runs\": " << runs;
+      if (method == 0)
+        summary << ", \"collision_free_runs\": " << many.collision_free << ", \"within_1mm_runs\": " << many.within_1mm
+                << ", \"runs\": " << runs;
       summary << "}";
       first_record = false;
       std::cout << std::setw(15) << name << std::setw(8) << (method == 0 ? "STOMP" : "CHOMP") << std::setw(12) << r.cost
                 << std::setw(14) << obstacle_cost(cost, r.trajectory) << std::setw(15) << (free ? "yes" : "no");
-      if (method == 0) std::cout << many.collision_free << "/" << runs;
+      if (method == 0) std::cout << many.collision_free << "/" << runs << " (within 1 mm " << many.within_1mm << ")";
       std::cout << "\n";
     }
     // Raster of the map for the figure.
@@ -228,8 +314,35 @@ int main(int argc, char** argv) {
   }
   summary << "\n  ],\n  \"fig3_3_scaling\": [\n" << ablation.str() << "\n  ],\n";
   curves << "\n  },\n";
-  std::cout << "\nProbability scaling (eq 3.23) and rollout reuse on each map: STOMP collision-free runs\n"
+  std::cout << "\nVariants (evaluation point, probability scaling of eq 3.23, reuse) on each map: STOMP "
+               "collision-free runs\n"
             << ablation_table.str();
+
+  // Held out: random ellipse maps that block the straight line, never used to choose
+  // anything. STOMP's rate there must move with MAZE's (issue 15).
+  const auto held_out = held_out_maps(32);
+  const int held_out_runs = std::min(runs, 5);
+  std::ostringstream held;
+  std::cout << "\nHeld-out random ellipse maps (" << held_out.size() << " maps, " << held_out_runs
+            << " runs each): STOMP collision-free runs\n";
+  for (int v = 0; v < 2; ++v) {
+    const bool original = v == 1;
+    const auto sp = seed_stomp(1.0, true, 50, original);
+    int free = 0, shallow = 0, total = 0;
+    for (const auto& m : held_out) {
+      const Curves c = run_many(pool, m, sp, held_out_runs);
+      free += c.collision_free;
+      shallow += c.within_1mm;
+      total += held_out_runs;
+    }
+    held << (v ? ",\n" : "") << "    \"" << (original ? "original" : "plain")
+         << "\": {\"collision_free_runs\": " << free << ", \"within_1mm_runs\": " << shallow << ", \"runs\": " << total
+         << "}";
+    std::cout << "  " << std::setw(10) << (original ? "original" : "plain") << free << "/" << total << " (within 1 mm "
+              << shallow << ")\n";
+  }
+  summary << "  \"held_out_maps\": {\"maps\": " << held_out.size() << ", \"seeds\": \"1000 and up\",\n"
+          << held.str() << "\n  },\n";
 
   // Figs 3.4 and 3.5: MAZE, K = 50, sigma0 in {...}, without and with adaptation.
   const double sigmas[] = {0.1, 0.25, 0.5, 1.0, 2.5, 5.0};
@@ -238,7 +351,7 @@ int main(int argc, char** argv) {
   bool first = true;
   for (int adapt = 0; adapt < 2; ++adapt)
     for (double s : sigmas) {
-      const Curves c = run_many(pool, "MAZE", seed_stomp(s, adapt == 1, 50), runs);
+      const Curves c = run_many(pool, motif::CostMap2D::named("MAZE"), seed_stomp(s, adapt == 1, 50), runs);
       f34 << (first ? "" : ",\n") << "    {\"map\": \"MAZE\", \"K\": 50, \"sigma0\": " << s
           << ", \"adaptation\": " << (adapt ? "true" : "false") << ", \"cost\": " << at_iterations(c)
           << ", \"collision_free_runs\": " << c.collision_free << "}";
@@ -265,7 +378,7 @@ int main(int argc, char** argv) {
   std::ostringstream f36, c36;
   const int ks[] = {5, 10, 20, 50, 100};
   for (int i = 0; i < 5; ++i) {
-    const Curves c = run_many(pool, "MAZE", seed_stomp(1.0, true, ks[i]), runs);
+    const Curves c = run_many(pool, motif::CostMap2D::named("MAZE"), seed_stomp(1.0, true, ks[i]), runs);
     f36 << (i ? ",\n" : "") << "    {\"map\": \"MAZE\", \"K\": " << ks[i]
         << ", \"sigma0\": 1, \"adaptation\": true, \"cost\": " << at_iterations(c)
         << ", \"collision_free_runs\": " << c.collision_free << "}";

@@ -118,8 +118,14 @@ TEST_P(ControlCostTest, MatchesDenseDefinition) {
   }
   Eigen::Matrix<double, 2, Eigen::Dynamic> u = x.middleCols(1, n);
   const Eigen::MatrixXd expected_u = u * m.transpose();
+  const Eigen::Matrix<double, 2, Eigen::Dynamic> before = u;
   cc.project_in_place(u);
   EXPECT_TRUE(u.isApprox(expected_u, 1e-10));
+  // unproject is M^{-1}: it recovers the noise from the displacement M makes of it.
+  Eigen::Matrix<double, 2, Eigen::Dynamic> back(2, n);
+  cc.unproject(u, back);
+  EXPECT_TRUE(back.isApprox(before, 1e-9));
+  EXPECT_TRUE(back.isApprox(u * m.inverse().transpose(), 1e-6));
 }
 
 INSTANTIATE_TEST_SUITE_P(Weights, ControlCostTest,

@@ -147,29 +147,80 @@ TEST(Stomp, MinimumSigmaAndInertia) {
 }
 
 template <class Executor>
-motif::Result<3> run_with(Executor&& exec, int reuse) {
+motif::Result<3> run_with(Executor&& exec, int reuse, bool original = false) {
   auto p = motif::test::line_problem<3>(3, 50);
   const auto q = motif::test::bent_target(p);
   auto sp = convex_params<3>();
   sp.max_iterations = 40;
   sp.reused_rollouts = reuse;
+  sp.evaluate_projected = sp.include_mean = original;
   motif::Stomp<3, QuadraticCost<3>> stomp(p, q, sp);
   return stomp.solve(p.straight_line(), 77, exec);
 }
 
 TEST(Stomp, BitIdenticalForOneAndTwoThreads) {
-  for (int reuse : {0, 5}) {
-    const auto a = run_with(motif::SequentialExecutor{}, reuse);
-    motif::ThreadPool pool(2);
-    const auto b = run_with(pool, reuse);
-    motif::ThreadPool one(1);
-    const auto c = run_with(one, reuse);
-    EXPECT_EQ(a.trajectory, b.trajectory);
-    EXPECT_EQ(a.trajectory, c.trajectory);
-    EXPECT_EQ(a.cost_history, b.cost_history);
-    const auto d = run_with(motif::SequentialExecutor{}, reuse);
-    EXPECT_EQ(a.trajectory, d.trajectory);  // and repeatable
-  }
+  for (bool original : {false, true})
+    for (int reuse : {0, 5}) {
+      const auto a = run_with(motif::SequentialExecutor{}, reuse, original);
+      motif::ThreadPool pool(2);
+      const auto b = run_with(pool, reuse, original);
+      motif::ThreadPool one(1);
+      const auto c = run_with(one, reuse, original);
+      EXPECT_EQ(a.trajectory, b.trajectory);
+      EXPECT_EQ(a.trajectory, c.trajectory);
+      EXPECT_EQ(a.cost_history, b.cost_history);
+      const auto d = run_with(motif::SequentialExecutor{}, reuse, original);
+      EXPECT_EQ(a.trajectory, d.trajectory);  // and repeatable
+    }
+}
+
+// With rollouts evaluated at theta + M eps the update is a combination of evaluated
+// trajectories (sec 3.2.5): with one rollout, whose probability is 1 at every timestep, the
+// new mean is that rollout exactly. Evaluated at theta + eps it is not.
+TEST(Stomp, ProjectedEvaluationMovesTheMeanOntoAnEvaluatedRollout) {
+  auto p = motif::test::line_problem<2>(2, 30);
+  const auto q = motif::test::bent_target(p);
+  motif::StompParameters sp;
+  sp.rollouts = 1;
+  sp.evaluate_projected = true;
+  motif::Stomp<2, QuadraticCost<2>> projected(p, q, sp);
+  projected.reset(p.straight_line(), 5);
+  ASSERT_TRUE(projected.step());
+  EXPECT_LT((projected.trajectory() - projected.rollouts()[0]).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((projected.trajectory() - p.straight_line()).cwiseAbs().maxCoeff(), 1e-3);  // it moved
+
+  sp.evaluate_projected = false;
+  motif::Stomp<2, QuadraticCost<2>> plain(p, q, sp);
+  plain.reset(p.straight_line(), 5);
+  ASSERT_TRUE(plain.step());
+  EXPECT_GT((plain.trajectory() - plain.rollouts()[0]).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// The noiseless mean as one more rollout (eps = 0): it is the last slot, and where it beats
+// the noisy rollouts it holds weight, so the mean moves less from a good start.
+TEST(Stomp, TheNoiselessMeanJoinsTheRollouts) {
+  auto p = motif::test::line_problem<2>(2, 30);
+  p.control_weight = 0.0;
+  const auto q = motif::test::bent_target(p);
+  const auto best = motif::test::quadratic_optimum(p, q);
+  motif::StompParameters sp;
+  sp.rollouts = 8;
+  sp.include_mean = true;
+  motif::Stomp<2, QuadraticCost<2>> with_mean(p, q, sp);
+  with_mean.reset(best, 9);
+  ASSERT_TRUE(with_mean.step());
+  ASSERT_EQ(with_mean.rollouts().size(), 9u);
+  EXPECT_EQ(with_mean.rollouts().back(), best);
+  sp.include_mean = false;
+  motif::Stomp<2, QuadraticCost<2>> without(p, q, sp);
+  without.reset(best, 9);
+  ASSERT_TRUE(without.step());
+  EXPECT_EQ(without.rollouts().size(), 8u);
+  const double moved_with = (with_mean.trajectory() - best).norm();
+  const double moved_without = (without.trajectory() - best).norm();
+  EXPECT_GT(moved_with, 0.0);
+  EXPECT_LT(moved_with, 0.9 * moved_without);
+  EXPECT_GT(with_mean.cost(), 0.0);
 }
 
 TEST(Stomp, FixedAndDynamicDofAgree) {

@@ -177,6 +177,20 @@ class ControlCost {
     chol_.solve_in_place(x);
   }
 
+  /// out = M^{-1} in = diag(N R^{-1}_ii) R in on columns (Dof x N each, distinct objects):
+  /// the noise that M maps onto a given displacement of the free waypoints.
+  template <class In, class Out>
+  void unproject(const Eigen::MatrixBase<In>& in, Eigen::MatrixBase<Out>& out) const noexcept {
+    for (Index i = 0; i < n_; ++i) {
+      out.col(i) = band_(0, i) * in.col(i);
+      for (Index k = 1; k <= p_; ++k) {
+        if (i - k >= 0) out.col(i) += band_(k, i) * in.col(i - k);
+        if (i + k < n_) out.col(i) += band_(k, i + k) * in.col(i + k);
+      }
+      out.col(i) /= projector_scale_(i);
+    }
+  }
+
  private:
   static std::array<double, max_difference_order + 1> binomial(int d) noexcept {
     std::array<double, max_difference_order + 1> s{};

@@ -3,7 +3,8 @@
 //
 // One iteration:
 //   1. K noisy rollouts theta + eps_k, eps_k ~ N(0, sigma^2 R^{-1}) per dimension, plus the
-//      best reused rollouts of earlier iterations, all (re-)evaluated by the cost;
+//      best reused rollouts of earlier iterations, all (re-)evaluated by the cost; optionally
+//      evaluated at theta + M eps_k and joined by the noiseless mean, as the authors' code;
 //   2. per-timestep cost S(k, t) = q(k, t) + the control cost's share at t (its squared
 //      differences centred on t);
 //   3. per-timestep probabilities P(k, t) = exp(-h (S - min S) / (max S - min S)), normalised
@@ -71,6 +72,14 @@ struct StompParameters {
   /// text does not say. (With Global scaling every timestep has the same spread.)
   bool weight_by_cost_spread = true;
   ProbabilityScaling scaling = ProbabilityScaling::Global;  // measured best: docs/stomp.md
+  /// Evaluate each rollout where the update can take the mean, theta + M eps, instead of at
+  /// theta + eps. The original code does this, and it is what makes the seed's claim exact
+  /// that the new mean is a convex combination of evaluated trajectories (sec 3.2.5). M
+  /// shrinks and smooths the noise, so sigma0 needs to be larger (docs/stomp.md).
+  bool evaluate_projected = false;
+  /// The noiseless mean joins the rollouts (eps = 0) as in the original code: when no
+  /// rollout beats it, it keeps most of the weight and the mean moves little.
+  bool include_mean = false;
   int max_iterations = 500;
   double cost_tolerance = 0.0;  ///< stop when the cost improved by <= this fraction ...
   int convergence_window = 10;  ///< ... over this many iterations (0 tolerance: never)
@@ -141,7 +150,8 @@ class Stomp {
   void prepare(const Trajectory<Dof>& initial, std::uint64_t seed) {
     detail::check_initial(where, problem_, initial);
     const Index dims = problem_.start.size(), n = problem_.waypoints;
-    const auto slots = static_cast<std::size_t>(params_.rollouts + params_.reused_rollouts);
+    const auto slots =
+        static_cast<std::size_t>(params_.rollouts + params_.reused_rollouts) + (params_.include_mean ? 1 : 0);
     seed_ = seed;
     iteration_ = 0;
     theta_ = initial;
@@ -188,27 +198,56 @@ class Stomp {
     ensure_scratch(executor.workers());
     const Index n = problem_.waypoints;
     const auto fresh = static_cast<std::size_t>(params_.rollouts);
-    const std::size_t active = fresh + pool_count_;
+    const std::size_t kept = fresh + pool_count_;                      // fresh and reused rollouts
+    const std::size_t active = kept + (params_.include_mean ? 1 : 0);  // and the mean, last
     const double dt = problem_.dt();
     const double cw = problem_.control_weight;
+    const bool projected = params_.evaluate_projected;
 
     // 1. Rollouts: sample (fresh) or recall (reused), then evaluate. Independent per k.
     for (std::size_t j = 0; j < pool_count_; ++j) rollouts_[fresh + j] = pool_[j];
     executor.parallel_for(active, [&](std::size_t k, std::size_t worker) {
       Trajectory<Dof>& x = rollouts_[k];
       Matrix& eps = noise_[k];
+      Matrix& tmp = scratch_[worker];
+      // The noise that leads from theta to x: x - theta, or M^{-1} (x - theta) when the
+      // rollouts are evaluated at theta + M eps.
+      auto noise_of_x = [&] {
+        if (!projected) {
+          eps = x.middleCols(1, n) - theta_.middleCols(1, n);
+          return;
+        }
+        tmp = x.middleCols(1, n) - theta_.middleCols(1, n);
+        control_.unproject(tmp, eps);
+      };
+      const auto kk = static_cast<Index>(k);
+      if (k == kept) {  // the noiseless mean, cost known from the last iteration
+        x = theta_;
+        eps.setZero();
+        costs_.col(kk) = mean_cost_vector_;
+        control_.add_per_column(x, cw, costs_.col(kk));
+        totals_(kk) = costs_.col(kk).sum();
+        finite_[k] = std::isfinite(totals_(kk)) ? 1 : 0;
+        whitened_.col(kk).setZero();
+        return;
+      }
       if (k < fresh) {
         Xoshiro256 gen = rollout_stream(seed_, iteration_, k);
         sample_smooth_noise(control_.cholesky(), sigma_, gen, eps);
-        x.middleCols(1, n) = theta_.middleCols(1, n) + eps;
+        if (projected) {
+          tmp = eps;
+          control_.project_in_place(tmp);
+          x.middleCols(1, n) = theta_.middleCols(1, n) + tmp;
+        } else {
+          x.middleCols(1, n) = theta_.middleCols(1, n) + eps;
+        }
         if constexpr (requires { state_cost_->project(x); }) {
           state_cost_->project(x);
-          eps = x.middleCols(1, n) - theta_.middleCols(1, n);
+          noise_of_x();
         }
       } else {
-        eps = x.middleCols(1, n) - theta_.middleCols(1, n);
+        noise_of_x();
       }
-      const auto kk = static_cast<Index>(k);
       // Fresh rollouts are theta + finite noise and kept ones were finite when kept: only a
       // project hook can make a rollout non-finite, and then it is never handed to the cost.
       if (has_project_hook && !x.allFinite()) {
@@ -223,10 +262,9 @@ class Stomp {
       finite_[k] = std::isfinite(totals_(kk)) ? 1 : 0;
       // ||L^{-1} eps||^2 = eps' R^{-1} eps per dimension, for the noise fit.
       if (params_.noise_update != NoiseUpdate::Adaptive) return;
-      Matrix& white = scratch_[worker];
-      white = eps;
-      control_.cholesky().solve_lower_in_place(white);
-      whitened_.col(kk) = white.rowwise().squaredNorm();
+      tmp = eps;
+      control_.cholesky().solve_lower_in_place(tmp);
+      whitened_.col(kk) = tmp.rowwise().squaredNorm();
     });
     std::size_t finite_count = 0;
     for (std::size_t k = 0; k < active; ++k) finite_count += finite_[k];
@@ -302,11 +340,13 @@ class Stomp {
     }
 
     // 6. Keep the best rollouts, in cost order (ties by index, so the choice is stable).
-    const std::size_t keep = std::min<std::size_t>(pool_.size(), finite_count);
+    std::size_t finite_kept = 0;  // the mean is not kept: it is the next mean's start
+    for (std::size_t k = 0; k < kept; ++k) finite_kept += finite_[k];
+    const std::size_t keep = std::min<std::size_t>(pool_.size(), finite_kept);
     if (keep > 0) {
-      std::iota(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(active), std::size_t{0});
+      std::iota(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(kept), std::size_t{0});
       std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(keep),
-                        order_.begin() + static_cast<std::ptrdiff_t>(active), [&](std::size_t a, std::size_t b) {
+                        order_.begin() + static_cast<std::ptrdiff_t>(kept), [&](std::size_t a, std::size_t b) {
                           const double inf = std::numeric_limits<double>::infinity();
                           const double ca = finite_[a] ? totals_(static_cast<Index>(a)) : inf;
                           const double cb = finite_[b] ? totals_(static_cast<Index>(b)) : inf;

@@ -253,7 +253,10 @@ int main(int argc, char** argv) {
   };
   motif::Pi2Parameters door_params;
   door_params.rollouts = 10;
-  door_params.reused_rollouts = 5;
+  // No reused rollouts on the door: its episodes differ only by sensor noise and a few mm of
+  // start error, so re-running 5 kept rollouts bought nothing but 5 trials an iteration
+  // (with them 100-235 trials over seeds 1-10, without 70-120: docs/pi2.md).
+  door_params.reused_rollouts = 0;
   door_params.sigma0 = 6.0;
   door_params.noise = motif::Pi2Noise::Shaped;
   door_params.control_weight = 2e-4;  // 1e-4 theta' R theta per timestep (seed)
@@ -281,6 +284,7 @@ int main(int argc, char** argv) {
   };
   motif::Pi2Parameters pen_params = door_params;
   pen_params.sigma0 = 3.0;
+  pen_params.reused_rollouts = 5;  // re-evaluated: critical on the pen (sec 3.5.1)
   const Evaluation pen_baseline =
       evaluate(Eigen::MatrixXd::Zero(1, PenTask::steps), final_pen, 1000, pen_episode(pen), pool);
   const LearningRun pen_run = learn(pen, 1, pen_params, 1, o.iterations, true, 1, final_pen, pen_episode(pen), pool);

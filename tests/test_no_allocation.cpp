@@ -28,12 +28,13 @@ void operator delete(void* p, std::size_t) noexcept {
 }
 
 template <int Dof, class Exec>
-void expect_no_allocation_in_step(Exec& exec, int reuse) {
+void expect_no_allocation_in_step(Exec& exec, int reuse, bool original = false) {
   auto p = motif::test::line_problem<Dof>(7, 100);
   const auto q = motif::test::bent_target(p);
   motif::StompParameters sp;
   sp.rollouts = 20;
   sp.reused_rollouts = reuse;
+  sp.evaluate_projected = sp.include_mean = original;  // as the authors' code
   motif::Stomp<Dof, motif::test::QuadraticCost<Dof>> stomp(p, q, sp);
   stomp.reset(p.straight_line(), 1);
   ASSERT_TRUE(stomp.step(exec));  // the first step may size per-worker scratch
@@ -50,16 +51,19 @@ TEST(NoAllocation, StompStepFixedDof) {
   motif::SequentialExecutor seq;
   expect_no_allocation_in_step<7>(seq, 0);
   expect_no_allocation_in_step<7>(seq, 5);
+  expect_no_allocation_in_step<7>(seq, 5, true);
 }
 
 TEST(NoAllocation, StompStepDynamicDof) {
   motif::SequentialExecutor seq;
   expect_no_allocation_in_step<Eigen::Dynamic>(seq, 5);
+  expect_no_allocation_in_step<Eigen::Dynamic>(seq, 5, true);
 }
 
 TEST(NoAllocation, StompStepThreadPool) {
   motif::ThreadPool pool(2);
   expect_no_allocation_in_step<7>(pool, 5);
+  expect_no_allocation_in_step<7>(pool, 5, true);
 }
 
 // An episode that allocates nothing itself: q_t = sum_d (g_t' theta_d - 1)^2.

@@ -147,14 +147,8 @@ class ControlCost {
   /// grad = d J_u / d theta = 2 (theta R + r), for the free waypoints of x (Dof x N out).
   template <class Derived, class Out>
   void gradient(const Eigen::MatrixBase<Derived>& x, Eigen::MatrixBase<Out>& grad) const noexcept {
-    for (Index i = 0; i < n_; ++i) {
-      grad.col(i) = band_(0, i) * x.col(i + 1);
-      for (Index k = 1; k <= p_; ++k) {
-        if (i - k >= 0) grad.col(i) += band_(k, i) * x.col(i - k + 1);
-        if (i + k < n_) grad.col(i) += band_(k, i + k) * x.col(i + k + 1);
-      }
-      grad.col(i) = 2.0 * (grad.col(i) + linear_.col(i));
-    }
+    multiply(x.middleCols(1, n_), grad);
+    for (Index i = 0; i < n_; ++i) grad.col(i) = 2.0 * (grad.col(i) + linear_.col(i));
   }
 
   /// The trajectory of least control cost between the endpoints: theta = -R^{-1} r. For a
@@ -181,17 +175,23 @@ class ControlCost {
   /// the noise that M maps onto a given displacement of the free waypoints.
   template <class In, class Out>
   void unproject(const Eigen::MatrixBase<In>& in, Eigen::MatrixBase<Out>& out) const noexcept {
+    multiply(in, out);
+    for (Index i = 0; i < n_; ++i) out.col(i) /= projector_scale_(i);
+  }
+
+ private:
+  // out = in R on columns (Dof x N each, distinct objects), from the band.
+  template <class In, class Out>
+  void multiply(const Eigen::MatrixBase<In>& in, Eigen::MatrixBase<Out>& out) const noexcept {
     for (Index i = 0; i < n_; ++i) {
       out.col(i) = band_(0, i) * in.col(i);
       for (Index k = 1; k <= p_; ++k) {
         if (i - k >= 0) out.col(i) += band_(k, i) * in.col(i - k);
         if (i + k < n_) out.col(i) += band_(k, i + k) * in.col(i + k);
       }
-      out.col(i) /= projector_scale_(i);
     }
   }
 
- private:
   static std::array<double, max_difference_order + 1> binomial(int d) noexcept {
     std::array<double, max_difference_order + 1> s{};
     double c = 1.0;

@@ -1,9 +1,13 @@
-// Signed distance field: the exact EDT of a 128^3 grid, and one interpolated
-// distance-and-gradient query.
+// Signed distance field: the exact EDT of a 128^3 grid (on one and two threads, next to the
+// previous implementation as the baseline), and one interpolated distance-and-gradient query.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+#include <motif/core/executor.hpp>
 #include <motif/core/random.hpp>
 #include <motif/geometry/distance_field.hpp>
+#include <vector>
 
 namespace {
 
@@ -23,10 +27,65 @@ motif::VoxelGrid boxes_grid(int n) {
   return g;
 }
 
-void SignedDistanceTransform(benchmark::State& state) {
+// The baseline: the implementation before issue 15 (the envelope on every pass, x rows too,
+// both fields one after the other, single-threaded), kept here to be measured in the same run.
+void baseline_pass(std::vector<double>& f, const Eigen::Vector3i& size) {
+  const int nmax = size.maxCoeff();
+  std::vector<int> v(static_cast<std::size_t>(nmax));
+  std::vector<double> z(static_cast<std::size_t>(nmax) + 1), g(static_cast<std::size_t>(nmax));
+  const std::ptrdiff_t sy = size.x(), sz = std::ptrdiff_t(size.x()) * size.y();
+  const auto line = [&](double* first, int n, std::ptrdiff_t stride) {
+    for (int q = 0; q < n; ++q) g[static_cast<std::size_t>(q)] = first[q * stride];
+    motif::detail::squared_distance_1d(g.data(), first, n, stride, v.data(), z.data());
+  };
+  for (int k = 0; k < size.z(); ++k)
+    for (int j = 0; j < size.y(); ++j) line(f.data() + j * sy + k * sz, size.x(), 1);
+  for (int k = 0; k < size.z(); ++k)
+    for (int i = 0; i < size.x(); ++i) line(f.data() + i + k * sz, size.y(), sy);
+  for (int j = 0; j < size.y(); ++j)
+    for (int i = 0; i < size.x(); ++i) line(f.data() + i + j * sy, size.z(), sz);
+}
+
+std::vector<double> baseline_field(const motif::VoxelGrid& grid) {
+  const std::size_t n = grid.cells().size();
+  std::vector<double> to_occupied(n), to_free(n), distance(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    to_occupied[c] = grid.cells()[c] ? 0.0 : 1e30;
+    to_free[c] = grid.cells()[c] ? 1e30 : 0.0;
+  }
+  baseline_pass(to_occupied, grid.size());
+  baseline_pass(to_free, grid.size());
+  const double r = grid.resolution();
+  for (std::size_t c = 0; c < n; ++c)
+    distance[c] = std::clamp(
+        grid.cells()[c] ? 0.5 * r - r * std::sqrt(to_free[c]) : r * std::sqrt(to_occupied[c]) - 0.5 * r, -1e6, 1e6);
+  return distance;
+}
+
+void SignedDistanceTransformBaseline(benchmark::State& state) {
   const auto g = boxes_grid(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    motif::SignedDistanceField sdf(g);
+    auto d = baseline_field(g);
+    benchmark::DoNotOptimize(d.data());
+  }
+}
+
+void SignedDistanceTransform(benchmark::State& state) {
+  const auto g = boxes_grid(static_cast<int>(state.range(0)));
+  motif::ThreadPool pool(static_cast<std::size_t>(state.range(1)));
+  // Same field as the baseline, bit for bit (checked once here, and in the tests).
+  const motif::SignedDistanceField check(g, pool);
+  const auto expected = baseline_field(g);
+  const int n = static_cast<int>(state.range(0));
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        if (check.at(i, j, k) != expected[static_cast<std::size_t>(i + n * (j + n * k))]) {
+          state.SkipWithError("field differs from the baseline");
+          return;
+        }
+  for (auto _ : state) {
+    motif::SignedDistanceField sdf(g, pool);
     benchmark::DoNotOptimize(sdf.at(1, 1, 1));
   }
 }
@@ -47,5 +106,17 @@ void SignedDistanceQuery(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(SignedDistanceTransform)->ArgName("n")->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
+BENCHMARK(SignedDistanceTransformBaseline)
+    ->ArgName("n")
+    ->Arg(64)
+    ->Arg(128)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(SignedDistanceTransform)
+    ->ArgNames({"n", "threads"})
+    ->Args({64, 1})
+    ->Args({128, 1})
+    ->Args({128, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(SignedDistanceQuery);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <motif/core/executor.hpp>
 #include <motif/core/random.hpp>
 #include <motif/geometry/distance_field.hpp>
 
@@ -44,6 +45,28 @@ TEST(DistanceField, ExactAgainstBruteForceOnRandomGrids) {
             ASSERT_NEAR(sdf.at(i, j, k), brute_force(g, i, j, k), 1e-12)
                 << "size " << size.transpose() << " fill " << fill << " at " << i << " " << j << " " << k;
     }
+}
+
+TEST(DistanceField, BitIdenticalOnAnyThreadCount) {
+  // Slabs are the executor's tasks; which worker runs a slab must not change a single bit.
+  motif::Xoshiro256 gen(11);
+  const Eigen::Vector3i size(37, 29, 23);
+  const auto g = random_grid(gen, size, 0.05);
+  const motif::SignedDistanceField sequential(g);
+  for (std::size_t threads : {1, 2, 3}) {
+    motif::ThreadPool pool(threads);
+    const motif::SignedDistanceField parallel(g, pool);
+    for (int k = 0; k < size.z(); ++k)
+      for (int j = 0; j < size.y(); ++j)
+        for (int i = 0; i < size.x(); ++i)
+          ASSERT_EQ(parallel.at(i, j, k), sequential.at(i, j, k))
+              << threads << " threads at " << i << " " << j << " " << k;
+  }
+  // And the field is the exact one (spot checks against brute force).
+  for (int c = 0; c < 200; ++c) {
+    const int i = int(gen.uniform() * size.x()), j = int(gen.uniform() * size.y()), k = int(gen.uniform() * size.z());
+    ASSERT_NEAR(sequential.at(i, j, k), brute_force(g, i, j, k), 1e-12);
+  }
 }
 
 TEST(DistanceField, SignZeroAtTheBoundaryAndEmptyGrid) {

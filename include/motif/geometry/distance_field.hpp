@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "motif/core/check.hpp"
+#include "motif/core/executor.hpp"
 #include "motif/core/types.hpp"
 
 namespace motif {
@@ -69,10 +70,9 @@ class VoxelGrid {
 
 namespace detail {
 
-// Exact 1-D squared distance transform of f (n samples, stride s) into d, with scratch v, z.
-inline void squared_distance_1d(const double* f, double* d, int n, std::ptrdiff_t stride, int* v, double* z,
-                                double* g) noexcept {
-  for (int q = 0; q < n; ++q) g[q] = f[q * stride];
+// Exact 1-D squared distance transform of the n samples g into d (stride s), with scratch v
+// (n ints) and z (n + 1 doubles): the lower envelope of the parabolas (q - p)^2 + g[p].
+inline void squared_distance_1d(const double* g, double* d, int n, std::ptrdiff_t stride, int* v, double* z) noexcept {
   int k = 0;
   v[0] = 0;
   z[0] = -std::numeric_limits<double>::infinity();
@@ -99,28 +99,115 @@ inline void squared_distance_1d(const double* f, double* d, int n, std::ptrdiff_
   }
 }
 
-// In place: squared distances (in voxels) from every voxel to the nearest voxel whose input
-// value is 0 (inputs are 0 or a large value).
-inline void squared_distance_3d(std::vector<double>& f, const Eigen::Vector3i& size) {
-  const int nmax = size.maxCoeff();
-  std::vector<int> v(static_cast<std::size_t>(nmax));
-  std::vector<double> z(static_cast<std::size_t>(nmax) + 1), g(static_cast<std::size_t>(nmax));
-  const std::ptrdiff_t sx = 1, sy = size.x(), sz = std::ptrdiff_t(size.x()) * size.y();
-  for (int k = 0; k < size.z(); ++k)
-    for (int j = 0; j < size.y(); ++j) {
-      double* line = f.data() + j * sy + k * sz;
-      squared_distance_1d(line, line, size.x(), sx, v.data(), z.data(), g.data());
+// One array holds both transforms: at a free voxel the squared distance to the nearest
+// occupied one, at an occupied voxel the squared distance to the nearest free one. The other
+// transform is 0 there (a voxel is its own nearest source), so nothing is lost, and memory
+// traffic is half that of two arrays. "No source" is `none` (squared voxels); adding at most
+// n^2 to it leaves it unchanged.
+inline constexpr double no_source = 1e30;
+
+// The first (x) pass needs no envelope: two sweeps over a row give each voxel's squared
+// distance to the nearest voxel of the other kind. The envelope returns the very same numbers
+// (exact small integers, or no_source itself).
+inline void squared_distance_row(const std::uint8_t* cells, double* d, int n) noexcept {
+  int last[2] = {-1, -1};  // nearest free / occupied voxel at or before q
+  for (int q = 0; q < n; ++q) {
+    const int occ = cells[q] != 0;
+    last[occ] = q;
+    const int other = last[1 - occ];
+    d[q] = other < 0 ? no_source : double(q - other) * double(q - other);
+  }
+  last[0] = last[1] = -1;  // at or after q
+  for (int q = n - 1; q >= 0; --q) {
+    const int occ = cells[q] != 0;
+    last[occ] = q;
+    const int other = last[1 - occ];
+    if (other >= 0) d[q] = std::min(d[q], double(other - q) * double(other - q));
+  }
+}
+
+// Scratch of one worker: a tile of `lanes` gathered lines, their occupancy, and one line's
+// envelope arrays.
+struct EnvelopeScratch {
+  static constexpr int lanes = 16;  // lines per tile: two cache lines of doubles across
+  explicit EnvelopeScratch(int n)
+      : v(static_cast<std::size_t>(n)),
+        z(static_cast<std::size_t>(n) + 1),
+        g(static_cast<std::size_t>(n)),
+        out(static_cast<std::size_t>(n)),
+        tile(static_cast<std::size_t>(n) * lanes),
+        occupied(static_cast<std::size_t>(n) * lanes) {}
+  std::vector<int> v;
+  std::vector<double> z, g, out, tile;
+  std::vector<std::uint8_t> occupied;
+};
+
+// A later pass over one contiguous line d (occupancy `cells`, n voxels): the envelope of each
+// transform that has a voxel of its kind on the line (a line of free voxels needs one).
+inline void squared_distance_line(const std::uint8_t* cells, double* d, int n, EnvelopeScratch& s) noexcept {
+  bool kinds[2] = {false, false};
+  for (int q = 0; q < n; ++q) kinds[cells[q]] = true;
+  for (int kind = 0; kind < 2; ++kind) {
+    if (!kinds[kind]) continue;
+    // "From a voxel of `kind` to the other kind": the other kind's voxels are the sources.
+    for (int q = 0; q < n; ++q) s.g[static_cast<std::size_t>(q)] = cells[q] == kind ? d[q] : 0.0;
+    squared_distance_1d(s.g.data(), s.out.data(), n, 1, s.v.data(), s.z.data());
+    for (int q = 0; q < n; ++q)
+      if (cells[q] == kind) d[q] = s.out[static_cast<std::size_t>(q)];
+  }
+}
+
+// `count` (at most lanes) neighbouring lines along a strided axis, starting at offset `first`:
+// gathered into a tile row by row (whole cache lines are read), transformed, scattered back.
+inline void squared_distance_lines(const std::uint8_t* cells, double* d, std::ptrdiff_t first, int count, int n,
+                                   std::ptrdiff_t stride, EnvelopeScratch& s) noexcept {
+  for (int q = 0; q < n; ++q) {
+    const std::ptrdiff_t at = first + q * stride;
+    for (int b = 0; b < count; ++b) {
+      const std::size_t t = static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(q);
+      s.tile[t] = d[at + b];
+      s.occupied[t] = cells[at + b] != 0;
     }
-  for (int k = 0; k < size.z(); ++k)
-    for (int i = 0; i < size.x(); ++i) {
-      double* line = f.data() + i + k * sz;
-      squared_distance_1d(line, line, size.y(), sy, v.data(), z.data(), g.data());
+  }
+  for (int b = 0; b < count; ++b) {
+    const std::size_t t = static_cast<std::size_t>(b) * static_cast<std::size_t>(n);
+    squared_distance_line(s.occupied.data() + t, s.tile.data() + t, n, s);
+  }
+  for (int q = 0; q < n; ++q) {
+    const std::ptrdiff_t at = first + q * stride;
+    for (int b = 0; b < count; ++b)
+      d[at + b] = s.tile[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)];
+  }
+}
+
+// The combined squared transform of `cells` (see no_source) into `d`: rows along x, then lines
+// along y, then z. Each slab of a pass is one task of `executor`; a line's result does not
+// depend on which worker computes it, so the field is bit-identical for every executor.
+template <class Executor>
+void squared_distance_3d(const std::vector<std::uint8_t>& cells, const Eigen::Vector3i& size, std::vector<double>& d,
+                         std::vector<EnvelopeScratch>& scratch, Executor& executor) {
+  const int nx = size.x(), ny = size.y(), nz = size.z();
+  const std::ptrdiff_t sy = nx, sz = std::ptrdiff_t(nx) * ny;
+  executor.parallel_for(static_cast<std::size_t>(nz), [&](std::size_t k, std::size_t) {
+    for (int j = 0; j < ny; ++j) {
+      const std::ptrdiff_t row = j * sy + std::ptrdiff_t(k) * sz;
+      squared_distance_row(cells.data() + row, d.data() + row, nx);
     }
-  for (int j = 0; j < size.y(); ++j)
-    for (int i = 0; i < size.x(); ++i) {
-      double* line = f.data() + i + j * sy;
-      squared_distance_1d(line, line, size.z(), sz, v.data(), z.data(), g.data());
-    }
+  });
+  constexpr int lanes = EnvelopeScratch::lanes;
+  // Lines along `axis_stride` (n voxels), all x positions of the plane starting at `plane`.
+  const auto plane_lines = [&](std::ptrdiff_t plane, int n, std::ptrdiff_t axis_stride, EnvelopeScratch& s) {
+    for (int i = 0; i < nx; i += lanes)
+      squared_distance_lines(cells.data(), d.data(), plane + i, std::min(lanes, nx - i), n, axis_stride, s);
+  };
+  if (ny > 1)
+    executor.parallel_for(static_cast<std::size_t>(nz), [&](std::size_t k, std::size_t w) {
+      plane_lines(std::ptrdiff_t(k) * sz, ny, sy, scratch[w]);
+    });
+  if (nz > 1)
+    executor.parallel_for(static_cast<std::size_t>(ny), [&](std::size_t j, std::size_t w) {
+      plane_lines(std::ptrdiff_t(j) * sy, nz, sz, scratch[w]);
+    });
 }
 
 }  // namespace detail
@@ -133,28 +220,27 @@ class SignedDistanceField {
   /// The exact signed EDT of `grid`; `max_distance` caps distances (and stands for
   /// "no obstacle at all").
   explicit SignedDistanceField(const VoxelGrid& grid, double max_distance = 1e6)
+      : SignedDistanceField(grid, sequential_, max_distance) {}
+
+  /// The same field computed on `executor` (a ThreadPool, say), slabs of voxels being its
+  /// tasks: bit-identical to the sequential one.
+  template <class Executor>
+  requires requires(Executor& e) { e.workers(); }
+  SignedDistanceField(const VoxelGrid& grid, Executor& executor, double max_distance = 1e6)
       : origin_(grid.origin()), resolution_(grid.resolution()), size_(grid.size()) {
     detail::require_positive("motif::SignedDistanceField", "max_distance", max_distance);
     const std::size_t n = grid.cells().size();
-    const double big = 1e30;  // "no source" before the transform; squared voxel units
-    std::vector<double> to_occupied(n), to_free(n);
-    for (std::size_t c = 0; c < n; ++c) {
-      const bool occ = grid.cells()[c] != 0;
-      to_occupied[c] = occ ? 0.0 : big;
-      to_free[c] = occ ? big : 0.0;
-    }
-    detail::squared_distance_3d(to_occupied, size_);
-    detail::squared_distance_3d(to_free, size_);
+    std::vector<detail::EnvelopeScratch> scratch(executor.workers(), detail::EnvelopeScratch(size_.maxCoeff()));
     distance_.resize(n);
+    detail::squared_distance_3d(grid.cells(), size_, distance_, scratch, executor);
     const double half = 0.5 * resolution_;
-    for (std::size_t c = 0; c < n; ++c) {
-      double d;
-      if (grid.cells()[c] != 0)
-        d = half - resolution_ * std::sqrt(to_free[c]);
-      else
-        d = resolution_ * std::sqrt(to_occupied[c]) - half;
-      distance_[c] = std::clamp(d, -max_distance, max_distance);
-    }
+    const std::size_t slab = static_cast<std::size_t>(size_.x()) * static_cast<std::size_t>(size_.y());
+    executor.parallel_for(static_cast<std::size_t>(size_.z()), [&](std::size_t k, std::size_t) {
+      for (std::size_t c = k * slab; c < (k + 1) * slab; ++c) {
+        const double r = resolution_ * std::sqrt(distance_[c]);  // to the nearest voxel of the other kind
+        distance_[c] = std::clamp(grid.cells()[c] != 0 ? half - r : r - half, -max_distance, max_distance);
+      }
+    });
   }
 
   double resolution() const noexcept { return resolution_; }
@@ -212,6 +298,7 @@ class SignedDistanceField {
            static_cast<std::size_t>(size_.x()) *
                (static_cast<std::size_t>(j) + static_cast<std::size_t>(size_.y()) * static_cast<std::size_t>(k));
   }
+  inline static SequentialExecutor sequential_;
   Eigen::Vector3d origin_;
   double resolution_;
   Eigen::Vector3i size_;

@@ -73,7 +73,7 @@ void StompIterationThreads(benchmark::State& state) {
   sp.rollouts = static_cast<int>(state.range(2));
   motif::Stomp<7, Quadratic<7>> stomp(p, cost, sp);
   stomp.reset(p.minimum_control(), 1);
-  motif::ThreadPool pool(2);
+  motif::ThreadPool pool(static_cast<std::size_t>(state.range(3)));
   for (auto _ : state) {
     if (stomp.iteration() == 200) {
       state.PauseTiming();
@@ -182,9 +182,8 @@ BENCHMARK(StompIteration)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond);
 BENCHMARK(StompIterationDynamic)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond);
 BENCHMARK(StompIterationDenseBaseline)->MOTIF_STOMP_ARGS->Unit(benchmark::kMicrosecond);
 BENCHMARK(StompIterationThreads)
-    ->ArgNames({"dof", "N", "K"})
-    ->Args({7, 100, 20})
-    ->Args({7, 100, 50})
+    ->ArgNames({"dof", "N", "K", "threads"})
+    ->ArgsProduct({{7}, {100}, {20, 50}, {1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 BENCHMARK(ChompIteration)->ArgNames({"dof", "N"})->Args({7, 100})->Unit(benchmark::kMicrosecond);

@@ -1,6 +1,7 @@
 # Runs motif_wam_shelf with one repeat per problem (42 trials per scenario) and checks its
 # JSON: every field the issue names, the 7 reachable cabinets, and that every unconstrained
-# STOMP trial succeeded.
+# STOMP trial succeeded, and that STOMP with rollouts projected onto the upright constraint
+# solved at least 40 of its 42 (it solves 42 here; the plain constrained planner 38).
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} --repeats 1 --threads 2 --out ${OUT} RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
@@ -11,7 +12,7 @@ string(JSON n LENGTH "${json}" reachable)
 if(NOT n EQUAL 7)
   message(FATAL_ERROR "${n} cabinets reachable, expected 7")
 endif()
-foreach(s stomp_unconstrained chomp_unconstrained stomp_constrained)
+foreach(s stomp_unconstrained chomp_unconstrained stomp_constrained stomp_constrained_projected)
   foreach(f successes trials time_mean_s time_sd_s iterations_mean iterations_sd time_median_s)
     string(JSON v ERROR_VARIABLE err GET "${json}" scenarios ${s} ${f})
     if(err)
@@ -23,6 +24,10 @@ string(JSON ok GET "${json}" scenarios stomp_unconstrained successes)
 string(JSON trials GET "${json}" scenarios stomp_unconstrained trials)
 if(NOT ok EQUAL 42 OR NOT trials EQUAL 42)
   message(FATAL_ERROR "STOMP unconstrained: ${ok}/${trials} successful, expected 42/42")
+endif()
+string(JSON ok GET "${json}" scenarios stomp_constrained_projected successes)
+if(ok LESS 40)
+  message(FATAL_ERROR "STOMP constrained, projected: ${ok}/42 successful, expected at least 40")
 endif()
 foreach(k without_torque with_torque)
   string(JSON m LENGTH "${json}" torque ${k} summed)

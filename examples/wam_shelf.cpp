@@ -1,5 +1,6 @@
 // Reproduces the seed's shelf experiment (sec 3.4.2, Table 3.3, Fig 3.10) on the WAM:
-// STOMP unconstrained, CHOMP unconstrained and STOMP with the upright-gripper constraint,
+// STOMP unconstrained, CHOMP unconstrained and STOMP with the upright-gripper constraint (as
+// a cost, and as a cost plus every rollout projected onto the constraint: UprightProjection),
 // planning between all ordered pairs of the reachable cabinets, 5 repeats each; every plan
 // is checked by FCL (link capsules against the shelf boxes, 0.01 rad joint steps) and, when
 // constrained, for the gripper's roll and pitch at the same interpolation. Then Fig 3.10(b):
@@ -92,6 +93,7 @@ struct Scenario {
   std::string name;
   bool chomp = false;
   bool constrained = false;
+  bool projected = false;  // rollouts projected onto the constraint (UprightProjection)
 };
 
 struct TrialOutcome {
@@ -266,8 +268,11 @@ int main(int argc, char** argv) {
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count());
 
   motif::ThreadPool pool(static_cast<std::size_t>(options->threads));
-  const std::vector<Scenario> scenarios = {
-      {"stomp_unconstrained", false, false}, {"chomp_unconstrained", true, false}, {"stomp_constrained", false, true}};
+  const std::vector<Scenario> scenarios = {{"stomp_unconstrained", false, false},
+                                           {"chomp_unconstrained", true, false},
+                                           {"stomp_constrained", false, true},
+                                           {"stomp_constrained_projected", false, true, true}};
+  const motif::UprightProjection<7> projection(wam.chain, 7, wam.grasp);
   motif::ChompParameters chomp;
   chomp.step_size = options->chomp_step;
   chomp.max_iterations = 500;
@@ -308,8 +313,11 @@ int main(int argc, char** argv) {
           const motif::ArmPlan<7> plan =
               sc.chomp ? planner.plan_chomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
                                             chomp, pool)
-                       : planner.plan_stomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
-                                            shelf::stomp_parameters(sc.constrained), seed, pool);
+              : sc.projected
+                  ? planner.plan_stomp_projected(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
+                                                 shelf::stomp_parameters(true), seed, projection, pool)
+                  : planner.plan_stomp(goals[static_cast<std::size_t>(a)], goals[static_cast<std::size_t>(b)],
+                                       shelf::stomp_parameters(sc.constrained), seed, pool);
           ++trials;
           planner_valid += plan.valid;
           if (exact_success(wam, scene, plan, sc.constrained, base.constraint_tolerance)) {
@@ -343,20 +351,22 @@ int main(int argc, char** argv) {
           "\"iterations_sd\": 78.0}},\n";
 
   std::printf("\nTable 3.3 (this run | seed, PR2)\n");
-  std::printf("%-28s %-26s %-26s %-26s\n", "", "STOMP unconstrained", "CHOMP unconstrained", "STOMP constrained");
-  const char* seed_success[3] = {"210/210", "149/210", "196/210"};
-  const char* seed_time[3] = {"0.88 +- 0.40", "0.71 +- 0.25", "1.86 +- 1.25"};
-  const char* seed_iter[3] = {"52.1 +- 26.6", "167.1 +- 113.8", "110.1 +- 78.0"};
+  // The projected variant is ours; its seed column repeats the seed's constrained STOMP.
+  std::printf("%-28s %-26s %-26s %-26s %-26s\n", "", "STOMP unconstrained", "CHOMP unconstrained", "STOMP constrained",
+              "STOMP constrained, projected");
+  const char* seed_success[4] = {"210/210", "149/210", "196/210", "196/210"};
+  const char* seed_time[4] = {"0.88 +- 0.40", "0.71 +- 0.25", "1.86 +- 1.25", "1.86 +- 1.25"};
+  const char* seed_iter[4] = {"52.1 +- 26.6", "167.1 +- 113.8", "110.1 +- 78.0", "110.1 +- 78.0"};
   std::printf("%-28s", "successful plans");
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 4; ++i)
     std::printf(" %3d/%-3d | %-14s", rows[static_cast<std::size_t>(i)].successes,
                 rows[static_cast<std::size_t>(i)].trials, seed_success[i]);
   std::printf("\n%-28s", "planning time to success (s)");
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 4; ++i)
     std::printf(" %.3f+-%.3f | %-12s", rows[static_cast<std::size_t>(i)].time.mean,
                 rows[static_cast<std::size_t>(i)].time.sd, seed_time[i]);
   std::printf("\n%-28s", "iterations to success");
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 4; ++i)
     std::printf(" %5.1f+-%-5.1f | %-12s", rows[static_cast<std::size_t>(i)].iterations.mean,
                 rows[static_cast<std::size_t>(i)].iterations.sd, seed_iter[i]);
   std::printf("\n");

@@ -6,6 +6,7 @@
 #include <motif/core/random.hpp>
 #include <motif/costs/joint_limits.hpp>
 #include <motif/costs/obstacle.hpp>
+#include <motif/costs/projected.hpp>
 #include <motif/costs/task_constraint.hpp>
 #include <motif/costs/torque.hpp>
 #include <motif/costs/weighted_sum.hpp>
@@ -193,6 +194,69 @@ TEST(TaskConstraintCost, UprightHandCheckedAndGradient) {
   motif::Trajectory<7> grad(7, 6);
   upright.gradient(y, 0.1, grad);
   EXPECT_LT((grad - numeric_gradient<7>(upright, y, 0.1)).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// The projection lands on the zero set (roll and pitch below 1e-5 rad where the WAM can be
+// levelled), keeps endpoints and limits, moves a column that already satisfies the
+// constraint not at all, and moves the others little (a nearby point, not any point).
+TEST(UprightProjection, LandsOnTheConstraintNearby) {
+  const auto wam = motif::robots::barrett_wam();
+  const motif::UprightViolation<motif::SerialChain<7>> upright(wam.chain, 7, wam.grasp);
+  const motif::UprightProjection<7> projection(wam.chain, 7, wam.grasp);
+  auto data = upright.make_workspace();
+  // Levelled configurations: start from random ones and project them.
+  motif::Xoshiro256 g(12);
+  motif::Trajectory<7> x = wam_trajectory(g, 12);
+  const motif::Trajectory<7> before = x;
+  projection(x);
+  EXPECT_EQ(x.col(0), before.col(0));
+  EXPECT_EQ(x.col(11), before.col(11));
+  for (Index t = 1; t < 11; ++t) {
+    EXPECT_LT(upright(Eigen::Matrix<double, 7, 1>(x.col(t)), data).cwiseAbs().maxCoeff(), 1e-5) << "column " << t;
+    EXPECT_TRUE((x.col(t).array() >= wam.chain.lower.array()).all() &&
+                (x.col(t).array() <= wam.chain.upper.array()).all());
+  }
+  // A levelled column stays put; a slightly tilted one comes back close to where it was.
+  motif::Trajectory<7> y = x;
+  projection(y);
+  EXPECT_LT((y - x).cwiseAbs().maxCoeff(), 1e-5);
+  motif::Trajectory<7> z = x;
+  for (Index t = 1; t < 11; ++t) z.col(t) += 0.01 * Eigen::Matrix<double, 7, 1>::Ones();
+  projection(z);
+  for (Index t = 1; t < 11; ++t) {
+    EXPECT_LT(upright(Eigen::Matrix<double, 7, 1>(z.col(t)), data).cwiseAbs().maxCoeff(), 1e-5);
+    EXPECT_LT((z.col(t) - x.col(t)).norm(), 0.1) << "column " << t;
+  }
+  EXPECT_THROW(motif::UprightProjection<7>(wam.chain, 0, wam.grasp), std::invalid_argument);
+  EXPECT_THROW(motif::UprightProjection<7>(wam.chain, 7, wam.grasp, 0), std::invalid_argument);
+  EXPECT_THROW(motif::UprightProjection<7>(wam.chain, 7, wam.grasp, 20, 0.0), std::invalid_argument);
+  motif::Trajectory<7> bad(7, 5);
+  bad.setZero();
+  bad(2, 2) = std::nan("");
+  EXPECT_NO_THROW(projection(bad));  // a non-finite column is left for the optimiser to drop
+  EXPECT_TRUE(std::isnan(bad(2, 2)));
+}
+
+// WithProjection is the cost it wraps (values and gradient) plus the project() hook that the
+// optimisers find.
+TEST(WithProjection, ForwardsTheCostAndProjects) {
+  const auto wam = motif::robots::barrett_wam();
+  const auto upright = motif::upright_constraint(wam.chain, 7, wam.grasp);
+  const motif::UprightProjection<7> projection(wam.chain, 7, wam.grasp);
+  const motif::WithProjection<7, std::decay_t<decltype(upright)>, motif::UprightProjection<7>> projected(upright,
+                                                                                                         projection);
+  static_assert(motif::DifferentiableCost<decltype(projected), 7>);
+  motif::Xoshiro256 g(13);
+  motif::Trajectory<7> x = wam_trajectory(g, 6);
+  Eigen::VectorXd a(6), b(6);
+  upright.evaluate(x, 0.1, a);
+  projected.evaluate(x, 0.1, b);
+  EXPECT_EQ(a, b);
+  motif::Trajectory<7> ga(7, 6), gb(7, 6);
+  EXPECT_EQ(upright.gradient(x, 0.1, ga), projected.gradient(x, 0.1, gb));
+  EXPECT_EQ(ga, gb);
+  motif::project_iterate(projected, x);
+  EXPECT_LT(upright.max_violation(motif::Trajectory<7>(x.middleCols(1, 4))), 1e-5);  // endpoints: the problem's
 }
 
 // The weighted sum adds weighted terms, exposes the unweighted ones as features, skips

@@ -74,6 +74,40 @@ TEST(ArmPlanner, GoesAroundAWall) {
               plan.iterations_to_valid, 1e3 * plan.seconds_to_valid, worst);
 }
 
+// With the rollouts projected onto the upright constraint, every waypoint of the plan is
+// level (to the projection's tolerance), and the plan still goes around the wall.
+TEST(ArmPlanner, ProjectedRolloutsKeepTheGripperLevel) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::ArmPlanningParameters params;
+  params.weights.constraint = 0.5;
+  params.validity.constraint = true;
+  const motif::UprightViolation<motif::SerialChain<7>> upright(wam.chain, 7, wam.grasp);
+  const motif::UprightProjection<7> projection(wam.chain, 7, wam.grasp);
+  const motif::ArmPlanner<motif::SerialChain<7>, BoxField> planner(wam.chain, wam.spheres, wall, upright, params);
+  auto data = upright.make_workspace();
+  // Level endpoints either side of the wall, the elbow raised (the lower pose of GoesAroundAWall
+  // has no level path around it within 500 iterations).
+  Eigen::Matrix<double, 7, 1> start = pose(0.9), goal = pose(-0.9);
+  start(1) = goal(1) = 0.9;
+  start(3) = goal(3) = 2.2;
+  ASSERT_TRUE(projection.project(start, data));
+  ASSERT_TRUE(projection.project(goal, data));
+  ASSERT_FALSE(planner.valid(planner.problem(start, goal).minimum_control())) << "the straight line must fail";
+  motif::StompParameters stomp;
+  stomp.rollouts = 5;
+  stomp.reused_rollouts = 5;
+  stomp.sigma0 = 0.3;
+  stomp.noise_update = motif::NoiseUpdate::GeometricDecay;
+  stomp.decay = 0.995;
+  const motif::ArmPlan<7> plan = planner.plan_stomp_projected(start, goal, stomp, 1, projection);
+  ASSERT_TRUE(plan.valid) << "iterations " << plan.iterations << " status " << int(plan.status) << " start "
+                          << start.transpose() << " goal " << goal.transpose();
+  for (Index t = 0; t < plan.trajectory.cols(); ++t)
+    EXPECT_LT(upright(Eigen::Matrix<double, 7, 1>(plan.trajectory.col(t)), data).cwiseAbs().maxCoeff(), 1e-5)
+        << "column " << t;
+  std::printf("wall, level gripper: valid after %d iterations\n", plan.iterations_to_valid);
+}
+
 TEST(ArmPlanner, EndpointsInCollisionAreInfeasibleAndOutsideLimitsThrow) {
   const auto wam = motif::robots::barrett_wam();
   const motif::ArmPlanner<motif::SerialChain<7>, BoxField> planner(

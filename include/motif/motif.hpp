@@ -18,6 +18,7 @@
 #include "motif/costs/cost_map_2d.hpp"
 #include "motif/costs/joint_limits.hpp"
 #include "motif/costs/obstacle.hpp"
+#include "motif/costs/projected.hpp"
 #include "motif/costs/task_constraint.hpp"
 #include "motif/costs/torque.hpp"
 #include "motif/costs/weighted_sum.hpp"

@@ -132,6 +132,76 @@ class UprightViolation {
   RigidTransform offset_;
 };
 
+/// The projection onto UprightViolation's zero set: every interior column of a trajectory is
+/// moved, by damped Gauss-Newton steps from where it is, to a configuration whose frame has
+/// its z axis straight up (roll = pitch = 0), within the joint limits. Given to STOMP as a
+/// cost's project() hook (WithProjection, costs/projected.hpp), it makes every rollout and
+/// every mean satisfy the constraint at its waypoints, so that exploration happens along the
+/// constraint instead of across it (the lever named in docs/arm_planning.md).
+///
+/// With z = R e_z the frame's z axis in the world, the residual is its stereographic image
+/// s = (z_x, z_y) / (1 + z_z), zero only for z straight up (not down, as (z_x, z_y) alone
+/// would be) and |s| = tan(tilt / 2); dz/dq_i = w_i x z for a revolute joint with world axis
+/// w_i. Steps are capped at 0.5 rad. A column it cannot bring within `tolerance` (|s|) in
+/// `max_steps` keeps its last iterate: the constraint cost and the validity test still see it.
+template <int Dof>
+class UprightProjection {
+ public:
+  UprightProjection(const SerialChain<Dof>& chain, Index link, const RigidTransform& offset, int max_steps = 20,
+                    double tolerance = 1e-6)
+      : chain_(chain), link_(link), offset_(offset), max_steps_(max_steps), tolerance_(tolerance) {
+    constexpr std::string_view where = "motif::UprightProjection";
+    validate_model(chain_, where);
+    detail::require_in_range(where, "link", static_cast<double>(link), 1.0, static_cast<double>(chain_.dof()));
+    detail::require_at_least(where, "max_steps", max_steps, 1);
+    detail::require_positive(where, "tolerance", tolerance);
+  }
+
+  /// Columns 1 .. T-2 (the endpoints are the problem's and stay).
+  void operator()(Trajectory<Dof>& x) const {
+    detail::require_size("motif::UprightProjection", "x", x.rows(), chain_.dof(), "rows");
+    ChainData<Dof> data = chain_.make_data();
+    JointVector<Dof> q(chain_.dof());
+    for (Index t = 1; t + 1 < x.cols(); ++t) {
+      q = x.col(t);
+      if (!q.allFinite()) continue;  // STOMP drops a non-finite rollout; nothing to project
+      project(q, data);
+      x.col(t) = q;
+    }
+  }
+
+  /// One configuration, in place; returns whether it ended within the tolerance.
+  bool project(JointVector<Dof>& q, ChainData<Dof>& data) const {
+    Eigen::Matrix<double, 2, Dof> jac(2, chain_.dof());
+    for (int step = 0;; ++step) {
+      forward_kinematics(chain_, q, data);
+      const Eigen::Vector3d z = (link_rotation(chain_, data, link_) * offset_.rotation).col(2);
+      const double up = 1.0 + z.z();
+      const Eigen::Vector2d r = z.head<2>() / std::max(up, 1e-12);
+      if (r.cwiseAbs().maxCoeff() <= tolerance_) return true;
+      if (step == max_steps_) return false;
+      jac.setZero();
+      for (Index i = 0; i < link_; ++i) {
+        const Eigen::Vector3d dz = Eigen::Vector3d(data.twist.template block<3, 1>(0, i)).cross(z);
+        jac.col(i) = (dz.head<2>() - r * dz.z()) / std::max(up, 1e-12);
+      }
+      const Eigen::Matrix2d jjt = jac * jac.transpose() + 1e-9 * Eigen::Matrix2d::Identity();
+      JointVector<Dof> dq = jac.transpose() * jjt.ldlt().solve(r);
+      const double length = dq.norm();
+      if (length > 0.5) dq *= 0.5 / length;
+      q -= dq;
+      q = q.cwiseMax(chain_.lower_limits()).cwiseMin(chain_.upper_limits());
+    }
+  }
+
+ private:
+  SerialChain<Dof> chain_;
+  Index link_;
+  RigidTransform offset_;
+  int max_steps_;
+  double tolerance_;
+};
+
 template <FrameModel Robot>
 TaskConstraintCost<Robot::compile_time_dof, UprightViolation<Robot>> upright_constraint(const Robot& robot, Index link,
                                                                                         const RigidTransform& offset) {

@@ -27,6 +27,7 @@
 #include "motif/core/executor.hpp"
 #include "motif/costs/joint_limits.hpp"
 #include "motif/costs/obstacle.hpp"
+#include "motif/costs/projected.hpp"
 #include "motif/costs/task_constraint.hpp"
 #include "motif/costs/torque.hpp"
 #include "motif/costs/weighted_sum.hpp"
@@ -160,6 +161,17 @@ class ArmPlanner {
                &initial, executor);
   }
 
+  /// STOMP with every rollout and mean passed through `projection` (callable on a
+  /// Trajectory<Dof>&, endpoints left alone, thread-safe), e.g. UprightProjection: the
+  /// constraint then holds at every waypoint and exploration follows it.
+  template <class Projection, class Executor = SequentialExecutor>
+  ArmPlan<Dof> plan_stomp_projected(const JointVector<Dof>& start, const JointVector<Dof>& goal,
+                                    const StompParameters& stomp, std::uint64_t seed, const Projection& projection,
+                                    Executor&& executor = {}) const {
+    const WithProjection<Dof, Cost, Projection> projected(cost_, projection);
+    return run(start, goal, StompPlanner{stomp, seed, params_.extra_iterations}, nullptr, executor, projected);
+  }
+
   template <class Executor = SequentialExecutor>
   ArmPlan<Dof> plan_chomp(const JointVector<Dof>& start, const JointVector<Dof>& goal, const ChompParameters& chomp,
                           Executor&& executor = {}) const {
@@ -176,6 +188,11 @@ class ArmPlanner {
   template <class Optimiser, class Executor>
   ArmPlan<Dof> run(const JointVector<Dof>& start, const JointVector<Dof>& goal, const Optimiser& optimiser,
                    const Trajectory<Dof>* initial, Executor& executor) const {
+    return run(start, goal, optimiser, initial, executor, cost_);
+  }
+  template <class Optimiser, class Executor, class PlanCost>
+  ArmPlan<Dof> run(const JointVector<Dof>& start, const JointVector<Dof>& goal, const Optimiser& optimiser,
+                   const Trajectory<Dof>* initial, Executor& executor, const PlanCost& plan_cost) const {
     const JointVector<Dof> lo = robot_.lower_limits(), hi = robot_.upper_limits();
     for (const auto& [name, q] :
          {std::pair<std::string_view, const JointVector<Dof>*>{"start", &start}, {"goal", &goal}}) {
@@ -204,7 +221,7 @@ class ArmPlanner {
       if (zero_when_valid && info.state_costs && !info.state_costs->isZero(0.0)) return false;
       return valid(info.trajectory, ws);
     };
-    return motif::plan(p, cost_, optimiser, is_valid, initial ? *initial : p.minimum_control(), executor);
+    return motif::plan(p, plan_cost, optimiser, is_valid, initial ? *initial : p.minimum_control(), executor);
   }
 
   Robot robot_;

@@ -102,7 +102,7 @@ inline void squared_distance_1d(const double* g, double* d, int n, std::ptrdiff_
 // One array holds both transforms: at a free voxel the squared distance to the nearest
 // occupied one, at an occupied voxel the squared distance to the nearest free one. The other
 // transform is 0 there (a voxel is its own nearest source), so nothing is lost, and memory
-// traffic is half that of two arrays. "No source" is `none` (squared voxels); adding at most
+// traffic is half that of two arrays. "No source" is no_source (squared voxels); adding at most
 // n^2 to it leaves it unchanged.
 inline constexpr double no_source = 1e30;
 

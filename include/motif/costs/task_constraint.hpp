@@ -144,6 +144,8 @@ class UprightViolation {
 /// would be) and |s| = tan(tilt / 2); dz/dq_i = w_i x z for a revolute joint with world axis
 /// w_i. Steps are capped at 0.5 rad. A column it cannot bring within `tolerance` (|s|) in
 /// `max_steps` keeps its last iterate: the constraint cost and the validity test still see it.
+/// It needs a SerialChain (the joint axes of its forward kinematics), where UprightViolation
+/// takes any FrameModel.
 template <int Dof>
 class UprightProjection {
  public:

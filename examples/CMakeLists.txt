@@ -1,6 +1,10 @@
 add_executable(motif_stomp_2d stomp_2d.cpp)
 target_link_libraries(motif_stomp_2d PRIVATE motif::motif motif_warnings)
 
+# An independent dense STOMP of the authors' 2-D test, run beside motif::Stomp (docs/stomp.md).
+add_executable(motif_stomp_2d_reference stomp_2d_reference.cpp)
+target_link_libraries(motif_stomp_2d_reference PRIVATE motif::motif motif_warnings)
+
 add_executable(motif_quickstart quickstart.cpp)
 target_link_libraries(motif_quickstart PRIVATE motif::motif motif_warnings)
 
@@ -11,6 +15,9 @@ if(MOTIF_BUILD_TESTS)
   add_test(NAME example_stomp_2d
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:motif_stomp_2d> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stomp_2d.cmake)
+  # Both optimisers clear OFFSET on two seeds (the reference is only worth reading if so).
+  add_test(NAME example_stomp_2d_reference COMMAND motif_stomp_2d_reference --runs 2 --threads 2 --maps OFFSET)
+  set_tests_properties(example_stomp_2d_reference PROPERTIES PASS_REGULAR_EXPRESSION "OFFSET +2/2 +[0-9.e-]+ +2/2")
 endif()
 
 add_executable(motif_wam_model wam_model.cpp)

@@ -16,7 +16,7 @@ for a in "$@"; do
 done
 jobs=$(nproc)
 cmake --preset release >/dev/null
-targets="motif_stomp_2d motif_quickstart motif_wam_model motif_littledog_model motif_custom_robot motif_chomp_analytic
+targets="motif_stomp_2d motif_stomp_2d_reference motif_quickstart motif_wam_model motif_littledog_model motif_custom_robot motif_chomp_analytic
          motif_dynamic_dof motif_terrains motif_quadruped_plan"
 # The examples that need an optional dependency (FCL, urdfdom, MuJoCo) exist only when it was found.
 for t in motif_wam_shelf motif_urdf_robot motif_pi2_tasks motif_irl_fig4_3 motif_foothold_learning motif_littledog_terrains; do
@@ -47,6 +47,8 @@ if [ $full = 1 ]; then  # the same with the acceleration-based R of the original
   mkdir -p out/acceleration
   $bin/motif_stomp_2d --out out/acceleration --smoothness acceleration "${args[@]}" | tee out/acceleration/stomp_2d.txt
   "$py" examples/plot_stomp_2d.py out/acceleration
+  # MAZE and MAZE-BOOL by an independent dense STOMP of the authors' code, beside motif's.
+  $bin/motif_stomp_2d_reference --runs 100 | tee out/stomp_2d_reference.txt
 fi
 
 # Table 3.3 and Fig 3.10: the shelf (quick: 42 trials per scenario instead of 210).

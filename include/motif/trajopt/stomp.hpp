@@ -166,7 +166,12 @@ class Stomp {
     spread_.setZero(n);
     totals_.setZero(static_cast<Index>(slots));
     whitened_.setZero(dims, static_cast<Index>(slots));
-    prob_.setZero(n, static_cast<Index>(slots));
+    slot_.assign(slots, SlotResult{0.0, 0.0, 0.0, JointVector<Dof>::Zero(dims)});
+    prob_scratch_.assign(1, Eigen::MatrixXd::Zero(n, static_cast<Index>(slots)));
+    whiten_scratch_.assign(1, Matrix::Zero(dims, static_cast<Index>(slots)));
+    lo_scratch_.assign(1, Eigen::VectorXd::Zero(n));
+    range_scratch_ = lo_scratch_;
+    sum_scratch_ = lo_scratch_;
     traj_prob_.setZero(static_cast<Index>(slots));
     update_.setZero(dims, n);
     order_.resize(slots);
@@ -226,9 +231,10 @@ class Stomp {
         eps.setZero();
         costs_.col(kk) = mean_cost_vector_;
         control_.add_per_column(x, cw, costs_.col(kk));
-        totals_(kk) = costs_.col(kk).sum();
-        finite_[k] = std::isfinite(totals_(kk)) ? 1 : 0;
-        whitened_.col(kk).setZero();
+        slot_[k].total = costs_.col(kk).sum();
+        slot_[k].lo = costs_.col(kk).segment(1, n).minCoeff();
+        slot_[k].hi = costs_.col(kk).segment(1, n).maxCoeff();
+        slot_[k].whitened.setZero();
         return;
       }
       if (k < fresh) {
@@ -258,14 +264,27 @@ class Stomp {
       } else {
         costs_.col(kk) = pool_costs_.col(static_cast<Index>(k - fresh));
       }
-      totals_(kk) = costs_.col(kk).sum();
-      finite_[k] = std::isfinite(totals_(kk)) ? 1 : 0;
+      slot_[k].total = costs_.col(kk).sum();
+      slot_[k].lo = costs_.col(kk).segment(1, n).minCoeff();  // used only if the total is finite
+      slot_[k].hi = costs_.col(kk).segment(1, n).maxCoeff();
       // ||L^{-1} eps||^2 = eps' R^{-1} eps per dimension, for the noise fit.
       if (params_.noise_update != NoiseUpdate::Adaptive) return;
       tmp = eps;
       control_.cholesky().solve_lower_in_place(tmp);
-      whitened_.col(kk) = tmp.rowwise().squaredNorm();
+      // Into column k of a Dof x slots matrix, as into whitened_ itself: Eigen's reduction
+      // order depends on where its destination sits (peeling for alignment), so this keeps
+      // the bits the same as writing whitened_ directly.
+      Matrix& w = whiten_scratch_[worker];
+      w.col(kk) = tmp.rowwise().squaredNorm();
+      slot_[k].whitened = w.col(kk);
     });
+    // Gathered here rather than written by the workers: neighbouring slots share cache lines.
+    for (std::size_t k = 0; k < active; ++k) {
+      const auto kk = static_cast<Index>(k);
+      totals_(kk) = slot_[k].total;
+      finite_[k] = std::isfinite(totals_(kk)) ? 1 : 0;
+      if (params_.noise_update == NoiseUpdate::Adaptive) whitened_.col(kk) = slot_[k].whitened;
+    }
     std::size_t finite_count = 0;
     for (std::size_t k = 0; k < active; ++k) finite_count += finite_[k];
     nonfinite_rollouts_ += active - finite_count;
@@ -279,42 +298,61 @@ class Stomp {
       gmin = std::numeric_limits<double>::infinity();
       double gmax = -gmin;
       for (Index k = 0; k < act; ++k)
-        for (Index t = 0; t < n && usable(k); ++t) {
-          const double s = timestep_cost(t, k);
-          gmin = std::min(gmin, s);
-          gmax = std::max(gmax, s);
+        if (usable(k)) {
+          gmin = std::min(gmin, slot_[static_cast<std::size_t>(k)].lo);
+          gmax = std::max(gmax, slot_[static_cast<std::size_t>(k)].hi);
         }
       grange = gmax - gmin;
     }
-    for (Index t = 0; t < n; ++t) {
-      double lo = gmin, range = grange;
+    // Timesteps are independent: one contiguous range per worker. Each column sums its
+    // rollouts in index order, so the bits depend on neither the ranges nor the thread
+    // count. Loops run over rollouts outside and timesteps inside, reading every rollout's
+    // costs and noise as one stream (on two cores half of them sit in the other core's
+    // cache, and short strided reads of them cost more than the arithmetic).
+    const std::size_t ranges = std::min<std::size_t>(executor.workers(), static_cast<std::size_t>(n));
+    executor.parallel_for(ranges, [&](std::size_t r, std::size_t worker) {
+      const Index t0 = n * static_cast<Index>(r) / static_cast<Index>(ranges);
+      const Index len = n * static_cast<Index>(r + 1) / static_cast<Index>(ranges) - t0;
+      Eigen::MatrixXd& prob = prob_scratch_[worker];  // N x slots; rows 0..len used
+      auto lo = lo_scratch_[worker].head(len), range = range_scratch_[worker].head(len);
+      auto sum = sum_scratch_[worker].head(len);
       if (params_.scaling == ProbabilityScaling::PerTimestep) {
-        lo = std::numeric_limits<double>::infinity();
-        double hi = -lo;
+        lo.setConstant(std::numeric_limits<double>::infinity());
+        range.setConstant(-std::numeric_limits<double>::infinity());  // the maximum, first
         for (Index k = 0; k < act; ++k) {
           if (!usable(k)) continue;
-          const double s = timestep_cost(t, k);
-          lo = std::min(lo, s);
-          hi = std::max(hi, s);
+          for (Index j = 0; j < len; ++j) {
+            const double c = timestep_cost(t0 + j, k);
+            lo(j) = std::min(lo(j), c);
+            range(j) = std::max(range(j), c);
+          }
         }
-        range = hi - lo;
+        range -= lo;
+      } else {
+        lo.setConstant(gmin);
+        range.setConstant(grange);
       }
-      spread_(t) = range;
-      double sum = 0.0;
+      spread_.segment(t0, len) = range;
+      sum.setZero();
       for (Index k = 0; k < act; ++k) {
-        const double p = !usable(k)    ? 0.0
-                         : range > 0.0 ? std::exp(-params_.h * (timestep_cost(t, k) - lo) / range)
-                                       : 1.0;
-        prob_(t, k) = p;
-        sum += p;
+        const bool use = usable(k);
+        for (Index j = 0; j < len; ++j) {
+          const double p = !use             ? 0.0
+                           : range(j) > 0.0 ? std::exp(-params_.h * (timestep_cost(t0 + j, k) - lo(j)) / range(j))
+                                            : 1.0;
+          prob(j, k) = p;
+          sum(j) += p;
+        }
       }
-      if (sum > 0.0) prob_.row(t).head(act) /= sum;
-    }
-
-    // 4. Probability-weighted noise, smoothed by M.
-    update_.setZero();
-    for (Index k = 0; k < act; ++k)
-      for (Index t = 0; t < n; ++t) update_.col(t) += prob_(t, k) * noise_[static_cast<std::size_t>(k)].col(t);
+      // 4. The probability-weighted noise of these timesteps (smoothed by M below).
+      auto upd = update_.middleCols(t0, len);
+      upd.setZero();
+      for (Index k = 0; k < act; ++k) {
+        const auto& eps = noise_[static_cast<std::size_t>(k)];
+        for (Index j = 0; j < len; ++j)
+          if (sum(j) > 0.0) upd.col(j) += (prob(j, k) / sum(j)) * eps.col(t0 + j);
+      }
+    });
     if (params_.weight_by_cost_spread) {
       const double top = std::max(spread_.maxCoeff(), spread_.mean());
       if (top > 0.0)
@@ -428,6 +466,13 @@ class Stomp {
 
   void ensure_scratch(std::size_t workers) {
     if (scratch_.size() < workers) scratch_.resize(workers, Matrix::Zero(problem_.start.size(), problem_.waypoints));
+    if (whiten_scratch_.size() < workers)
+      whiten_scratch_.resize(workers, Matrix::Zero(problem_.start.size(), costs_.cols()));
+    if (prob_scratch_.size() < workers) {
+      prob_scratch_.resize(workers, Eigen::MatrixXd::Zero(problem_.waypoints, costs_.cols()));
+      for (auto* v : {&lo_scratch_, &range_scratch_, &sum_scratch_})
+        v->resize(workers, Eigen::VectorXd::Zero(problem_.waypoints));
+    }
     while (workspaces_.size() < workers) workspaces_.push_back(make_workspace_for(*state_cost_));
   }
 
@@ -444,12 +489,20 @@ class Stomp {
 
   std::vector<Trajectory<Dof>> rollouts_, pool_;
   std::size_t pool_count_ = 0;
-  std::vector<Matrix> noise_, scratch_;
+  std::vector<Matrix> noise_, scratch_, whiten_scratch_;
   Eigen::MatrixXd costs_;       // (N + 2) x slots: column k = per-column cost of rollout k
   Eigen::MatrixXd pool_costs_;  // the same for the kept rollouts
   Eigen::VectorXd totals_, traj_prob_, mean_cost_vector_, spread_;
-  Matrix whitened_;       // Dof x slots: eps' R^{-1} eps per dimension
-  Eigen::MatrixXd prob_;  // N x slots
+  Matrix whitened_;  // Dof x slots: eps' R^{-1} eps per dimension
+  // What a worker computes for one slot, a cache line (or more) apart from the next slot's.
+  struct alignas(64) SlotResult {
+    double total, lo, hi;  // the sum of the slot's per-column costs; min and max over timesteps
+    JointVector<Dof> whitened;
+  };
+  std::vector<SlotResult> slot_;
+  // Per worker: the probabilities of its timesteps (N x slots), their scaling and sums.
+  std::vector<Eigen::MatrixXd> prob_scratch_;
+  std::vector<Eigen::VectorXd> lo_scratch_, range_scratch_, sum_scratch_;
   Matrix update_;
   std::vector<std::size_t> order_;
   std::vector<unsigned char> finite_;          // per slot: its cost was finite this iteration

@@ -427,8 +427,8 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
         ++swing_ticks;
         if (wp.swing_ki > 0.0) {  // the integral kept within swing_limit (anti-windup)
           swing_integral += tick * e;
-          const double n = wp.swing_ki * swing_integral.norm();
-          if (n > wp.swing_limit) swing_integral *= wp.swing_limit / n;
+          const double magnitude = wp.swing_ki * swing_integral.norm();
+          if (magnitude > wp.swing_limit) swing_integral *= wp.swing_limit / magnitude;
           world += wp.swing_ki * swing_integral;
         }
         const Eigen::Matrix3d Rm = sim.body_rotation().toRotationMatrix();

@@ -147,13 +147,17 @@ TEST(Stomp, MinimumSigmaAndInertia) {
 }
 
 template <class Executor>
-motif::Result<3> run_with(Executor&& exec, int reuse, bool original = false) {
+motif::Result<3> run_with(Executor&& exec, int reuse, bool original = false, bool per_timestep = false) {
   auto p = motif::test::line_problem<3>(3, 50);
   const auto q = motif::test::bent_target(p);
   auto sp = convex_params<3>();
   sp.max_iterations = 40;
   sp.reused_rollouts = reuse;
   sp.evaluate_projected = sp.include_mean = original;
+  if (per_timestep) {
+    sp.scaling = motif::ProbabilityScaling::PerTimestep;
+    sp.weight_by_cost_spread = true;
+  }
   motif::Stomp<3, QuadraticCost<3>> stomp(p, q, sp);
   return stomp.solve(p.straight_line(), 77, exec);
 }
@@ -172,6 +176,19 @@ TEST(Stomp, BitIdenticalForOneAndTwoThreads) {
       const auto d = run_with(motif::SequentialExecutor{}, reuse, original);
       EXPECT_EQ(a.trajectory, d.trajectory);  // and repeatable
     }
+}
+
+// The update splits the timesteps into one range per worker: three workers split 50
+// timesteps unevenly, and per-timestep scaling takes its min and max inside each range.
+TEST(Stomp, BitIdenticalForUnevenTimestepRanges) {
+  for (bool per_timestep : {false, true}) {
+    const auto a = run_with(motif::SequentialExecutor{}, 5, false, per_timestep);
+    motif::ThreadPool three(3);
+    const auto b = run_with(three, 5, false, per_timestep);
+    EXPECT_EQ(a.trajectory, b.trajectory);
+    EXPECT_EQ(a.cost_history, b.cost_history);
+    EXPECT_EQ(a.sigma_history, b.sigma_history);
+  }
 }
 
 // With rollouts evaluated at theta + M eps the update is a combination of evaluated

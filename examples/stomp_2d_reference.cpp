@@ -21,6 +21,7 @@
 #include <motif/motif.hpp>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -233,6 +234,14 @@ int main(int argc, char** argv) {
   if (runs < 1 || threads < 1 || !(s.sigma0 > 0.0)) {
     std::cerr << "motif_stomp_2d_reference: --runs and --threads must be >= 1 and --sigma0 > 0\n";
     return 2;
+  }
+  for (const auto& name : maps) {
+    try {
+      (void)motif::CostMap2D::named(name);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "motif_stomp_2d_reference: --maps: " << e.what() << "\n";
+      return 2;
+    }
   }
 
   motif::ThreadPool pool(static_cast<std::size_t>(threads));

@@ -271,9 +271,9 @@ class Stomp {
       if (params_.noise_update != NoiseUpdate::Adaptive) return;
       tmp = eps;
       control_.cholesky().solve_lower_in_place(tmp);
-      // Into column k of a Dof x slots matrix, as into whitened_ itself: Eigen's reduction
-      // order depends on where its destination sits (peeling for alignment), so this keeps
-      // the bits the same as writing whitened_ directly.
+      // Into column k of a Dof x slots matrix, the same expression as into whitened_ before:
+      // reduced straight into the fixed-size record, Eigen gave other bits (measured). The
+      // record's copy is kept because the gather reads it faster than the worker's scratch.
       Matrix& w = whiten_scratch_[worker];
       w.col(kk) = tmp.rowwise().squaredNorm();
       slot_[k].whitened = w.col(kk);

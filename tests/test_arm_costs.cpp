@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <motif/core/random.hpp>
 #include <motif/costs/joint_limits.hpp>
 #include <motif/costs/obstacle.hpp>
@@ -10,6 +11,7 @@
 #include <motif/costs/task_constraint.hpp>
 #include <motif/costs/torque.hpp>
 #include <motif/costs/weighted_sum.hpp>
+#include <motif/geometry/distance_field.hpp>
 #include <motif/robots/barrett_wam.hpp>
 
 using motif::Index;
@@ -122,6 +124,45 @@ TEST(ObstacleCost, GradientMatchesFiniteDifferences) {
     EXPECT_GT(fd.norm(), 1e-3) << "trial " << trial << " never touches the ball";
     EXPECT_LT((grad - fd).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, fd.cwiseAbs().maxCoeff())) << "trial " << trial;
   }
+}
+
+// The voxel field's block bound lets far spheres skip the interpolation: the cost, the
+// clearance test and the gradient must be bit for bit those of the same field without it.
+TEST(ObstacleCost, FieldLowerBoundChangesNoBit) {
+  struct Unbounded {  // the same field, its lower bound hidden
+    const motif::SignedDistanceField* field;
+    double distance(const Eigen::Vector3d& p, Eigen::Vector3d* g) const { return field->distance(p, g); }
+  };
+  motif::VoxelGrid grid(Eigen::Vector3d(-1.2, -1.2, -0.6), 0.03, Eigen::Vector3i(80, 80, 70));
+  for (int k = 30; k < 36; ++k)  // a table top and a post, near where the arm reaches
+    for (int j = 0; j < 80; ++j)
+      for (int i = 45; i < 70; ++i) grid.set_occupied(i, j, k);
+  for (int k = 0; k < 70; ++k)
+    for (int j = 50; j < 55; ++j)
+      for (int i = 20; i < 25; ++i) grid.set_occupied(i, j, k);
+  const motif::SignedDistanceField field(grid);
+  const Unbounded plain{&field};
+  const auto wam = motif::robots::barrett_wam();
+  const motif::ObstacleCost<motif::SerialChain<7>, motif::SignedDistanceField> fast(wam.chain, wam.spheres, field,
+                                                                                    0.04);
+  const motif::ObstacleCost<motif::SerialChain<7>, Unbounded> slow(wam.chain, wam.spheres, plain, 0.04);
+  motif::Xoshiro256 g(5);
+  int touching = 0, clear = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const motif::Trajectory<7> x = wam_trajectory(g, 30);
+    Eigen::VectorXd a(30), b(30);
+    fast.evaluate(x, 0.1, a);
+    slow.evaluate(x, 0.1, b);
+    for (Index t = 0; t < 30; ++t) ASSERT_EQ(std::memcmp(&a(t), &b(t), sizeof(double)), 0) << trial << " " << t;
+    ASSERT_EQ(fast.clear(x), slow.clear(x)) << trial;
+    motif::Trajectory<7> ga(7, 30), gb(7, 30);
+    ASSERT_EQ(fast.gradient(x, 0.1, ga), slow.gradient(x, 0.1, gb));
+    ASSERT_TRUE((ga.array() == gb.array()).all()) << trial;
+    touching += a.sum() > 0.0;
+    clear += fast.clear(x);
+  }
+  EXPECT_GT(touching, 20);  // both cases occur often
+  EXPECT_GT(clear, 20);
 }
 
 // A pendulum with mass m at distance l and inertia izz about its centre, gravity along -y,

@@ -126,3 +126,35 @@ TEST(DistanceField, OutsideTheGridAndBadInput) {
   EXPECT_THROW(motif::VoxelGrid(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(0, 2, 2)), std::invalid_argument);
   EXPECT_THROW(g.set_occupied(5, 0, 0), std::invalid_argument);
 }
+
+// The block bound is below the interpolated distance everywhere, including outside the grid
+// and on cell faces (where a product and a division may pick neighbouring cells), and not
+// far below it where the field is smooth: against dense sampling of random grids.
+TEST(DistanceField, LowerBoundHoldsEverywhere) {
+  motif::Xoshiro256 gen(21);
+  const Eigen::Vector3i sizes[] = {{13, 9, 6}, {1, 10, 7}, {17, 1, 1}, {4, 4, 4}, {23, 19, 11}};
+  for (const auto& size : sizes)
+    for (double fill : {0.01, 0.1}) {
+      const auto g = random_grid(gen, size, fill);
+      const motif::SignedDistanceField sdf(g);
+      const Eigen::Vector3d extent = size.cast<double>() * g.resolution();
+      std::size_t tight = 0, points = 0;
+      for (int n = 0; n < 4000; ++n) {
+        Eigen::Vector3d p;
+        for (int a = 0; a < 3; ++a) {
+          const double u = gen.uniform() * 1.4 - 0.2;  // a fifth beyond either end
+          // Every third point on a cell face or a voxel centre exactly.
+          p(a) = g.origin()(a) + (n % 3 == 0 ? std::round(u * size(a)) * g.resolution() : u * extent(a));
+        }
+        const double d = sdf.distance(p), bound = sdf.distance_lower_bound(p);
+        ASSERT_LE(bound, d) << "size " << size.transpose() << " at " << p.transpose();
+        ++points;
+        if (d - bound < 20 * g.resolution()) ++tight;  // within the block's diagonal of where p is
+      }
+      EXPECT_EQ(tight, points) << "size " << size.transpose();
+    }
+  motif::VoxelGrid g(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(5, 5, 5));
+  g.set_occupied(2, 2, 2);
+  EXPECT_THROW(motif::SignedDistanceField(g).distance_lower_bound(Eigen::Vector3d(0, std::nan(""), 0)),
+               std::invalid_argument);
+}

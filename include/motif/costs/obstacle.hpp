@@ -189,6 +189,14 @@ class ObstacleCost {
       const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
       const Eigen::Vector3d c = link_point(robot_, data, b.link, b.center);
       ws.centers.template block<3, 1>(3 * s, t) = c;
+      // A field that bounds its distance cheaply lets far spheres skip the interpolation:
+      // below the threshold's h <= 0, so their depth is 0 either way (the same bits).
+      if constexpr (requires { field_->distance_lower_bound(c); }) {
+        if (!gradients && field_->distance_lower_bound(c) >= clearance_ + b.radius) {
+          ws.depth(s, t) = 0.0;
+          continue;
+        }
+      }
       const double d = field_->distance(c, gradients ? &g : nullptr);
       const double h = std::isfinite(d) ? clearance_ + b.radius - d : std::numeric_limits<double>::quiet_NaN();
       ws.depth(s, t) = h > 0.0 || std::isnan(h) ? h : 0.0;

@@ -235,12 +235,15 @@ class SignedDistanceField {
     detail::squared_distance_3d(grid.cells(), size_, distance_, scratch, executor);
     const double half = 0.5 * resolution_;
     const std::size_t slab = static_cast<std::size_t>(size_.x()) * static_cast<std::size_t>(size_.y());
+    BlockScratch blocks = start_block_minima();
     executor.parallel_for(static_cast<std::size_t>(size_.z()), [&](std::size_t k, std::size_t) {
       for (std::size_t c = k * slab; c < (k + 1) * slab; ++c) {
         const double r = resolution_ * std::sqrt(distance_[c]);  // to the nearest voxel of the other kind
         distance_[c] = std::clamp(grid.cells()[c] != 0 ? half - r : r - half, -max_distance, max_distance);
       }
+      block_minima_of_slab(k, blocks);  // while the slab is in cache
     });
+    finish_block_minima(blocks, executor);
   }
 
   double resolution() const noexcept { return resolution_; }
@@ -292,7 +295,93 @@ class SignedDistanceField {
     return c0 + z * (c1 - c0);
   }
 
+  /// A lower bound on distance(p), from a table of minima over blocks of voxels: cheaper than
+  /// the interpolation, for callers that only need to know that p is farther than some
+  /// threshold (the obstacle cost, for spheres far from everything). Throws like distance().
+  double distance_lower_bound(const Eigen::Vector3d& p) const {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      detail::fail_argument("motif::SignedDistanceField::distance_lower_bound", "p", "must be finite");
+    std::size_t block = 0, stride = 1;
+    for (int a = 0; a < 3; ++a) {
+      // The cell distance() picks, to within one voxel (a product, not its division): each
+      // block's minimum covers one voxel more on either side than the cells it holds.
+      const double u = std::clamp((p(a) - origin_(a)) * inverse_resolution_, 0.0, double(size_(a) - 1));
+      block += static_cast<std::size_t>(static_cast<int>(u) / block_voxels) * stride;
+      stride *= static_cast<std::size_t>(blocks_(a));
+    }
+    return block_min_[block];
+  }
+
  private:
+  // Blocks of 4^3 voxels. Block b of an axis holds the cells whose lower corner is in
+  // [4b, 4b + 3]; distance() may pick one cell to either side of what distance_lower_bound
+  // computes, so the minimum runs over the corners [4b - 1, 4b + 5]. The interpolation is a
+  // convex combination of its corners, but rounded: the bound is lowered by a margin far
+  // above that rounding (three lerps: about 10 ulps of the largest corner).
+  static constexpr int block_voxels = 4;
+  struct BlockScratch {
+    std::vector<double> along_x, along_y, largest;  // minima along x, then y, per slab; max |d|
+  };
+  static void span(std::size_t b, std::size_t size, std::size_t& lo, std::size_t& hi) noexcept {
+    lo = block_voxels * b > 0 ? block_voxels * b - 1 : 0;
+    hi = std::min(size - 1, block_voxels * b + block_voxels + 1);
+  }
+  BlockScratch start_block_minima() {
+    inverse_resolution_ = 1.0 / resolution_;
+    for (int a = 0; a < 3; ++a) blocks_(a) = (size_(a) + block_voxels - 1) / block_voxels;
+    const auto sy = static_cast<std::size_t>(size_.y()), sz = static_cast<std::size_t>(size_.z());
+    const auto bx = static_cast<std::size_t>(blocks_.x()), by = static_cast<std::size_t>(blocks_.y());
+    return {std::vector<double>(bx * sy * sz), std::vector<double>(bx * by * sz), std::vector<double>(sz)};
+  }
+  // Separable: minima along x per row, then along y, of slab k (plain std::min loops, no
+  // branch on the data), and the slab's largest |distance| for the margin.
+  void block_minima_of_slab(std::size_t k, BlockScratch& s) const noexcept {
+    const auto sx = static_cast<std::size_t>(size_.x()), sy = static_cast<std::size_t>(size_.y());
+    const auto bx = static_cast<std::size_t>(blocks_.x()), by = static_cast<std::size_t>(blocks_.y());
+    double big = 0.0;
+    for (std::size_t j = 0; j < sy; ++j) {
+      const double* row = distance_.data() + (k * sy + j) * sx;
+      for (std::size_t i = 0; i < sx; ++i) big = std::max(big, std::abs(row[i]));
+      for (std::size_t b = 0; b < bx; ++b) {
+        std::size_t lo = 0, hi = 0;
+        span(b, sx, lo, hi);
+        double m = row[lo];
+        for (std::size_t i = lo + 1; i <= hi; ++i) m = std::min(m, row[i]);
+        s.along_x[(k * sy + j) * bx + b] = m;
+      }
+    }
+    s.largest[k] = big;
+    for (std::size_t b = 0; b < by; ++b) {
+      std::size_t lo = 0, hi = 0;
+      span(b, sy, lo, hi);
+      double* out = s.along_y.data() + (k * by + b) * bx;
+      std::copy_n(s.along_x.data() + (k * sy + lo) * bx, bx, out);
+      for (std::size_t j = lo + 1; j <= hi; ++j) {
+        const double* in = s.along_x.data() + (k * sy + j) * bx;
+        for (std::size_t i = 0; i < bx; ++i) out[i] = std::min(out[i], in[i]);
+      }
+    }
+  }
+  // Then along z, blocks of slabs being the tasks, lowered by the margin.
+  template <class Executor>
+  void finish_block_minima(const BlockScratch& s, Executor& executor) {
+    const auto sz = static_cast<std::size_t>(size_.z());
+    const std::size_t plane = static_cast<std::size_t>(blocks_.x()) * static_cast<std::size_t>(blocks_.y());
+    const double margin = 1e-12 * *std::max_element(s.largest.begin(), s.largest.end());
+    block_min_.resize(plane * static_cast<std::size_t>(blocks_.z()));
+    executor.parallel_for(static_cast<std::size_t>(blocks_.z()), [&](std::size_t b, std::size_t) {
+      std::size_t lo = 0, hi = 0;
+      span(b, sz, lo, hi);
+      double* out = block_min_.data() + b * plane;
+      std::copy_n(s.along_y.data() + lo * plane, plane, out);
+      for (std::size_t k = lo + 1; k <= hi; ++k) {
+        const double* in = s.along_y.data() + k * plane;
+        for (std::size_t ij = 0; ij < plane; ++ij) out[ij] = std::min(out[ij], in[ij]);
+      }
+      for (std::size_t ij = 0; ij < plane; ++ij) out[ij] -= margin;
+    });
+  }
+
   std::size_t index(int i, int j, int k) const noexcept {
     return static_cast<std::size_t>(i) +
            static_cast<std::size_t>(size_.x()) *
@@ -303,6 +392,9 @@ class SignedDistanceField {
   double resolution_;
   Eigen::Vector3i size_;
   std::vector<double> distance_;
+  double inverse_resolution_ = 0.0;
+  Eigen::Vector3i blocks_ = Eigen::Vector3i::Zero();
+  std::vector<double> block_min_;  // per block of voxels: a lower bound of distance() there
 };
 
 }  // namespace motif

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -299,15 +300,14 @@ class SignedDistanceField {
   /// the interpolation, for callers that only need to know that p is farther than some
   /// threshold (the obstacle cost, for spheres far from everything). Throws like distance().
   double distance_lower_bound(const Eigen::Vector3d& p) const {
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) [[unlikely]]
       detail::fail_argument("motif::SignedDistanceField::distance_lower_bound", "p", "must be finite");
-    std::size_t block = 0, stride = 1;
+    // The cell distance() picks, to within one voxel (a product, not its division): each
+    // block's minimum covers one voxel more on either side than the cells it holds.
+    std::size_t block = 0;
     for (int a = 0; a < 3; ++a) {
-      // The cell distance() picks, to within one voxel (a product, not its division): each
-      // block's minimum covers one voxel more on either side than the cells it holds.
-      const double u = std::clamp((p(a) - origin_(a)) * inverse_resolution_, 0.0, double(size_(a) - 1));
-      block += static_cast<std::size_t>(static_cast<int>(u) / block_voxels) * stride;
-      stride *= static_cast<std::size_t>(blocks_(a));
+      const double u = std::min(std::max((p(a) - origin_(a)) * inverse_resolution_, 0.0), last_voxel_[a]);
+      block += (static_cast<std::size_t>(u) / block_voxels) * block_stride_[a];
     }
     return block_min_[block];
   }
@@ -318,7 +318,7 @@ class SignedDistanceField {
   // computes, so the minimum runs over the corners [4b - 1, 4b + 5]. The interpolation is a
   // convex combination of its corners, but rounded: the bound is lowered by a margin far
   // above that rounding (three lerps: about 10 ulps of the largest corner).
-  static constexpr int block_voxels = 4;
+  static constexpr std::size_t block_voxels = 4;
   struct BlockScratch {
     std::vector<double> along_x, along_y, largest;  // minima along x, then y, per slab; max |d|
   };
@@ -328,7 +328,12 @@ class SignedDistanceField {
   }
   BlockScratch start_block_minima() {
     inverse_resolution_ = 1.0 / resolution_;
-    for (int a = 0; a < 3; ++a) blocks_(a) = (size_(a) + block_voxels - 1) / block_voxels;
+    for (int a = 0; a < 3; ++a) {
+      blocks_(a) = (size_(a) + block_voxels - 1) / block_voxels;
+      last_voxel_[a] = size_(a) - 1;
+    }
+    block_stride_ = {1, static_cast<std::size_t>(blocks_.x()),
+                     static_cast<std::size_t>(blocks_.x()) * static_cast<std::size_t>(blocks_.y())};
     const auto sy = static_cast<std::size_t>(size_.y()), sz = static_cast<std::size_t>(size_.z());
     const auto bx = static_cast<std::size_t>(blocks_.x()), by = static_cast<std::size_t>(blocks_.y());
     return {std::vector<double>(bx * sy * sz), std::vector<double>(bx * by * sz), std::vector<double>(sz)};
@@ -394,7 +399,9 @@ class SignedDistanceField {
   std::vector<double> distance_;
   double inverse_resolution_ = 0.0;
   Eigen::Vector3i blocks_ = Eigen::Vector3i::Zero();
-  std::vector<double> block_min_;  // per block of voxels: a lower bound of distance() there
+  std::array<double, 3> last_voxel_{};         // size - 1 per axis
+  std::array<std::size_t, 3> block_stride_{};  // of block_min_ per axis
+  std::vector<double> block_min_;              // per block of voxels: a lower bound of distance() there
 };
 
 }  // namespace motif

@@ -7,7 +7,9 @@
 //   };
 //
 // motif::SignedDistanceField (geometry/distance_field.hpp) is one. distance must be const
-// and safe to call from several threads at once.
+// and safe to call from several threads at once. Optional: a cheap lower bound,
+//     double distance_lower_bound(const Eigen::Vector3d& p) const;  // <= distance(p)
+// lets the obstacle cost skip distance() for spheres the bound already clears.
 #pragma once
 
 #include <Eigen/Core>

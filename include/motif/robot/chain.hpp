@@ -329,7 +329,7 @@ MOTIF_ALWAYS_INLINE void sin_cos(const Scalar& q, Scalar& s, Scalar& c) {
 
 // The joint-shape tests of the kernels (is `before` the identity, is the axis z), which run
 // for every joint of every call. For doubles one integer comparison of the bits instead of
-// a branch per entry (15% of forward kinematics on the WAM); the answer differs from
+// a branch per entry (10-15% of forward kinematics on the WAM); the answer differs from
 // entry-wise == only for entries -0.0, which then take the general product: the same values.
 template <class Scalar, int Rows, int Cols>
 MOTIF_ALWAYS_INLINE bool exactly(const Eigen::Matrix<Scalar, Rows, Cols>& m,

@@ -165,6 +165,39 @@ TEST(ObstacleCost, FieldLowerBoundChangesNoBit) {
   EXPECT_GT(clear, 20);
 }
 
+// The bound is consulted: a field whose bound clears everything is never interpolated by the
+// value or the clearance test (the gradient interpolates every sphere: it needs the field's
+// gradient), and one whose bound clears nothing is interpolated at every sphere.
+TEST(ObstacleCost, ConsultsTheFieldBoundBeforeInterpolating) {
+  struct Counting {
+    double bound;
+    mutable int calls = 0;
+    double distance(const Eigen::Vector3d&, Eigen::Vector3d* g) const {
+      ++calls;
+      if (g) g->setZero();
+      return 1.0;
+    }
+    double distance_lower_bound(const Eigen::Vector3d&) const { return bound; }
+  };
+  const auto wam = motif::robots::barrett_wam();
+  motif::Xoshiro256 g(8);
+  const motif::Trajectory<7> x = wam_trajectory(g, 10);
+  const auto columns = static_cast<int>(x.cols()), spheres = static_cast<int>(wam.spheres.size());
+  for (const double bound : {1.0, -1.0}) {
+    const Counting field{bound};
+    const motif::ObstacleCost<motif::SerialChain<7>, Counting> cost(wam.chain, wam.spheres, field, 0.04);
+    Eigen::VectorXd c(columns);
+    cost.evaluate(x, 0.1, c);
+    EXPECT_TRUE(cost.clear(x));
+    EXPECT_EQ(c.sum(), 0.0);
+    EXPECT_EQ(field.calls, bound > 0.0 ? 0 : 2 * columns * spheres) << bound;
+    field.calls = 0;
+    motif::Trajectory<7> grad(7, columns);
+    cost.gradient(x, 0.1, grad);
+    EXPECT_EQ(field.calls, columns * spheres);
+  }
+}
+
 // A pendulum with mass m at distance l and inertia izz about its centre, gravity along -y,
 // following q = a t^2 / 2 (finite differences are exact on a quadratic):
 // tau = (izz + m l^2) a + m g l cos q.

@@ -143,7 +143,8 @@ TEST(DistanceField, LowerBoundHoldsEverywhere) {
         Eigen::Vector3d p;
         for (int a = 0; a < 3; ++a) {
           const double u = gen.uniform() * 1.4 - 0.2;  // a fifth beyond either end
-          // Every third point on a cell face or a voxel centre exactly.
+          // Every third point a whole number of voxels from the origin: a voxel centre, where
+          // the interpolation's cells meet and a product and a division may round apart.
           p(a) = g.origin()(a) + (n % 3 == 0 ? std::round(u * size(a)) * g.resolution() : u * extent(a));
         }
         const double d = sdf.distance(p), bound = sdf.distance_lower_bound(p);

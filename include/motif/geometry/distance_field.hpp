@@ -300,6 +300,7 @@ class SignedDistanceField {
   /// the interpolation, for callers that only need to know that p is farther than some
   /// threshold (the obstacle cost, for spheres far from everything). Throws like distance().
   double distance_lower_bound(const Eigen::Vector3d& p) const {
+    // Written out as in distance(): detail::require_finite measured 25% slower here.
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) [[unlikely]]
       detail::fail_argument("motif::SignedDistanceField::distance_lower_bound", "p", "must be finite");
     // The cell distance() picks, to within one voxel (a product, not its division): each

@@ -1,6 +1,7 @@
 // Arm planning benchmarks (issue 4): the obstacle cost per rollout and its parts (forward
-// kinematics with sphere centres, distance-field lookups), its analytic gradient against
-// local finite differences, the torque cost, and whole shelf plans on 1 and 2 threads.
+// kinematics with sphere centres column by column and for the whole trajectory at once,
+// distance-field lookups), its analytic gradient against local finite differences, the
+// torque cost, and whole shelf plans on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 
 #include <motif/costs/detail/local_gradient.hpp>
@@ -58,6 +59,17 @@ void WAM_ObstacleCost_ForwardKinematicsOnly(benchmark::State& state) {
       motif::sphere_centers(s.wam.chain, data, s.wam.spheres, centers);
       benchmark::DoNotOptimize(centers.data());
     }
+}
+
+// The same sphere centres for the whole trajectory in one call: several columns per SIMD
+// pass (robot/lane_kinematics.hpp), what the obstacle cost's value uses.
+void WAM_ObstacleCost_TrajectorySphereCenters(benchmark::State& state) {
+  const Shelf& s = shelf_world();
+  Eigen::MatrixXd centers;
+  for (auto _ : state) {
+    motif::sphere_centers(s.wam.chain, s.wam.spheres, s.line, centers);
+    benchmark::DoNotOptimize(centers.data());
+  }
 }
 
 void WAM_ObstacleCost_FieldLookupsOnly(benchmark::State& state) {
@@ -142,6 +154,7 @@ void WAM_ShelfPlanChomp(benchmark::State& state) {
 
 BENCHMARK(WAM_ObstacleCost);
 BENCHMARK(WAM_ObstacleCost_ForwardKinematicsOnly);
+BENCHMARK(WAM_ObstacleCost_TrajectorySphereCenters);
 BENCHMARK(WAM_ObstacleCost_FieldLookupsOnly);
 BENCHMARK(WAM_ObstacleGradient);
 BENCHMARK(WAM_ObstacleGradient_FiniteDifference);

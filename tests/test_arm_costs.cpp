@@ -126,6 +126,71 @@ TEST(ObstacleCost, GradientMatchesFiniteDifferences) {
   }
 }
 
+namespace {
+
+// A table top and a post, near where the WAM reaches.
+motif::VoxelGrid table_and_post() {
+  motif::VoxelGrid grid(Eigen::Vector3d(-1.2, -1.2, -0.6), 0.03, Eigen::Vector3i(80, 80, 70));
+  for (int k = 30; k < 36; ++k)
+    for (int j = 0; j < 80; ++j)
+      for (int i = 45; i < 70; ++i) grid.set_occupied(i, j, k);
+  for (int k = 0; k < 70; ++k)
+    for (int j = 50; j < 55; ++j)
+      for (int i = 20; i < 25; ++i) grid.set_occupied(i, j, k);
+  return grid;
+}
+
+// The WAM's chain behind a model without SerialChain's trajectory hook (sphere_centers over a
+// whole trajectory): the obstacle cost then places its spheres column by column.
+struct ColumnByColumnWam {
+  using Scalar = double;
+  using Data = motif::ChainData<7>;
+  static constexpr int compile_time_dof = 7;
+  motif::SerialChain<7> chain;
+  Index dof() const { return 7; }
+  Index link_count() const { return 7; }
+  Data make_data() const { return chain.make_data(); }
+  motif::JointVector<7> lower_limits() const { return chain.lower; }
+  motif::JointVector<7> upper_limits() const { return chain.upper; }
+};
+void forward_kinematics(const ColumnByColumnWam& m, const motif::JointVector<7>& q, motif::ChainData<7>& d) {
+  motif::forward_kinematics(m.chain, q, d);
+}
+Eigen::Vector3d link_point(const ColumnByColumnWam& m, const motif::ChainData<7>& d, Index link,
+                           const Eigen::Vector3d& p) {
+  return motif::link_point(m.chain, d, link, p);
+}
+void point_jacobian(const ColumnByColumnWam& m, const motif::ChainData<7>& d, Index link, const Eigen::Vector3d& p,
+                    Eigen::Matrix<double, 3, 7>& jac) {
+  motif::point_jacobian(m.chain, d, link, p, jac);
+}
+
+}  // namespace
+
+// The obstacle cost places the WAM's spheres along the whole trajectory at once, several
+// columns per SIMD pass (robot/lane_kinematics.hpp): its values and clearance test must be
+// bit for bit those of the column-by-column placement.
+TEST(ObstacleCost, TrajectoryPlacementChangesNoBit) {
+  const motif::SignedDistanceField field(table_and_post());
+  const auto wam = motif::robots::barrett_wam();
+  const motif::ObstacleCost<motif::SerialChain<7>, motif::SignedDistanceField> lanes(wam.chain, wam.spheres, field,
+                                                                                     0.04);
+  const motif::ObstacleCost<ColumnByColumnWam, motif::SignedDistanceField> columns(ColumnByColumnWam{wam.chain},
+                                                                                   wam.spheres, field, 0.04);
+  motif::Xoshiro256 g(6);
+  int touching = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const motif::Trajectory<7> x = wam_trajectory(g, 31);
+    Eigen::VectorXd a(31), b(31);
+    lanes.evaluate(x, 0.1, a);
+    columns.evaluate(x, 0.1, b);
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * 31), 0) << trial;
+    ASSERT_EQ(lanes.clear(x), columns.clear(x)) << trial;
+    touching += a.sum() > 0.0;
+  }
+  EXPECT_GT(touching, 20);
+}
+
 // The voxel field's block bound lets far spheres skip the interpolation: the cost, the
 // clearance test and the gradient must be bit for bit those of the same field without it.
 TEST(ObstacleCost, FieldLowerBoundChangesNoBit) {
@@ -133,14 +198,7 @@ TEST(ObstacleCost, FieldLowerBoundChangesNoBit) {
     const motif::SignedDistanceField* field;
     double distance(const Eigen::Vector3d& p, Eigen::Vector3d* g) const { return field->distance(p, g); }
   };
-  motif::VoxelGrid grid(Eigen::Vector3d(-1.2, -1.2, -0.6), 0.03, Eigen::Vector3i(80, 80, 70));
-  for (int k = 30; k < 36; ++k)  // a table top and a post, near where the arm reaches
-    for (int j = 0; j < 80; ++j)
-      for (int i = 45; i < 70; ++i) grid.set_occupied(i, j, k);
-  for (int k = 0; k < 70; ++k)
-    for (int j = 50; j < 55; ++j)
-      for (int i = 20; i < 25; ++i) grid.set_occupied(i, j, k);
-  const motif::SignedDistanceField field(grid);
+  const motif::SignedDistanceField field(table_and_post());
   const Unbounded plain{&field};
   const auto wam = motif::robots::barrett_wam();
   const motif::ObstacleCost<motif::SerialChain<7>, motif::SignedDistanceField> fast(wam.chain, wam.spheres, field,

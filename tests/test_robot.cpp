@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cstring>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
@@ -9,6 +10,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "kdl_wam.hpp"
+#include "message_of.hpp"
 
 using motif::Index;
 
@@ -492,4 +494,116 @@ TEST(Chain, ValidateNamesTheBrokenPart) {
   // A fixed-Dof chain is unlimited by default (not uninitialised).
   const motif::SerialChain<3> fresh;
   EXPECT_TRUE(std::isinf(fresh.lower(0)) && fresh.lower(0) < 0 && std::isinf(fresh.upper(2)));
+}
+
+// Sphere centres along a trajectory come from the lane kernel (several columns per SIMD
+// pass) where the chain has its form, and must equal each column's scalar forward
+// kinematics bit for bit, at every lane width this processor runs: on the WAM, on a
+// random chain of that form with a rotated base, and (through the scalar path) on the mixed
+// chain. Columns with a joint value beyond the inline sine's range, and the tail that
+// does not fill a group, take the scalar kernel.
+namespace {
+
+template <int Dof>
+Eigen::MatrixXd centers_column_by_column(const motif::SerialChain<Dof>& chain,
+                                         const std::vector<motif::BodySphere>& spheres,
+                                         const motif::Trajectory<Dof>& x) {
+  Eigen::MatrixXd out(3 * static_cast<Index>(spheres.size()), x.cols());
+  motif::ChainData<Dof> data;
+  Eigen::Matrix3Xd c;
+  for (Index t = 0; t < x.cols(); ++t) {
+    motif::forward_kinematics(chain, x.col(t), data);
+    motif::sphere_centers(chain, data, spheres, c);
+    out.col(t) = Eigen::Map<const Eigen::VectorXd>(c.data(), c.size());
+  }
+  return out;
+}
+
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+template <int Dof>
+void expect_lanes_match_columns(const motif::SerialChain<Dof>& chain, const std::vector<motif::BodySphere>& spheres,
+                                std::uint64_t seed) {
+  motif::Xoshiro256 g(seed);
+  motif::Trajectory<Dof> x(Dof, 103);  // not a multiple of any lane width
+  for (Index t = 0; t < x.cols(); ++t)
+    for (Index i = 0; i < Dof; ++i) x(i, t) = (2 * g.uniform() - 1) * (t % 10 == 0 ? 40.0 : 3.5);  // every quadrant
+  x(2, 17) = 2e5;  // beyond the inline sine's range: that group takes libm
+  x(4, 18) = -0.0;
+  const Eigen::MatrixXd expected = centers_column_by_column(chain, spheres, x);
+  Eigen::MatrixXd got;
+  motif::sphere_centers(chain, spheres, x, got);
+  EXPECT_TRUE(same_bits(got, expected));
+  if (!motif::detail::lane_kinematics_applies(chain)) return;
+#if MOTIF_HAS_LANES
+  got.setZero(expected.rows(), expected.cols());
+  motif::detail::point_trajectory_lanes2(chain, spheres, x, got);
+  EXPECT_TRUE(same_bits(got, expected)) << "2 lanes";
+#endif
+#if MOTIF_HAS_AVX2_DISPATCH
+  if (motif::detail::cpu_has_avx2()) {
+    got.setZero(expected.rows(), expected.cols());
+    motif::detail::point_trajectory_lanes4(chain, spheres, x, got);
+    EXPECT_TRUE(same_bits(got, expected)) << "4 lanes";
+  }
+#endif
+}
+
+}  // namespace
+
+TEST(Chain, SphereCentersAlongATrajectoryEqualEachColumnsBitForBit) {
+  const auto wam = motif::robots::barrett_wam();
+  ASSERT_TRUE(motif::detail::lane_kinematics_applies(wam.chain));
+  expect_lanes_match_columns(wam.chain, wam.spheres, 21);
+
+  motif::SerialChain<6> dh;  // revolute about z, no rotation before the joint, anything else random
+  motif::Xoshiro256 g(22);
+  auto rotation = [&g] {
+    return Eigen::AngleAxisd(6 * g.uniform(), Eigen::Vector3d(g.uniform() - 0.5, g.uniform() - 0.5, 1).normalized())
+        .toRotationMatrix();
+  };
+  dh.base.rotation = rotation();
+  dh.base.translation = Eigen::Vector3d(0.3, -0.1, 0.2);
+  for (auto& j : dh.joints) {
+    j.before.translation = Eigen::Vector3d(g.uniform(), g.uniform(), g.uniform()) * 0.2;
+    j.after.rotation = rotation();
+    j.after.translation = Eigen::Vector3d(g.uniform(), g.uniform(), g.uniform()) * 0.3;
+  }
+  std::vector<motif::BodySphere> spheres;
+  for (Index link = 0; link <= 6; ++link)
+    spheres.push_back({link, Eigen::Vector3d(g.uniform(), -g.uniform(), g.uniform() - 0.5), 0.05});
+  ASSERT_TRUE(motif::detail::lane_kinematics_applies(dh));
+  expect_lanes_match_columns(dh, spheres, 23);
+
+  const MixedChain m = mixed_chain();  // tilted axes and a prismatic joint: the scalar path
+  EXPECT_FALSE(motif::detail::lane_kinematics_applies(m.chain));
+  spheres.resize(6);
+  expect_lanes_match_columns(m.chain, spheres, 24);
+}
+
+TEST(Chain, SphereCentersAlongATrajectoryRejectBadInput) {
+  const auto wam = motif::robots::barrett_wam();
+  motif::Trajectory<7> x = motif::Trajectory<7>::Zero(7, 5);
+  Eigen::MatrixXd c;
+  x(3, 2) = std::nan("");
+  EXPECT_NE(motif::test::message_of([&] {
+              motif::sphere_centers(wam.chain, wam.spheres, x, c);
+            }).find("argument 'x' must be finite"),
+            std::string::npos);
+  x(3, 2) = 0.0;
+  const std::vector<motif::BodySphere> off_the_arm{{8, Eigen::Vector3d::Zero(), 0.1}};
+  EXPECT_NE(
+      motif::test::message_of([&] { motif::sphere_centers(wam.chain, off_the_arm, x, c); }).find("spheres[0].link"),
+      std::string::npos);
+  const auto dyn = motif::dynamic_chain(wam.chain);
+  const motif::Trajectory<Eigen::Dynamic> six = Eigen::MatrixXd::Zero(6, 5);
+  EXPECT_NE(motif::test::message_of([&] { motif::sphere_centers(dyn, wam.spheres, six, c); }).find("argument 'x'"),
+            std::string::npos);
+  const motif::Trajectory<Eigen::Dynamic> seven = Eigen::MatrixXd::Zero(7, 5);
+  motif::sphere_centers(dyn, wam.spheres, seven, c);  // the dynamic chain goes column by column
+  EXPECT_TRUE(same_bits(c, centers_column_by_column(dyn, wam.spheres, seven)));
+  EXPECT_TRUE(same_bits(c, centers_column_by_column(wam.chain, wam.spheres, x)));
 }

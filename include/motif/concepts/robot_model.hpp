@@ -22,7 +22,11 @@
 // That is all the obstacle cost (eq 3.30) needs: body spheres are (link, centre, radius)
 // triples placed by link_point and differentiated by point_jacobian. A model may also offer
 // add_point_jacobian_transpose(model, data, link, p_world, g, out) (out += J' g without
-// forming J), which the obstacle gradient then uses; SerialChain does. Refinements:
+// forming J), which the obstacle gradient then uses, and
+// sphere_centers(model, spheres, x, centers) (every body sphere's world centre at every
+// column of a trajectory at once, (3 S) x T), which the obstacle value and clearance test
+// then use; SerialChain has both (the second runs several columns per SIMD pass).
+// Refinements:
 // - FrameModel adds link_pose(model, data, link, offset) -> Eigen::Isometry3d and the 6 x dof
 //   geometric jacobian(model, data, link, point_in_link, jac) (task constraints, IK);
 // - DynamicsModel adds inverse_dynamics(model, q, qd, qdd, gravity, data, tau) (torque cost).

@@ -109,7 +109,8 @@ class ObstacleCost {
     auto kinematics = [&](Index t) {
       typename Robot::Data& data = ws.ring[static_cast<std::size_t>(t % 3)];
       forward_kinematics(robot_, x.col(t), data);
-      place_spheres(data, t, true, ws);
+      place_spheres(data, t, ws);
+      measure_spheres(t, true, ws);
     };
     auto contribute = [&](Index t) {  // column t's cost into d cost / d centre of t - 1 .. t + 1
       for (Index s = 0; s < S(); ++s) {
@@ -181,14 +182,21 @@ class ObstacleCost {
     detail::require_positive(where, "dt", dt);
   }
 
-  // Column t: sphere centres, penetrations max(clearance + r - d, 0) (NaN for a non-finite
-  // distance) and, with `gradients`, the field gradients there.
-  void place_spheres(const typename Robot::Data& data, Index t, bool gradients, Workspace& ws) const {
+  // Column t's sphere centres from the robot data of that column.
+  void place_spheres(const typename Robot::Data& data, Index t, Workspace& ws) const {
+    for (Index s = 0; s < S(); ++s) {
+      const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
+      ws.centers.template block<3, 1>(3 * s, t) = link_point(robot_, data, b.link, b.center);
+    }
+  }
+
+  // Column t's penetrations max(clearance + r - d, 0) at the placed centres (NaN for a
+  // non-finite distance) and, with `gradients`, the field gradients there.
+  void measure_spheres(Index t, bool gradients, Workspace& ws) const {
     Eigen::Vector3d g;
     for (Index s = 0; s < S(); ++s) {
       const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
-      const Eigen::Vector3d c = link_point(robot_, data, b.link, b.center);
-      ws.centers.template block<3, 1>(3 * s, t) = c;
+      const Eigen::Vector3d c = ws.centers.template block<3, 1>(3 * s, t);
       // A field that bounds its distance cheaply lets far spheres skip the interpolation:
       // below the threshold's h <= 0, so their depth is 0 either way (the same bits).
       if constexpr (requires { field_->distance_lower_bound(c); }) {
@@ -204,16 +212,23 @@ class ObstacleCost {
     }
   }
 
-  // Sphere centres (3S x T) and penetrations (S x T) of every column.
+  // Sphere centres (3S x T) and penetrations (S x T) of every column. A model that places
+  // body spheres along a whole trajectory at once (SerialChain: several columns per SIMD
+  // pass, robot/lane_kinematics.hpp) does so; any other goes column by column.
   void fill(const Trajectory<Dof>& x, double dt, Workspace& ws) const {
     check(x, dt);
     const Index T = x.cols();
-    ws.centers.resize(3 * S(), T);
     ws.depth.resize(S(), T);
-    for (Index t = 0; t < T; ++t) {
-      forward_kinematics(robot_, x.col(t), ws.data);
-      place_spheres(ws.data, t, false, ws);
+    if constexpr (requires { sphere_centers(robot_, spheres_, x, ws.centers); }) {
+      sphere_centers(robot_, spheres_, x, ws.centers);
+    } else {
+      ws.centers.resize(3 * S(), T);
+      for (Index t = 0; t < T; ++t) {
+        forward_kinematics(robot_, x.col(t), ws.data);
+        place_spheres(ws.data, t, ws);
+      }
     }
+    for (Index t = 0; t < T; ++t) measure_spheres(t, false, ws);
   }
 
   static Eigen::Vector3d velocity(const Workspace& ws, Index s, Index t, double dt) {

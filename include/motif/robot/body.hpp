@@ -10,6 +10,7 @@
 
 #include "motif/core/check.hpp"
 #include "motif/robot/chain.hpp"
+#include "motif/robot/lane_kinematics.hpp"
 
 namespace motif {
 
@@ -55,6 +56,21 @@ void sphere_centers(const SerialChain<Dof>& chain, const ChainData<Dof>& data, c
     centers.col(static_cast<Index>(s)) = link_point(chain, data, spheres[s].link, spheres[s].center);
 }
 
+/// World centres of all spheres at every column of x (Dof x T): centers is (3 S) x T, sphere
+/// s in rows 3s..3s+2. The same values as sphere_centers of each column's forward
+/// kinematics, bit for bit, computed several columns at a time (robot/lane_kinematics.hpp).
+template <int Dof>
+void sphere_centers(const SerialChain<Dof>& chain, const std::vector<BodySphere>& spheres, const Trajectory<Dof>& x,
+                    Eigen::MatrixXd& centers) {
+  constexpr std::string_view where = "motif::sphere_centers";
+  detail::require_size(where, "x", x.rows(), chain.dof(), "rows");
+  detail::require_finite(where, "x", x);
+  for (const BodySphere& b : spheres)
+    if (b.link < 0 || b.link > chain.dof()) [[unlikely]]
+      check_spheres(where, spheres, chain.dof());
+  detail::point_trajectory(chain, spheres, x, centers);
+}
+
 /// Sphere centres along a trajectory (Dof x T): centers is (3 S) x T (sphere s in rows
 /// 3s..3s+2), velocities the same layout by central differences over dt (one-sided at the
 /// ends).
@@ -63,16 +79,8 @@ void sphere_trajectory(const SerialChain<Dof>& chain, const std::vector<BodySphe
                        double dt, Eigen::MatrixXd& centers, Eigen::MatrixXd& velocities) {
   detail::require_positive("motif::sphere_trajectory", "dt", dt);
   detail::require_at_least("motif::sphere_trajectory", "x.cols()", x.cols(), 2);
-  const auto S = static_cast<Index>(spheres.size());
-  centers.resize(3 * S, x.cols());
-  velocities.resize(3 * S, x.cols());
-  ChainData<Dof> data(chain.dof());
-  Eigen::Matrix3Xd c;
-  for (Index t = 0; t < x.cols(); ++t) {
-    forward_kinematics(chain, x.col(t), data);
-    sphere_centers(chain, data, spheres, c);
-    centers.col(t) = Eigen::Map<const Eigen::VectorXd>(c.data(), 3 * S);
-  }
+  sphere_centers(chain, spheres, x, centers);
+  velocities.resize(centers.rows(), x.cols());
   const Index last = x.cols() - 1;
   velocities.col(0) = (centers.col(1) - centers.col(0)) / dt;
   velocities.col(last) = (centers.col(last) - centers.col(last - 1)) / dt;

@@ -279,28 +279,39 @@ Matrix3<Scalar> axis_rotation(const Vector3<Scalar>& u, const Scalar& q) {
 // sin and cos together, inline: reduction by multiples of pi/2 (three-part Cody-Waite,
 // exact for |q| < 1e5) and the minimax kernels of fdlibm on [-pi/4, pi/4] (error below one
 // ulp). Independent of libm, so that the joints' evaluations overlap in the pipeline.
-MOTIF_ALWAYS_INLINE void sin_cos(double q, double& s, double& c) noexcept {
+// The part shared by a double and by lanes of doubles (robot/lane_kinematics.hpp): t =
+// q 2/pi + 1.5 2^52, whose low mantissa bits hold the quadrant k, and the sine and cosine
+// of the reduced argument q - k pi/2.
+inline constexpr double sin_cos_round = 6755399441055744.0;  // 1.5 * 2^52: round to nearest, SSE2 only
+inline constexpr double sin_cos_range = 1e5;                 // beyond it, libm
+template <class T>
+MOTIF_ALWAYS_INLINE void sin_cos_reduced(const T& q, T& t, T& sr, T& cr) noexcept {
   constexpr double two_over_pi = 0.63661977236758134308;
   constexpr double p1 = 1.5707963267341256e+00, p2 = 6.0771005065061922e-11, p3 = 2.0222662487959506e-21;
-  if (!(std::abs(q) < 1e5)) [[unlikely]] {  // rare: leave it to libm
+  t = q * two_over_pi + sin_cos_round;
+  const T k = t - sin_cos_round;
+  const T r = ((q - k * p1) - k * p2) - k * p3;
+  const T z = r * r, z2 = z * z;
+  // Even and odd halves of each polynomial in z^2 (Estrin) shorten the dependency chain.
+  const T sp = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
+               z2 * ((-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
+                     z2 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10));
+  const T cp = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
+               z2 * ((2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
+                     z2 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
+  sr = r + r * z * sp;
+  cr = (1.0 - 0.5 * z) + z2 * cp;
+}
+
+MOTIF_ALWAYS_INLINE void sin_cos(double q, double& s, double& c) noexcept {
+  if (!(std::abs(q) < sin_cos_range)) [[unlikely]] {  // rare: leave it to libm
     s = std::sin(q);
     c = std::cos(q);
     return;
   }
-  constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest, SSE2 only
-  const double k = (q * two_over_pi + round_magic) - round_magic;
-  const double r = ((q - k * p1) - k * p2) - k * p3;
-  const double z = r * r, z2 = z * z;
-  // Even and odd halves of each polynomial in z^2 (Estrin) shorten the dependency chain.
-  const double sp = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
-                    z2 * ((-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
-                          z2 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10));
-  const double cp = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
-                    z2 * ((2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
-                          z2 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
-  const double sr = r + r * z * sp;
-  const double cr = (1.0 - 0.5 * z) + z2 * cp;
-  switch (static_cast<long long>(k) & 3) {
+  double t, sr, cr;
+  sin_cos_reduced(q, t, sr, cr);
+  switch (static_cast<long long>(t - sin_cos_round) & 3) {
     case 0:
       s = sr;
       c = cr;
@@ -381,7 +392,18 @@ MOTIF_ALWAYS_INLINE Vector3<Scalar> transpose_times(const Matrix3<Scalar>& r, co
   return {r.col(0).dot(v), r.col(1).dot(v), r.col(2).dot(v)};
 }
 
-// R v written out, for the same reason.
+// R v in the order Eigen 3.4 evaluates a 3 x 3 by 3 product of doubles with SSE2: rows 0
+// and 1 as one packet, (r0 v0 + r1 v1) + r2 v2, and row 2 as a reduction, r0 v0 + (r1 v1 +
+// r2 v2). Written out, forward kinematics and link_point keep the bits of every result
+// recorded so far whatever Eigen's vectorisation, and the lane kernel mirrors it
+// (robot/lane_kinematics.hpp).
+template <class Scalar>
+MOTIF_ALWAYS_INLINE Vector3<Scalar> rotate(const Matrix3<Scalar>& r, const Vector3<Scalar>& v) {
+  return {(r(0, 0) * v(0) + r(0, 1) * v(1)) + r(0, 2) * v(2), (r(1, 0) * v(0) + r(1, 1) * v(1)) + r(1, 2) * v(2),
+          r(2, 0) * v(0) + (r(2, 1) * v(1) + r(2, 2) * v(2))};
+}
+
+// R v written out, for the same reason as transpose_times.
 template <class Scalar>
 MOTIF_ALWAYS_INLINE Vector3<Scalar> times(const Matrix3<Scalar>& r, const Vector3<Scalar>& v) {
   return {r(0, 0) * v(0) + r(0, 1) * v(1) + r(0, 2) * v(2), r(1, 0) * v(0) + r(1, 1) * v(1) + r(1, 2) * v(2),
@@ -433,7 +455,7 @@ void forward_kinematics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matr
   for (Index i = 0; i < chain.dof(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const BasicJoint<Scalar>& j = chain.joints[k];
-    const Vector3<Scalar> pj = p + *r * j.before.translation;  // the joint point
+    const Vector3<Scalar> pj = p + detail::rotate(*r, j.before.translation);  // the joint point
     const Matrix3<Scalar>* rb = r;
     if (!detail::is_identity(j.before.rotation)) {
       times(*r, j.before.rotation, rb_store);
@@ -458,7 +480,7 @@ void forward_kinematics(const SerialChain<Dof, Scalar>& chain, const Eigen::Matr
       rq = &rq_store;
     }
     times(*rq, j.after.rotation, data.rotation[k]);
-    p = pj + *rq * j.after.translation;
+    p = pj + detail::rotate(*rq, j.after.translation);
     if (j.type == JointType::Prismatic) {
       p += axis * Scalar(q(i));
       data.twist.template block<3, 1>(0, i).setZero();
@@ -487,7 +509,7 @@ const Vector3<Scalar>& link_origin(const SerialChain<Dof, Scalar>&, const ChainD
 template <int Dof, class Scalar>
 Vector3<Scalar> link_point(const SerialChain<Dof, Scalar>& chain, const ChainData<Dof, Scalar>& data, Index link,
                            const std::type_identity_t<Vector3<Scalar>>& point_in_link) {
-  return link_rotation(chain, data, link) * point_in_link + link_origin(chain, data, link);
+  return detail::rotate(link_rotation(chain, data, link), point_in_link) + link_origin(chain, data, link);
 }
 
 /// World pose of a frame fixed on `link` (0: the base), e.g. a tool: link frame * `offset`.

@@ -13,6 +13,7 @@
 #include <motif/costs/weighted_sum.hpp>
 #include <motif/geometry/distance_field.hpp>
 #include <motif/robots/barrett_wam.hpp>
+#include <utility>
 
 using motif::Index;
 
@@ -141,7 +142,8 @@ motif::VoxelGrid table_and_post() {
 }
 
 // The WAM's chain behind a model without SerialChain's trajectory hook (sphere_centers over a
-// whole trajectory): the obstacle cost then places its spheres column by column.
+// whole trajectory), with its other hook (the gradient's J' g): the obstacle cost then
+// places its spheres column by column and differentiates as for the chain.
 struct ColumnByColumnWam {
   using Scalar = double;
   using Data = motif::ChainData<7>;
@@ -164,12 +166,17 @@ void point_jacobian(const ColumnByColumnWam& m, const motif::ChainData<7>& d, In
                     Eigen::Matrix<double, 3, 7>& jac) {
   motif::point_jacobian(m.chain, d, link, p, jac);
 }
+template <class Out>
+void add_point_jacobian_transpose(const ColumnByColumnWam& m, const motif::ChainData<7>& d, Index link,
+                                  const Eigen::Vector3d& p, const Eigen::Vector3d& g, Out&& out) {
+  motif::add_point_jacobian_transpose(m.chain, d, link, p, g, std::forward<Out>(out));
+}
 
 }  // namespace
 
 // The obstacle cost places the WAM's spheres along the whole trajectory at once, several
-// columns per SIMD pass (robot/lane_kinematics.hpp): its values and clearance test must be
-// bit for bit those of the column-by-column placement.
+// columns per SIMD pass (robot/lane_kinematics.hpp): its values, clearance test and
+// gradient must be bit for bit those of the column-by-column placement.
 TEST(ObstacleCost, TrajectoryPlacementChangesNoBit) {
   const motif::SignedDistanceField field(table_and_post());
   const auto wam = motif::robots::barrett_wam();
@@ -186,6 +193,9 @@ TEST(ObstacleCost, TrajectoryPlacementChangesNoBit) {
     columns.evaluate(x, 0.1, b);
     ASSERT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * 31), 0) << trial;
     ASSERT_EQ(lanes.clear(x), columns.clear(x)) << trial;
+    motif::Trajectory<7> ga(7, 31), gb(7, 31);
+    ASSERT_EQ(lanes.gradient(x, 0.1, ga), columns.gradient(x, 0.1, gb)) << trial;
+    ASSERT_EQ(std::memcmp(ga.data(), gb.data(), sizeof(double) * 7 * 31), 0) << trial;
     touching += a.sum() > 0.0;
   }
   EXPECT_GT(touching, 20);
@@ -224,8 +234,8 @@ TEST(ObstacleCost, FieldLowerBoundChangesNoBit) {
 }
 
 // The bound is consulted: a field whose bound clears everything is never interpolated by the
-// value or the clearance test (the gradient interpolates every sphere: it needs the field's
-// gradient), and one whose bound clears nothing is interpolated at every sphere.
+// value, the clearance test or the gradient (a cleared sphere's field gradient is unused),
+// and one whose bound clears nothing is interpolated at every sphere.
 TEST(ObstacleCost, ConsultsTheFieldBoundBeforeInterpolating) {
   struct Counting {
     double bound;
@@ -252,7 +262,7 @@ TEST(ObstacleCost, ConsultsTheFieldBoundBeforeInterpolating) {
     field.calls = 0;
     motif::Trajectory<7> grad(7, columns);
     cost.gradient(x, 0.1, grad);
-    EXPECT_EQ(field.calls, columns * spheres);
+    EXPECT_EQ(field.calls, bound > 0.0 ? 0 : columns * spheres) << bound;
   }
 }
 

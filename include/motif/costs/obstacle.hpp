@@ -15,7 +15,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <string_view>
@@ -43,7 +42,6 @@ class ObstacleCost {
   /// Scratch of one worker: forward kinematics, sphere centres and penetrations per column.
   struct Workspace {
     typename Robot::Data data;
-    std::array<typename Robot::Data, 3> ring;  // the gradient's last three columns
     Eigen::MatrixXd centers, depth, field_gradient, dcenter;
     Eigen::Matrix<double, 3, Dof> jac;
   };
@@ -64,13 +62,7 @@ class ObstacleCost {
   const Robot& robot() const noexcept { return robot_; }
 
   Workspace make_workspace() const {
-    Workspace ws{robot_.make_data(),
-                 {robot_.make_data(), robot_.make_data(), robot_.make_data()},
-                 {},
-                 {},
-                 {},
-                 {},
-                 Eigen::Matrix<double, 3, Dof>::Zero(3, robot_.dof())};
+    Workspace ws{robot_.make_data(), {}, {}, {}, {}, Eigen::Matrix<double, 3, Dof>::Zero(3, robot_.dof())};
     return ws;
   }
 
@@ -91,28 +83,23 @@ class ObstacleCost {
 
   /// Summed cost; `grad` gets its derivative by every entry of x (endpoint columns too).
   ///
-  /// One pass of forward kinematics: column t's d cost / d centre is complete once columns
-  /// t - 1 .. t + 1 have been seen (the velocities couple neighbours), so the chain rule for
-  /// column t runs two columns later, with its robot data still in a ring of three.
+  /// Four passes: the sphere centres of every column (as the value does), the penetrations
+  /// and field gradients, d cost / d centre (the velocities couple each column with its
+  /// neighbours), and the chain rule through the sphere Jacobians, which needs forward
+  /// kinematics again only at the columns where some sphere has a non-zero derivative.
   double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad, Workspace& ws) const {
     detail::require_size(where, "grad", grad.rows(), x.rows(), "rows");
     detail::require_size(where, "grad", grad.cols(), x.cols(), "columns");
     check(x, dt);
     const Index T = x.cols();
-    ws.centers.resize(3 * S(), T);
+    place_all_spheres(x, ws);
     ws.depth.resize(S(), T);
     ws.field_gradient.resize(3 * S(), T);
+    for (Index t = 0; t < T; ++t) measure_spheres(t, true, ws);
     ws.dcenter.setZero(3 * S(), T);
-    grad.setZero();
     double total = 0.0;
     bool undefined = false;
-    auto kinematics = [&](Index t) {
-      typename Robot::Data& data = ws.ring[static_cast<std::size_t>(t % 3)];
-      forward_kinematics(robot_, x.col(t), data);
-      place_spheres(data, t, ws);
-      measure_spheres(t, true, ws);
-    };
-    auto contribute = [&](Index t) {  // column t's cost into d cost / d centre of t - 1 .. t + 1
+    for (Index t = 0; t < T; ++t)  // column t's cost into d cost / d centre of t - 1 .. t + 1
       for (Index s = 0; s < S(); ++s) {
         const double h = ws.depth(s, t);
         if (std::isnan(h)) undefined = true;
@@ -129,31 +116,23 @@ class ObstacleCost {
         ws.dcenter.template block<3, 1>(3 * s, next) += k * u;
         ws.dcenter.template block<3, 1>(3 * s, prev) -= k * u;
       }
-    };
-    auto chain_rule = [&](Index t) {  // through the sphere Jacobians of column t
-      if (ws.dcenter.col(t).isZero(0.0)) return;
-      const typename Robot::Data& data = ws.ring[static_cast<std::size_t>(t % 3)];
+    grad.setZero();
+    for (Index t = 0; t < T; ++t) {  // through the sphere Jacobians of column t
+      if (ws.dcenter.col(t).isZero(0.0)) continue;
+      forward_kinematics(robot_, x.col(t), ws.data);
       for (Index s = 0; s < S(); ++s) {
         const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
         const Eigen::Vector3d gc = ws.dcenter.template block<3, 1>(3 * s, t);
         if (b.link == 0 || gc.isZero(0.0)) continue;
         const Eigen::Vector3d c = ws.centers.template block<3, 1>(3 * s, t);
-        if constexpr (requires { add_point_jacobian_transpose(robot_, data, b.link, c, gc, grad.col(t)); }) {
-          add_point_jacobian_transpose(robot_, data, b.link, c, gc, grad.col(t));  // the model's fast path
+        if constexpr (requires { add_point_jacobian_transpose(robot_, ws.data, b.link, c, gc, grad.col(t)); }) {
+          add_point_jacobian_transpose(robot_, ws.data, b.link, c, gc, grad.col(t));  // the model's fast path
         } else {
-          point_jacobian(robot_, data, b.link, c, ws.jac);
+          point_jacobian(robot_, ws.data, b.link, c, ws.jac);
           grad.col(t).noalias() += ws.jac.transpose() * gc;
         }
       }
-    };
-    for (Index t = 0; t < T; ++t) {
-      kinematics(t);
-      if (t >= 1) contribute(t - 1);
-      if (t >= 2) chain_rule(t - 2);
     }
-    contribute(T - 1);
-    chain_rule(T - 2);
-    chain_rule(T - 1);
     return undefined ? std::numeric_limits<double>::quiet_NaN() : total;
   }
   double gradient(const Trajectory<Dof>& x, double dt, Eigen::Ref<Trajectory<Dof>> grad) const {
@@ -198,10 +177,12 @@ class ObstacleCost {
       const BodySphere& b = spheres_[static_cast<std::size_t>(s)];
       const Eigen::Vector3d c = ws.centers.template block<3, 1>(3 * s, t);
       // A field that bounds its distance cheaply lets far spheres skip the interpolation:
-      // below the threshold's h <= 0, so their depth is 0 either way (the same bits).
+      // below the threshold's h <= 0, so their depth is 0 either way and their field
+      // gradient unused, 0 (the same bits).
       if constexpr (requires { field_->distance_lower_bound(c); }) {
-        if (!gradients && field_->distance_lower_bound(c) >= clearance_ + b.radius) {
+        if (field_->distance_lower_bound(c) >= clearance_ + b.radius) {
           ws.depth(s, t) = 0.0;
+          if (gradients) ws.field_gradient.template block<3, 1>(3 * s, t).setZero();
           continue;
         }
       }
@@ -212,23 +193,27 @@ class ObstacleCost {
     }
   }
 
-  // Sphere centres (3S x T) and penetrations (S x T) of every column. A model that places
-  // body spheres along a whole trajectory at once (SerialChain: several columns per SIMD
-  // pass, robot/lane_kinematics.hpp) does so; any other goes column by column.
-  void fill(const Trajectory<Dof>& x, double dt, Workspace& ws) const {
-    check(x, dt);
-    const Index T = x.cols();
-    ws.depth.resize(S(), T);
+  // Sphere centres (3S x T) of every column. A model that places body spheres along a whole
+  // trajectory at once (SerialChain: several columns per SIMD pass,
+  // robot/lane_kinematics.hpp) does so; any other goes column by column.
+  void place_all_spheres(const Trajectory<Dof>& x, Workspace& ws) const {
     if constexpr (requires { sphere_centers(robot_, spheres_, x, ws.centers); }) {
       sphere_centers(robot_, spheres_, x, ws.centers);
     } else {
-      ws.centers.resize(3 * S(), T);
-      for (Index t = 0; t < T; ++t) {
+      ws.centers.resize(3 * S(), x.cols());
+      for (Index t = 0; t < x.cols(); ++t) {
         forward_kinematics(robot_, x.col(t), ws.data);
         place_spheres(ws.data, t, ws);
       }
     }
-    for (Index t = 0; t < T; ++t) measure_spheres(t, false, ws);
+  }
+
+  // Sphere centres (3S x T) and penetrations (S x T) of every column.
+  void fill(const Trajectory<Dof>& x, double dt, Workspace& ws) const {
+    check(x, dt);
+    place_all_spheres(x, ws);
+    ws.depth.resize(S(), x.cols());
+    for (Index t = 0; t < x.cols(); ++t) measure_spheres(t, false, ws);
   }
 
   static Eigen::Vector3d velocity(const Workspace& ws, Index s, Index t, double dt) {

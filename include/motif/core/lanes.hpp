@@ -30,12 +30,6 @@
 namespace motif::detail {
 
 #if MOTIF_HAS_LANES
-// Lanes as parameters of the always-inlined helpers draw GCC's note on the AVX calling
-// convention; no call passes them, as every helper is inlined into its kernel.
-#if !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
 
 template <int W>
 struct LaneTypes {
@@ -73,9 +67,6 @@ inline __attribute__((always_inline)) void select_negate(const LaneBits<W>& mask
   lanes_of<W>(((ba & mask) | (bb & ~mask)) ^ negate, out);
 }
 
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 #endif  // MOTIF_HAS_LANES
 
 /// True when this x86-64 processor runs AVX2 (checked once).

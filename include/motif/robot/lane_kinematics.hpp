@@ -51,10 +51,6 @@ void point_column_scalar(const SerialChain<Dof>& chain, const Points& points, co
 }
 
 #if MOTIF_HAS_LANES
-#if !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
 
 template <int W>
 MOTIF_ALWAYS_INLINE void sin_cos_lanes(const Lanes<W>& q, Lanes<W>& s, Lanes<W>& c) noexcept {
@@ -162,9 +158,6 @@ MOTIF_TARGET_AVX2 void point_trajectory_lanes4(const SerialChain<Dof>& chain, co
 }
 #endif
 
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 #endif  // MOTIF_HAS_LANES
 
 /// World positions of points (each with `.link` and `.center` in that link's frame) at every

@@ -8,7 +8,7 @@
 // templates; then ranked on held-out courses (held-out classes' ranges and seeds, untouched
 // before this run).
 //
-//   motif_foothold_learning [--out DIR] [--demos N] [--seed S] [--threads T] [--quick]
+//   motif_foothold_learning [--out DIR] [--demos N] [--seed S] [--threads T] [--quick] [--lambda-path]
 //
 // Writes DIR/foothold_learning.json (plot with examples/plot_foothold_learning.py).
 #include <algorithm>
@@ -41,11 +41,13 @@ struct Options {
   std::uint64_t seed = 1;
   int threads = 1;
   bool quick = false;
+  bool lambda_path = false;  // the learning curve also scored along the whole lambda grid
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_foothold_learning: " << why
-            << "\nusage: motif_foothold_learning [--out DIR] [--demos N] [--seed S] [--threads T] [--quick]\n";
+            << "\nusage: motif_foothold_learning [--out DIR] [--demos N] [--seed S] [--threads T] [--quick] "
+               "[--lambda-path]\n";
   std::exit(2);
 }
 
@@ -77,6 +79,8 @@ Options parse(int argc, char** argv) {
       o.threads = positive_int(a, value());
     } else if (a == "--quick") {
       o.quick = true;
+    } else if (a == "--lambda-path") {
+      o.lambda_path = true;
     } else {
       usage("unknown argument '" + a + "'");
     }
@@ -95,6 +99,7 @@ constexpr double start_x = 0.22, goal_x = 2.0;            // body centroid: star
 constexpr int max_steps = 160;
 constexpr int library_small = 316, library_medium = 315, library_large = 315;  // 946, the seed's count
 constexpr int folds = 5;
+constexpr int held_out_courses = 20;  // each held-out class pair four times
 
 bool is_front(Leg l) {
   return motif::LittleDog::front(l) > 0.0;
@@ -327,6 +332,37 @@ struct Fitted {
   bool folds_by_course = false;
 };
 
+// The demonstrations restricted to `cols`, each column divided by its sd over the
+// candidates (returned in `scale`; 1 where a column is constant).
+std::vector<motif::FootholdDemonstration> scaled(const std::vector<motif::FootholdDemonstration>& full,
+                                                 const std::vector<Index>& cols, Eigen::VectorXd& scale) {
+  const Index f = static_cast<Index>(cols.size());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(f), sq = Eigen::VectorXd::Zero(f);
+  double rows = 0;
+  for (const auto& d : full)
+    for (Index i = 0; i < d.candidates.rows(); ++i) {
+      for (Index j = 0; j < f; ++j) {
+        const double v = d.candidates(i, cols[static_cast<std::size_t>(j)]);
+        mean(j) += v;
+        sq(j) += v * v;
+      }
+      rows += 1;
+    }
+  mean /= rows;
+  scale = (sq / rows - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt();
+  for (Index j = 0; j < f; ++j)
+    if (!(scale(j) > 1e-12)) scale(j) = 1.0;
+  std::vector<motif::FootholdDemonstration> demos;
+  for (const auto& d : full) {
+    motif::FootholdDemonstration e;
+    e.chosen = d.chosen;
+    e.candidates.resize(d.candidates.rows(), f);
+    for (Index j = 0; j < f; ++j) e.candidates.col(j) = d.candidates.col(cols[static_cast<std::size_t>(j)]) / scale(j);
+    demos.push_back(std::move(e));
+  }
+  return demos;
+}
+
 // Demonstrations restricted to `cols`, each column divided by its sd over the training
 // candidates (weights mapped back); lambda by cross-validation with folds by course (course
 // c in fold c mod folds): successive demonstrations on one course see the same terrain, so
@@ -342,30 +378,7 @@ Fitted fit_model(const std::vector<motif::FootholdDemonstration>& full, const st
     if (std::find(fold_of.begin(), fold_of.end(), k) == fold_of.end()) fold_of.clear();
   out.folds_by_course = !fold_of.empty();
   const Index f = static_cast<Index>(cols.size());
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(f), sq = Eigen::VectorXd::Zero(f);
-  double rows = 0;
-  for (const auto& d : full)
-    for (Index i = 0; i < d.candidates.rows(); ++i) {
-      for (Index j = 0; j < f; ++j) {
-        const double v = d.candidates(i, cols[static_cast<std::size_t>(j)]);
-        mean(j) += v;
-        sq(j) += v * v;
-      }
-      rows += 1;
-    }
-  mean /= rows;
-  out.scale = (sq / rows - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt();
-  for (Index j = 0; j < f; ++j)
-    if (!(out.scale(j) > 1e-12)) out.scale(j) = 1.0;
-  std::vector<motif::FootholdDemonstration> demos;
-  for (const auto& d : full) {
-    motif::FootholdDemonstration e;
-    e.chosen = d.chosen;
-    e.candidates.resize(d.candidates.rows(), f);
-    for (Index j = 0; j < f; ++j)
-      e.candidates.col(j) = d.candidates.col(cols[static_cast<std::size_t>(j)]) / out.scale(j);
-    demos.push_back(std::move(e));
-  }
+  const std::vector<motif::FootholdDemonstration> demos = scaled(full, cols, out.scale);
   motif::OwlqnParameters solver;
   solver.tolerance = 1e-7;
   out.cv = motif::cross_validate_ranking(demos, folds, solver, 64.0, 1.0 / 256.0, fold_of);
@@ -401,6 +414,140 @@ HeldOut held_out_quality(const std::vector<motif::FootholdDemonstration>& demos,
   h.regret /= static_cast<double>(demos.size());
   h.demonstrations = static_cast<int>(demos.size());
   return h;
+}
+
+// Per held-out demonstration (both leg pairs, each ranked by its own weights): whether the
+// expert's pick ranks first, the expert's regret, pairs right, and the course.
+struct Outcomes {
+  std::vector<double> hit, regret;
+  std::vector<Index> right, pairs;
+  std::vector<int> course;
+};
+
+Outcomes pooled_outcomes(const std::vector<motif::FootholdDemonstration> (&demos)[2],
+                         const std::vector<const Choice*> (&choices)[2], const Eigen::VectorXd& front,
+                         const Eigen::VectorXd& hind) {
+  Outcomes out;
+  for (int pair = 0; pair < 2; ++pair) {
+    const Eigen::VectorXd& w = pair ? hind : front;
+    for (std::size_t d = 0; d < demos[pair].size(); ++d) {
+      const motif::FootholdDemonstration& e = demos[pair][d];
+      const Eigen::VectorXd s = e.candidates * w;
+      Index beaten = 0, pick = 0;
+      for (Index i = 0; i < s.size(); ++i)
+        if (i != e.chosen) beaten += s(e.chosen) > s(i);
+      s.maxCoeff(&pick);
+      const auto& u = choices[pair][d]->utility;
+      out.hit.push_back(beaten == s.size() - 1 ? 1.0 : 0.0);
+      out.regret.push_back(*std::max_element(u.begin(), u.end()) - u[static_cast<std::size_t>(pick)]);
+      out.right.push_back(beaten);
+      out.pairs.push_back(s.size() - 1);
+      out.course.push_back(choices[pair][d]->course);
+    }
+  }
+  return out;
+}
+
+struct Summary {
+  double top1 = 0.0, pair_accuracy = 0.0, regret = 0.0;
+  int demonstrations = 0;
+};
+
+// Over the demonstrations of `courses` (every course if empty).
+Summary summarise(const Outcomes& out, const std::vector<int>& courses) {
+  Summary s;
+  Index right = 0, pairs = 0;
+  for (std::size_t d = 0; d < out.hit.size(); ++d) {
+    if (!courses.empty() && std::find(courses.begin(), courses.end(), out.course[d]) == courses.end()) continue;
+    s.top1 += out.hit[d];
+    s.regret += out.regret[d];
+    right += out.right[d];
+    pairs += out.pairs[d];
+    ++s.demonstrations;
+  }
+  if (s.demonstrations) s.top1 /= s.demonstrations, s.regret /= s.demonstrations;
+  s.pair_accuracy = pairs ? static_cast<double>(right) / static_cast<double>(pairs) : 0.0;
+  return s;
+}
+
+// 95% percentile intervals of the pooled top-1 and regret when the held-out courses are
+// resampled with replacement (2,000 resamples, the seeded stream).
+struct Interval {
+  double top1_low = 0.0, top1_high = 0.0, regret_low = 0.0, regret_high = 0.0;
+};
+
+// Per-course sums of (hit, regret) of `a`, less those of `b` if given; then the percentile
+// interval of the pooled means over resampled courses.
+Interval resample_courses(const Outcomes& a, const Outcomes* b, std::size_t courses, motif::Xoshiro256& rng) {
+  std::vector<double> hit(courses, 0.0), reg(courses, 0.0), count(courses, 0.0);
+  for (std::size_t d = 0; d < a.hit.size(); ++d) {
+    const auto c = static_cast<std::size_t>(a.course[d]);
+    hit[c] += a.hit[d] - (b ? b->hit[d] : 0.0);
+    reg[c] += a.regret[d] - (b ? b->regret[d] : 0.0);
+    count[c] += 1.0;
+  }
+  constexpr int resamples = 2000;
+  std::vector<double> top, regret;
+  for (int r = 0; r < resamples; ++r) {
+    double h = 0.0, g = 0.0, n = 0.0;
+    for (std::size_t k = 0; k < courses; ++k) {
+      const auto c = static_cast<std::size_t>(rng.uniform() * double(courses)) % courses;
+      h += hit[c], g += reg[c], n += count[c];
+    }
+    top.push_back(n > 0.0 ? h / n : 0.0);
+    regret.push_back(n > 0.0 ? g / n : 0.0);
+  }
+  std::sort(top.begin(), top.end());
+  std::sort(regret.begin(), regret.end());
+  const auto at = [](const std::vector<double>& v, double q) {
+    return v[static_cast<std::size_t>(q * double(v.size() - 1))];
+  };
+  return {at(top, 0.025), at(top, 0.975), at(regret, 0.025), at(regret, 0.975)};
+}
+
+// The difference a - b of two models' pooled top-1 and regret on the same held-out
+// demonstrations, with a 95% interval from resampling courses (the same resample for both:
+// a paired comparison, which the per-model intervals are not).
+struct Difference {
+  double top1 = 0.0, regret = 0.0;
+  Interval ci;
+};
+
+Difference paired_course_bootstrap(const Outcomes& a, const Outcomes& b, std::size_t courses, motif::Xoshiro256& rng) {
+  Difference out;
+  out.top1 = summarise(a, {}).top1 - summarise(b, {}).top1;
+  out.regret = summarise(a, {}).regret - summarise(b, {}).regret;
+  out.ci = resample_courses(a, &b, courses, rng);
+  return out;
+}
+
+// The learning curve's diagnostic (--lambda-path): held-out quality of fits on all of `full`
+// at every lambda of the cross-validation's grid (64 halving to 1/256, warm-started), to see
+// whether the lambda that cross-validation picks is what moves the curve.
+struct PathPoint {
+  double lambda = 0.0;
+  HeldOut held_out;
+  int non_zero = 0;
+};
+
+std::vector<PathPoint> held_out_along_path(const std::vector<motif::FootholdDemonstration>& full,
+                                           const std::vector<Index>& cols, Index width,
+                                           const std::vector<motif::FootholdDemonstration>& test,
+                                           const std::vector<const Choice*>& test_choice) {
+  Eigen::VectorXd scale;
+  const std::vector<motif::FootholdDemonstration> demos = scaled(full, cols, scale);
+  motif::OwlqnParameters solver;
+  solver.tolerance = 1e-7;
+  std::vector<PathPoint> path;
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Index>(cols.size()));
+  for (double lambda = 64.0; lambda >= 1.0 / 256.0; lambda /= 2.0) {
+    w = motif::fit_ranking(demos, lambda, solver, w).weights;
+    Eigen::VectorXd full_w = Eigen::VectorXd::Zero(width);
+    for (std::size_t j = 0; j < cols.size(); ++j)
+      full_w(cols[j]) = w(static_cast<Index>(j)) / scale(static_cast<Index>(j));
+    path.push_back({lambda, held_out_quality(test, test_choice, full_w), static_cast<int>((w.array() != 0.0).count())});
+  }
+  return path;
 }
 
 template <class T>
@@ -532,9 +679,11 @@ int main(int argc, char** argv) {
             << " (h " << lib.small.h() << ", " << lib.medium.h() << ", " << lib.large.h() << ")\n";
 
   // 4. Held-out courses: walked only now, after everything above is fixed.
+  // At least 20 courses (each of the five held-out class pairs four times, on its own seed):
+  // with five, one gap course held 41% of the front legs' demonstrations and set their top-1.
   const int held_wanted = o.quick ? 20 : std::max(200, o.demos / 4);
-  const int n_test =
-      walk_split(terrains::Split::HeldOut, held_wanted, o.quick ? 1 : 5, test_maps, test_walks, test_names);
+  const int n_test = walk_split(terrains::Split::HeldOut, held_wanted, o.quick ? 1 : held_out_courses, test_maps,
+                                test_walks, test_names);
   std::cout << "held-out: " << n_test << " demonstrations on " << test_maps.size() << " courses\n";
 
   // 5. Every demonstration's F with the library (the walks fixed the candidates and choices).
@@ -596,8 +745,8 @@ int main(int argc, char** argv) {
        << ", \"threads\": " << o.threads << ",\n  \"setup\": {\"heading\": " << heading
        << ", \"grid\": {\"behind\": " << grid.behind << ", \"ahead\": " << grid.ahead << ", \"across\": " << grid.across
        << ", \"spacing\": " << grid.spacing << "}, \"nominal_stride\": " << nominal_stride << ", \"folds\": " << folds
-       << ", \"feature_scaling\": \"sd over training candidates\", \"held_out_min_courses\": " << (o.quick ? 1 : 5)
-       << ", \"held_out_classes\": \"two by two, all ten in five courses\""
+       << ", \"feature_scaling\": \"sd over training candidates\", \"held_out_min_courses\": "
+       << (o.quick ? 1 : held_out_courses) << ", \"held_out_classes\": \"two by two, all ten in every five courses\""
        << ", \"training_courses\": ";
   std::vector<std::string> q;
   for (const auto& n : train_names) q.push_back("\"" + n + "\"");
@@ -645,7 +794,6 @@ int main(int argc, char** argv) {
   std::map<std::string, std::map<std::string, Eigen::VectorXd>> weights;  // model -> pair -> weights
   const std::vector<int> curve_sizes =
       o.quick ? std::vector<int>{20, 40} : std::vector<int>{25, 50, 100, 200, 400, 800};
-  std::map<std::string, std::vector<double>> curve;  // model -> held-out top-1 per size (both pairs pooled)
   // The curve's subsets: the first n of one seeded random order of the training
   // demonstrations (nested, and each a mix of all courses; the walk order would make n change
   // the terrain classes too).
@@ -656,27 +804,70 @@ int main(int argc, char** argv) {
     for (std::size_t i = curve_order.size(); i > 1; --i)
       std::swap(curve_order[i - 1], curve_order[static_cast<std::size_t>(rng.uniform() * double(i)) % i]);
   }
+  // Every fit is a job, run on the pool: (model, leg pair) on all training demonstrations,
+  // and (model, leg pair, n) for the learning curve. A fit is single-threaded and
+  // deterministic, so the results do not depend on the thread count or the order.
+  struct Job {
+    std::size_t model = 0;
+    int pair = 0, n = 0;  // n 0: all training demonstrations
+  };
+  struct JobResult {
+    Fitted fit;
+    bool fitted = false;
+    std::vector<PathPoint> path;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t mi = 0; mi < models.size(); ++mi)
+    for (int pair = 0; pair < 2; ++pair) jobs.push_back({mi, pair, 0});
+  for (std::size_t mi = 0; mi < models.size(); ++mi)
+    for (int n : curve_sizes)
+      if (n <= static_cast<int>(train.size()))
+        for (int pair = 0; pair < 2; ++pair) jobs.push_back({mi, pair, n});
+  std::vector<motif::FootholdDemonstration> te[2];
+  std::vector<const Choice*> te_choice[2];
+  for (int pair = 0; pair < 2; ++pair)
+    for (const auto& d : test)
+      if (is_front(d.choice->swing) == (pair == 0)) te[pair].push_back(d.d), te_choice[pair].push_back(d.choice);
+  std::vector<JobResult> results(jobs.size());
+  const auto t_fits = std::chrono::steady_clock::now();
+  pool.parallel_for(jobs.size(), [&](std::size_t j, std::size_t) {
+    const Job& job = jobs[j];
+    const bool front = job.pair == 0;
+    const std::vector<Index> cols = columns_of(models[job.model], layout);
+    std::vector<motif::FootholdDemonstration> tr;
+    std::vector<int> tr_course;
+    const std::size_t count = job.n ? static_cast<std::size_t>(job.n) : train.size();
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto& d = job.n ? train[curve_order[i]] : train[i];
+      if (is_front(d.choice->swing) == front) tr.push_back(d.d), tr_course.push_back(d.choice->course);
+    }
+    if (static_cast<int>(tr.size()) < folds) return;
+    results[j].fit = fit_model(tr, tr_course, cols, layout.size());
+    results[j].fitted = true;
+    if (o.lambda_path && job.n)
+      results[j].path = held_out_along_path(tr, cols, layout.size(), te[job.pair], te_choice[job.pair]);
+  });
+  const double fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_fits).count();
+  std::cout << "fits: " << jobs.size() << " (" << fit_seconds << " s on " << o.threads << " threads)\n";
+  auto result_of = [&](std::size_t mi, int pair, int n) -> const JobResult& {
+    for (std::size_t j = 0; j < jobs.size(); ++j)
+      if (jobs[j].model == mi && jobs[j].pair == pair && jobs[j].n == n) return results[j];
+    throw std::logic_error("no such fit");
+  };
+  motif::Xoshiro256 boot_rng = motif::rollout_stream(o.seed, 93, 0);
+  std::vector<Outcomes> model_outcomes;
   for (std::size_t mi = 0; mi < models.size(); ++mi) {
     const Model& m = models[mi];
-    const std::vector<Index> cols = columns_of(m, layout);
     json << "    \"" << m.name << "\": {";
-    HeldOut pooled;
+    const Fitted* fits[2] = {nullptr, nullptr};
     for (int pair = 0; pair < 2; ++pair) {
       const bool front = pair == 0;
-      std::vector<motif::FootholdDemonstration> tr, te;
-      std::vector<int> tr_course;
-      std::vector<const Choice*> te_choice;
-      for (const auto& d : train)
-        if (is_front(d.choice->swing) == front) tr.push_back(d.d), tr_course.push_back(d.choice->course);
-      for (const auto& d : test)
-        if (is_front(d.choice->swing) == front) te.push_back(d.d), te_choice.push_back(d.choice);
-      const Fitted fit = fit_model(tr, tr_course, cols, layout.size());
+      const Fitted& fit = result_of(mi, pair, 0).fit;
+      fits[pair] = &fit;
+      const std::size_t n_train_pair = static_cast<std::size_t>(
+          std::count_if(train.begin(), train.end(), [&](const Demo& d) { return is_front(d.choice->swing) == front; }));
       weights[m.name][front ? "front" : "hind"] = fit.weights;
-      const HeldOut h = held_out_quality(te, te_choice, fit.weights);
-      pooled.top1 += h.top1 * h.demonstrations;
-      pooled.pair_accuracy += h.pair_accuracy * h.demonstrations;
-      pooled.regret += h.regret * h.demonstrations;
-      pooled.demonstrations += h.demonstrations;
+      const HeldOut h = held_out_quality(te[pair], te_choice[pair], fit.weights);
       int kept[3] = {0, 0, 0}, features_kept = 0;
       Index at = motif::FootholdLayout::templates;
       const Index counts[3] = {layout.templates_small, layout.templates_medium, layout.templates_large};
@@ -691,7 +882,7 @@ int main(int argc, char** argv) {
                 << ", pair accuracy " << h.pair_accuracy << ", expert regret " << h.regret << " (" << fit.seconds
                 << " s, " << fit.cv.fit.iterations << " iterations in the refit)\n";
       json << (pair ? ",\n      " : "\n      ") << "\"" << (front ? "front" : "hind")
-           << "\": {\"demonstrations\": " << tr.size() << ", \"lambda\": " << fit.cv.lambda
+           << "\": {\"demonstrations\": " << n_train_pair << ", \"lambda\": " << fit.cv.lambda
            << ", \"cv_pair_error\": " << fit.cv_pair_error << ", \"cv_top1\": " << fit.cv_top1
            << ", \"templates_kept\": [" << kept[0] << ", " << kept[1] << ", " << kept[2]
            << "], \"features_kept\": " << features_kept << ", \"fit_seconds\": " << fit.seconds << ", \"cv_folds\": \""
@@ -708,44 +899,85 @@ int main(int argc, char** argv) {
       for (Index j = 0; j < fit.weights.size(); ++j) json << (j ? ", " : "") << fit.weights(j);
       json << "]}";
     }
-    pooled.top1 /= pooled.demonstrations;
-    pooled.pair_accuracy /= pooled.demonstrations;
-    pooled.regret /= pooled.demonstrations;
+    // Both leg pairs pooled, with a 95% interval from resampling held-out courses (a course's
+    // demonstrations share its terrain, so they are not independent draws), and per class pair.
+    const Outcomes out = pooled_outcomes(te, te_choice, fits[0]->weights, fits[1]->weights);
+    model_outcomes.push_back(out);
+    const Summary pooled = summarise(out, {});
+    const Interval ci = resample_courses(out, nullptr, test_names.size(), boot_rng);
+    std::cout << m.name << " held-out (both pairs, " << pooled.demonstrations << " demonstrations on "
+              << test_names.size() << " courses): top-1 " << pooled.top1 << " [" << ci.top1_low << ", " << ci.top1_high
+              << "], regret " << pooled.regret << " [" << ci.regret_low << ", " << ci.regret_high << "]\n";
     json << ",\n      \"held_out\": {\"top1\": " << pooled.top1 << ", \"pair_accuracy\": " << pooled.pair_accuracy
-         << ", \"expert_regret\": " << pooled.regret << ", \"demonstrations\": " << pooled.demonstrations << "}";
-    // The learning curve: n training demonstrations (both pairs), held-out top-1.
-    std::vector<double> top;
+         << ", \"expert_regret\": " << pooled.regret << ", \"demonstrations\": " << pooled.demonstrations
+         << ", \"courses\": " << test_names.size() << ", \"top1_ci95\": [" << ci.top1_low << ", " << ci.top1_high
+         << "], \"expert_regret_ci95\": [" << ci.regret_low << ", " << ci.regret_high
+         << "], \"interval\": \"course bootstrap, 2000 resamples\", \"by_class_pair\": {";
+    {
+      std::vector<std::string> seen;
+      for (const auto& name : test_names)
+        if (std::find(seen.begin(), seen.end(), name) == seen.end()) seen.push_back(name);
+      for (std::size_t k = 0; k < seen.size(); ++k) {
+        std::vector<int> courses;
+        for (std::size_t c = 0; c < test_names.size(); ++c)
+          if (test_names[c] == seen[k]) courses.push_back(static_cast<int>(c));
+        const Summary part = summarise(out, courses);
+        json << (k ? ", " : "") << "\"" << seen[k] << "\": {\"courses\": " << courses.size()
+             << ", \"demonstrations\": " << part.demonstrations << ", \"top1\": " << part.top1
+             << ", \"expert_regret\": " << part.regret << "}";
+      }
+    }
+    json << "}}";
+    // The learning curve: n training demonstrations (both pairs), held-out top-1 and regret.
+    std::vector<double> top, regret;
+    std::vector<int> sizes;
+    std::string path_json;
     for (int n : curve_sizes) {
       if (n > static_cast<int>(train.size())) break;
-      HeldOut pooled_n;
-      for (int pair = 0; pair < 2; ++pair) {
-        const bool front = pair == 0;
-        std::vector<motif::FootholdDemonstration> tr, te;
-        std::vector<int> tr_course;
-        std::vector<const Choice*> te_choice;
-        for (int i = 0; i < n; ++i) {
-          const auto& d = train[curve_order[static_cast<std::size_t>(i)]];
-          if (is_front(d.choice->swing) == front) tr.push_back(d.d), tr_course.push_back(d.choice->course);
-        }
-        for (const auto& d : test)
-          if (is_front(d.choice->swing) == front) te.push_back(d.d), te_choice.push_back(d.choice);
-        if (static_cast<int>(tr.size()) < folds) continue;
-        const Fitted fit = fit_model(tr, tr_course, cols, layout.size());
-        const HeldOut h = held_out_quality(te, te_choice, fit.weights);
-        pooled_n.top1 += h.top1 * h.demonstrations;
-        pooled_n.demonstrations += h.demonstrations;
+      const JobResult& front = result_of(mi, 0, n);
+      const JobResult& hind = result_of(mi, 1, n);
+      if (!front.fitted || !hind.fitted) continue;  // fewer demonstrations than folds in a pair
+      const Summary s_n = summarise(pooled_outcomes(te, te_choice, front.fit.weights, hind.fit.weights), {});
+      sizes.push_back(n);
+      top.push_back(s_n.top1);
+      regret.push_back(s_n.regret);
+      for (int pair = 0; pair < 2 && o.lambda_path; ++pair) {
+        const JobResult& r = pair ? hind : front;
+        std::ostringstream one;
+        one << std::setprecision(6) << "{\"n\": " << n << ", \"pair\": \"" << (pair ? "hind" : "front")
+            << "\", \"cv_lambda\": " << r.fit.cv.lambda << ", \"lambdas\": [";
+        for (std::size_t k = 0; k < r.path.size(); ++k) one << (k ? ", " : "") << r.path[k].lambda;
+        one << "], \"held_out_top1\": [";
+        for (std::size_t k = 0; k < r.path.size(); ++k) one << (k ? ", " : "") << r.path[k].held_out.top1;
+        one << "], \"expert_regret\": [";
+        for (std::size_t k = 0; k < r.path.size(); ++k) one << (k ? ", " : "") << r.path[k].held_out.regret;
+        one << "], \"non_zero\": [";
+        for (std::size_t k = 0; k < r.path.size(); ++k) one << (k ? ", " : "") << r.path[k].non_zero;
+        one << "]}";
+        path_json += (path_json.empty() ? "" : ", ") + one.str();
       }
-      top.push_back(pooled_n.demonstrations ? pooled_n.top1 / pooled_n.demonstrations : 0.0);
     }
-    curve[m.name] = top;
     json << ",\n      \"learning_curve\": {\"subsets\": \"nested: the first n of a seeded random order\", "
             "\"demonstrations\": ";
-    write_array(json,
-                std::vector<int>(curve_sizes.begin(), curve_sizes.begin() + static_cast<std::ptrdiff_t>(top.size())));
+    write_array(json, sizes);
     json << ", \"held_out_top1\": ";
     write_array(json, top);
+    json << ", \"held_out_expert_regret\": ";
+    write_array(json, regret);
+    if (o.lambda_path) json << ",\n        \"lambda_path\": [" << path_json << "]";
     json << "}}" << (mi + 1 < models.size() ? "," : "") << "\n";
   }
+  json << "  },\n  \"held_out_comparisons\": {\"interval\": \"paired course bootstrap, 2000 resamples\"";
+  for (const auto& [a, b] : std::vector<std::pair<std::size_t, std::size_t>>{{2, 0}, {1, 0}, {2, 1}}) {
+    const Difference diff = paired_course_bootstrap(model_outcomes[a], model_outcomes[b], test_names.size(), boot_rng);
+    std::cout << models[a].name << " - " << models[b].name << ": top-1 " << diff.top1 << " [" << diff.ci.top1_low
+              << ", " << diff.ci.top1_high << "], regret " << diff.regret << " [" << diff.ci.regret_low << ", "
+              << diff.ci.regret_high << "]\n";
+    json << ", \"" << models[a].name << "-" << models[b].name << "\": {\"top1\": " << diff.top1 << ", \"top1_ci95\": ["
+         << diff.ci.top1_low << ", " << diff.ci.top1_high << "], \"expert_regret\": " << diff.regret
+         << ", \"expert_regret_ci95\": [" << diff.ci.regret_low << ", " << diff.ci.regret_high << "]}";
+  }
+  json << "\n";
   json << "  },\n";
 
   // The models on disk, for the planner (motif_quadruped_plan --scorer learned; the walks of

@@ -78,15 +78,32 @@ fig.tight_layout()
 fig.savefig(out / "foothold_lambda_path.png", dpi=90)
 plt.close(fig)
 
-# Learning curve: held-out top-1 against training demonstrations.
-fig, ax = plt.subplots(figsize=(6, 4))
+# Learning curve: held-out top-1 and the expert's regret against training demonstrations
+# (the final models' course-bootstrap 95% intervals drawn at the right end).
+fig, axes = plt.subplots(1, 2, figsize=(11, 4))
 for k in models:
-    c = d["models"][k]["learning_curve"]
-    ax.semilogx(c["demonstrations"], c["held_out_top1"], "o-", label=label[k])
-ax.set_xlabel("training demonstrations (both leg pairs)")
-ax.set_ylabel("held-out top-1")
-ax.legend()
-ax.set_title("Learning curve on held-out courses")
+    m = d["models"][k]
+    c = m["learning_curve"]
+    line = axes[0].semilogx(c["demonstrations"], c["held_out_top1"], "o-", label=label[k])[0]
+    if "held_out_expert_regret" in c:
+        axes[1].semilogx(c["demonstrations"], c["held_out_expert_regret"], "o-", color=line.get_color(), label=label[k])
+    h = m["held_out"]
+    n = d["demonstrations"]["training"]
+    if "top1_ci95" in h:
+        lo, hi = h["top1_ci95"]
+        axes[0].errorbar([n], [h["top1"]], yerr=[[h["top1"] - lo], [hi - h["top1"]]], fmt="s", color=line.get_color(),
+                         capsize=3)
+        lo, hi = h["expert_regret_ci95"]
+        axes[1].errorbar([n], [h["expert_regret"]], yerr=[[h["expert_regret"] - lo], [hi - h["expert_regret"]]],
+                         fmt="s", color=line.get_color(), capsize=3)
+for ax in axes:
+    ax.set_xlabel("training demonstrations (both leg pairs)")
+    ax.legend()
+axes[0].set_ylabel("held-out top-1 (higher is better)")
+axes[1].set_ylabel("expert's regret of the pick (lower is better)")
+held = d["models"][models[0]]["held_out"]
+fig.suptitle(f"Learning curve on {held.get('courses', '?')} held-out courses ({held['demonstrations']} demonstrations; "
+             "squares: all training data, 95% course bootstrap)")
 fig.tight_layout()
 fig.savefig(out / "foothold_learning_curve.png", dpi=90)
 print(f"wrote the foothold figures to {out}")

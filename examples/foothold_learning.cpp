@@ -420,8 +420,10 @@ HeldOut held_out_quality(const std::vector<motif::FootholdDemonstration>& demos,
 // expert's pick ranks first, the expert's regret, pairs right, and the course.
 struct Outcomes {
   std::vector<double> hit, regret;
+  std::vector<double> hit_noise_free;  // the model's pick is the noise-free expert's best
+  std::vector<double> expert_best;     // the (noisy) expert's pick is its own noise-free best
   std::vector<Index> right, pairs;
-  std::vector<int> course;
+  std::vector<int> course, pair;
 };
 
 Outcomes pooled_outcomes(const std::vector<motif::FootholdDemonstration> (&demos)[2],
@@ -438,8 +440,12 @@ Outcomes pooled_outcomes(const std::vector<motif::FootholdDemonstration> (&demos
         if (i != e.chosen) beaten += s(e.chosen) > s(i);
       s.maxCoeff(&pick);
       const auto& u = choices[pair][d]->utility;
+      const auto best = static_cast<Index>(std::max_element(u.begin(), u.end()) - u.begin());
       out.hit.push_back(beaten == s.size() - 1 ? 1.0 : 0.0);
       out.regret.push_back(*std::max_element(u.begin(), u.end()) - u[static_cast<std::size_t>(pick)]);
+      out.hit_noise_free.push_back(pick == best ? 1.0 : 0.0);
+      out.expert_best.push_back(e.chosen == best ? 1.0 : 0.0);
+      out.pair.push_back(pair);
       out.right.push_back(beaten);
       out.pairs.push_back(s.size() - 1);
       out.course.push_back(choices[pair][d]->course);
@@ -449,23 +455,29 @@ Outcomes pooled_outcomes(const std::vector<motif::FootholdDemonstration> (&demos
 }
 
 struct Summary {
-  double top1 = 0.0, pair_accuracy = 0.0, regret = 0.0;
+  double top1 = 0.0, pair_accuracy = 0.0, regret = 0.0, top1_noise_free = 0.0, expert_best = 0.0;
   int demonstrations = 0;
 };
 
-// Over the demonstrations of `courses` (every course if empty).
-Summary summarise(const Outcomes& out, const std::vector<int>& courses) {
+// Over the demonstrations of `courses` (every course if empty) and of leg pair `pair` (both if -1).
+Summary summarise(const Outcomes& out, const std::vector<int>& courses, int pair = -1) {
   Summary s;
   Index right = 0, pairs = 0;
   for (std::size_t d = 0; d < out.hit.size(); ++d) {
     if (!courses.empty() && std::find(courses.begin(), courses.end(), out.course[d]) == courses.end()) continue;
+    if (pair >= 0 && out.pair[d] != pair) continue;
     s.top1 += out.hit[d];
+    s.top1_noise_free += out.hit_noise_free[d];
+    s.expert_best += out.expert_best[d];
     s.regret += out.regret[d];
     right += out.right[d];
     pairs += out.pairs[d];
     ++s.demonstrations;
   }
-  if (s.demonstrations) s.top1 /= s.demonstrations, s.regret /= s.demonstrations;
+  if (s.demonstrations) {
+    const double n = s.demonstrations;
+    s.top1 /= n, s.regret /= n, s.top1_noise_free /= n, s.expert_best /= n;
+  }
   s.pair_accuracy = pairs ? static_cast<double>(right) / static_cast<double>(pairs) : 0.0;
   return s;
 }
@@ -907,12 +919,15 @@ int main(int argc, char** argv) {
     const Interval ci = resample_courses(out, nullptr, test_names.size(), boot_rng);
     std::cout << m.name << " held-out (both pairs, " << pooled.demonstrations << " demonstrations on "
               << test_names.size() << " courses): top-1 " << pooled.top1 << " [" << ci.top1_low << ", " << ci.top1_high
-              << "], regret " << pooled.regret << " [" << ci.regret_low << ", " << ci.regret_high << "]\n";
+              << "], against the noise-free expert " << pooled.top1_noise_free << " (the noisy expert itself "
+              << pooled.expert_best << "), regret " << pooled.regret << " [" << ci.regret_low << ", " << ci.regret_high
+              << "]\n";
     json << ",\n      \"held_out\": {\"top1\": " << pooled.top1 << ", \"pair_accuracy\": " << pooled.pair_accuracy
          << ", \"expert_regret\": " << pooled.regret << ", \"demonstrations\": " << pooled.demonstrations
          << ", \"courses\": " << test_names.size() << ", \"top1_ci95\": [" << ci.top1_low << ", " << ci.top1_high
          << "], \"expert_regret_ci95\": [" << ci.regret_low << ", " << ci.regret_high
-         << "], \"interval\": \"course bootstrap, 2000 resamples\", \"by_class_pair\": {";
+         << "], \"interval\": \"course bootstrap, 2000 resamples\", \"top1_noise_free\": " << pooled.top1_noise_free
+         << ", \"expert_pick_is_its_noise_free_best\": " << pooled.expert_best << ", \"by_class_pair\": {";
     {
       std::vector<std::string> seen;
       for (const auto& name : test_names)
@@ -929,7 +944,7 @@ int main(int argc, char** argv) {
     }
     json << "}}";
     // The learning curve: n training demonstrations (both pairs), held-out top-1 and regret.
-    std::vector<double> top, regret;
+    std::vector<double> top, regret, top_front, top_hind, top_noise_free;
     std::vector<int> sizes;
     std::string path_json;
     for (int n : curve_sizes) {
@@ -937,10 +952,14 @@ int main(int argc, char** argv) {
       const JobResult& front = result_of(mi, 0, n);
       const JobResult& hind = result_of(mi, 1, n);
       if (!front.fitted || !hind.fitted) continue;  // fewer demonstrations than folds in a pair
-      const Summary s_n = summarise(pooled_outcomes(te, te_choice, front.fit.weights, hind.fit.weights), {});
+      const Outcomes out_n = pooled_outcomes(te, te_choice, front.fit.weights, hind.fit.weights);
+      const Summary s_n = summarise(out_n, {});
       sizes.push_back(n);
       top.push_back(s_n.top1);
       regret.push_back(s_n.regret);
+      top_noise_free.push_back(s_n.top1_noise_free);
+      top_front.push_back(summarise(out_n, {}, 0).top1);
+      top_hind.push_back(summarise(out_n, {}, 1).top1);
       for (int pair = 0; pair < 2 && o.lambda_path; ++pair) {
         const JobResult& r = pair ? hind : front;
         std::ostringstream one;
@@ -964,6 +983,12 @@ int main(int argc, char** argv) {
     write_array(json, top);
     json << ", \"held_out_expert_regret\": ";
     write_array(json, regret);
+    json << ", \"held_out_top1_noise_free\": ";
+    write_array(json, top_noise_free);
+    json << ", \"held_out_top1_front\": ";
+    write_array(json, top_front);
+    json << ", \"held_out_top1_hind\": ";
+    write_array(json, top_hind);
     if (o.lambda_path) json << ",\n        \"lambda_path\": [" << path_json << "]";
     json << "}}" << (mi + 1 < models.size() ? "," : "") << "\n";
   }

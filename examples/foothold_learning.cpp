@@ -853,7 +853,7 @@ int main(int argc, char** argv) {
       const auto& d = job.n ? train[curve_order[i]] : train[i];
       if (is_front(d.choice->swing) == front) tr.push_back(d.d), tr_course.push_back(d.choice->course);
     }
-    if (static_cast<int>(tr.size()) < folds) return;
+    if (job.n && static_cast<int>(tr.size()) < folds) return;  // a curve point too small to cross-validate
     results[j].fit = fit_model(tr, tr_course, cols, layout.size());
     results[j].fitted = true;
     if (o.lambda_path && job.n)

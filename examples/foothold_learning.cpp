@@ -392,30 +392,6 @@ Fitted fit_model(const std::vector<motif::FootholdDemonstration>& full, const st
   return out;
 }
 
-// Held-out quality in the expert's terms: top-1 against the expert's pick, pair accuracy,
-// and the expert's regret (best noise-free utility minus that of the model's pick).
-struct HeldOut {
-  double top1 = 0.0, pair_accuracy = 0.0, regret = 0.0;
-  int demonstrations = 0;
-};
-
-HeldOut held_out_quality(const std::vector<motif::FootholdDemonstration>& demos,
-                         const std::vector<const Choice*>& choices, const Eigen::VectorXd& w) {
-  HeldOut h;
-  const motif::RankingQuality q = motif::ranking_quality(demos, w);
-  h.top1 = q.top1;
-  h.pair_accuracy = q.pair_accuracy;
-  for (std::size_t d = 0; d < demos.size(); ++d) {
-    Index pick = 0;
-    (demos[d].candidates * w).maxCoeff(&pick);
-    const auto& u = choices[d]->utility;
-    h.regret += *std::max_element(u.begin(), u.end()) - u[static_cast<std::size_t>(pick)];
-  }
-  h.regret /= static_cast<double>(demos.size());
-  h.demonstrations = static_cast<int>(demos.size());
-  return h;
-}
-
 // Per held-out demonstration (both leg pairs, each ranked by its own weights): whether the
 // expert's pick ranks first, the expert's regret, pairs right, and the course.
 struct Outcomes {
@@ -426,31 +402,35 @@ struct Outcomes {
   std::vector<int> course, pair;
 };
 
+// Appends the outcomes of leg pair `pair`'s demonstrations ranked by w.
+void add_outcomes(Outcomes& out, const std::vector<motif::FootholdDemonstration>& demos,
+                  const std::vector<const Choice*>& choices, const Eigen::VectorXd& w, int pair) {
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    const motif::FootholdDemonstration& e = demos[d];
+    const Eigen::VectorXd s = e.candidates * w;
+    Index beaten = 0, pick = 0;
+    for (Index i = 0; i < s.size(); ++i)
+      if (i != e.chosen) beaten += s(e.chosen) > s(i);
+    s.maxCoeff(&pick);
+    const auto& u = choices[d]->utility;
+    const auto best = static_cast<Index>(std::max_element(u.begin(), u.end()) - u.begin());
+    out.hit.push_back(beaten == s.size() - 1 ? 1.0 : 0.0);
+    out.regret.push_back(u[static_cast<std::size_t>(best)] - u[static_cast<std::size_t>(pick)]);
+    out.hit_noise_free.push_back(pick == best ? 1.0 : 0.0);
+    out.expert_best.push_back(e.chosen == best ? 1.0 : 0.0);
+    out.pair.push_back(pair);
+    out.right.push_back(beaten);
+    out.pairs.push_back(s.size() - 1);
+    out.course.push_back(choices[d]->course);
+  }
+}
+
 Outcomes pooled_outcomes(const std::vector<motif::FootholdDemonstration> (&demos)[2],
                          const std::vector<const Choice*> (&choices)[2], const Eigen::VectorXd& front,
                          const Eigen::VectorXd& hind) {
   Outcomes out;
-  for (int pair = 0; pair < 2; ++pair) {
-    const Eigen::VectorXd& w = pair ? hind : front;
-    for (std::size_t d = 0; d < demos[pair].size(); ++d) {
-      const motif::FootholdDemonstration& e = demos[pair][d];
-      const Eigen::VectorXd s = e.candidates * w;
-      Index beaten = 0, pick = 0;
-      for (Index i = 0; i < s.size(); ++i)
-        if (i != e.chosen) beaten += s(e.chosen) > s(i);
-      s.maxCoeff(&pick);
-      const auto& u = choices[pair][d]->utility;
-      const auto best = static_cast<Index>(std::max_element(u.begin(), u.end()) - u.begin());
-      out.hit.push_back(beaten == s.size() - 1 ? 1.0 : 0.0);
-      out.regret.push_back(*std::max_element(u.begin(), u.end()) - u[static_cast<std::size_t>(pick)]);
-      out.hit_noise_free.push_back(pick == best ? 1.0 : 0.0);
-      out.expert_best.push_back(e.chosen == best ? 1.0 : 0.0);
-      out.pair.push_back(pair);
-      out.right.push_back(beaten);
-      out.pairs.push_back(s.size() - 1);
-      out.course.push_back(choices[pair][d]->course);
-    }
-  }
+  add_outcomes(out, demos[0], choices[0], front, 0);
+  add_outcomes(out, demos[1], choices[1], hind, 1);
   return out;
 }
 
@@ -480,6 +460,16 @@ Summary summarise(const Outcomes& out, const std::vector<int>& courses, int pair
   }
   s.pair_accuracy = pairs ? static_cast<double>(right) / static_cast<double>(pairs) : 0.0;
   return s;
+}
+
+// Held-out quality of one leg pair's weights in the expert's terms: top-1 against the
+// expert's pick, pair accuracy, and the expert's regret (its best noise-free utility minus
+// that of the model's pick).
+Summary held_out_quality(const std::vector<motif::FootholdDemonstration>& demos,
+                         const std::vector<const Choice*>& choices, const Eigen::VectorXd& w) {
+  Outcomes out;
+  add_outcomes(out, demos, choices, w, 0);
+  return summarise(out, {});
 }
 
 // 95% percentile intervals of the pooled top-1 and regret when the held-out courses are
@@ -538,7 +528,7 @@ Difference paired_course_bootstrap(const Outcomes& a, const Outcomes& b, std::si
 // whether the lambda that cross-validation picks is what moves the curve.
 struct PathPoint {
   double lambda = 0.0;
-  HeldOut held_out;
+  Summary held_out;
   int non_zero = 0;
 };
 
@@ -879,7 +869,7 @@ int main(int argc, char** argv) {
       const std::size_t n_train_pair = static_cast<std::size_t>(
           std::count_if(train.begin(), train.end(), [&](const Demo& d) { return is_front(d.choice->swing) == front; }));
       weights[m.name][front ? "front" : "hind"] = fit.weights;
-      const HeldOut h = held_out_quality(te[pair], te_choice[pair], fit.weights);
+      const Summary h = held_out_quality(te[pair], te_choice[pair], fit.weights);
       int kept[3] = {0, 0, 0}, features_kept = 0;
       Index at = motif::FootholdLayout::templates;
       const Index counts[3] = {layout.templates_small, layout.templates_medium, layout.templates_large};

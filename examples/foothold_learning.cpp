@@ -517,8 +517,9 @@ struct Difference {
 
 Difference paired_course_bootstrap(const Outcomes& a, const Outcomes& b, std::size_t courses, motif::Xoshiro256& rng) {
   Difference out;
-  out.top1 = summarise(a, {}).top1 - summarise(b, {}).top1;
-  out.regret = summarise(a, {}).regret - summarise(b, {}).regret;
+  const Summary sa = summarise(a, {}), sb = summarise(b, {});
+  out.top1 = sa.top1 - sb.top1;
+  out.regret = sa.regret - sb.regret;
   out.ci = resample_courses(a, &b, courses, rng);
   return out;
 }

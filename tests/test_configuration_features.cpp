@@ -227,9 +227,11 @@ TEST(NullSpaceIk, PoseSolutionIsLocallyOptimalAlongTheSelfMotion) {
       EXPECT_GE(cost.value(proj.q), c - 1e-7) << "step " << s << " lowers the cost";
     }
   }
-  // Two of these six settle only slowly (a self-motion that creeps for thousands of steps):
-  // reported as MaxIterations, not hidden.
-  EXPECT_GE(solved, 4);
+  // All six settle. Two of them end exactly where a joint-limit ramp starts (a kink of the
+  // cost: joint 1 at lower + 0.3 for one, joint 3 for the other), which the step rules
+  // must approach without crossing back and forth (before the step radius they did not
+  // settle in 20,000 steps).
+  EXPECT_EQ(solved, 6);
 }
 
 TEST(NullSpaceIk, BadInput) {

@@ -1,6 +1,9 @@
 // The IK domain of Fig 4.3(a) (examples/irl_ik_setup.hpp): the protocol's invariants.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "irl_ik_setup.hpp"
 
 namespace {
@@ -71,18 +74,29 @@ TEST(IrlIkDomain, SamplesAreProjectedOntoThePose) {
 
 // CIOC's examples (irl_ik::cioc_example): the first derivative along the self-motion manifold
 // equals the analytic feature Jacobian times the Jacobian's null-space direction, and the
-// expert's settled demonstrations are stationary there under w* (eq 4.8's fixed points; a
-// few expert solves end at the iteration cap, counted as expert_unsettled in the JSON).
+// expert's settled demonstrations are stationary there under w* (eq 4.8's fixed points).
+// Some demonstrations settle exactly where a joint-limit ramp starts, a kink of the cost:
+// there the central difference averages the ramp's two slopes and the point is a minimum
+// without being stationary, so those ramps' entries and those demonstrations' stationarity
+// are not compared (and counted: at least one such kink must occur).
 TEST(IrlIkDomain, CiocDerivativesFollowTheSelfMotion) {
   const Domain& d = domain();
   const motif::Index F = d.features.feature_count();
   const Eigen::VectorXd w = irl_ik::true_weights(F);
-  int checked = 0, settled = 0;
+  int checked = 0, settled = 0, at_kink = 0;
+  const motif::JointVector<7> lower = d.wam.chain.lower_limits(), upper = d.wam.chain.upper_limits();
   for (std::size_t i = 0; i < d.instances.size(); i += 4) {
     const auto demo = irl_ik::solve(d.features, w, d.instances[i]);
     const auto e = irl_ik::cioc_example(d.wam, d.features, d.instances[i], demo.q);
     if (!e) continue;  // on a joint limit
     ++checked;
+    // Ramp features whose kink (0.3 rad from a limit) lies within the difference step.
+    std::vector<bool> kink(static_cast<std::size_t>(F), false);
+    for (motif::Index j = 0; j < 7; ++j) {
+      kink[static_cast<std::size_t>(2 * j)] = std::abs(demo.q(j) - (lower(j) + 0.3)) <= irl_ik::cioc_step;
+      kink[static_cast<std::size_t>(2 * j + 1)] = std::abs(demo.q(j) - (upper(j) - 0.3)) <= irl_ik::cioc_step;
+    }
+    const bool on_kink = std::find(kink.begin(), kink.end(), true) != kink.end();
     ASSERT_EQ(e->gradients.rows(), 1);
     ASSERT_EQ(e->hessians.rows(), 1);
     motif::ChainData<7> data;
@@ -96,9 +110,14 @@ TEST(IrlIkDomain, CiocDerivativesFollowTheSelfMotion) {
     d.features.features(demo.q, phi, fj);
     const Eigen::VectorXd analytic = fj * n;
     for (motif::Index k = 0; k < F; ++k)
-      EXPECT_NEAR(e->gradients(0, k), analytic(k), 1e-2 * std::max(1.0, std::abs(analytic(k))))
-          << d.instances[i].name << " feature " << k;
-    if (demo.status != motif::Status::Converged) continue;
+      if (!kink[static_cast<std::size_t>(k)])
+        EXPECT_NEAR(e->gradients(0, k), analytic(k), 1e-2 * std::max(1.0, std::abs(analytic(k))))
+            << d.instances[i].name << " feature " << k;
+    EXPECT_EQ(demo.status, motif::Status::Converged) << d.instances[i].name;
+    if (on_kink) {
+      ++at_kink;
+      continue;
+    }
     ++settled;
     EXPECT_LT(std::abs(e->gradients.row(0).dot(w)),
               1e-3 * std::max(1.0, e->gradients.row(0).cwiseAbs().dot(w.cwiseAbs())))
@@ -106,4 +125,5 @@ TEST(IrlIkDomain, CiocDerivativesFollowTheSelfMotion) {
   }
   EXPECT_GE(checked, 8);
   EXPECT_GE(settled, 6);
+  EXPECT_GE(at_kink, 1);
 }

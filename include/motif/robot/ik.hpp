@@ -155,10 +155,14 @@ IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target,
   };
   bool settled = false;
   // alpha adapts (Rprop-like): it halves whenever the projected gradient turns back on itself
-  // (a kink of the cost, such as a joint-limit ramp's, is otherwise crossed back and forth for
-  // ever) and grows by 1.2 while the direction holds (flat self-motion valleys), up to 10 x.
-  double alpha = params.null_space_step;
+  // and grows by 1.2 while the direction holds (flat self-motion valleys), up to 10 x. The
+  // null-space step is also bounded by a radius that halves to half the last step at every
+  // turn and grows by 1.2 otherwise: at a kink of the cost (a joint-limit ramp's start) the
+  // gradient is far larger on one side, and without the bound the step back out of the ramp
+  // is as large as that gradient, so the iterate crossed the kink back and forth for ever.
+  double alpha = params.null_space_step, radius = params.max_step, last_step = 0.0;
   JointVector<Dof> descent = JointVector<Dof>::Zero(n), previous = JointVector<Dof>::Zero(n);
+  JointVector<Dof> null_step(n);
   for (r.iterations = 0; r.iterations < params.max_iterations && !settled; ++r.iterations) {
     errors();
     jacobian(chain, data, target.link, target.point, jac);
@@ -177,7 +181,21 @@ IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target,
       const Eigen::MatrixXd null =
           Eigen::MatrixXd::Identity(n, n) - j.completeOrthogonalDecomposition().pseudoInverse() * j;
       descent = null * g;
-      dq = pinv * e.head(rows) - alpha * descent;
+      if (pass == 0) {  // the step rules see the descent of the whole chain
+        const double turn = descent.dot(previous);
+        if (turn < 0.0) {
+          alpha *= 0.5;
+          radius = 0.5 * (last_step > 0.0 ? last_step : radius);
+        } else if (turn > 0.0) {
+          alpha = std::min(1.2 * alpha, 10.0 * params.null_space_step);
+          radius = std::min(1.2 * radius, params.max_step);
+        }
+        previous = descent;
+      }
+      null_step = alpha * descent;
+      const double length = null_step.cwiseAbs().maxCoeff();
+      if (length > radius) null_step *= radius / length;
+      dq = pinv * e.head(rows) - null_step;
       bool held = false;
       for (Index i = 0; i < n; ++i) {
         const bool out = (r.q(i) + dq(i) > upper(i) && r.q(i) >= upper(i) - 1e-12) ||
@@ -192,6 +210,7 @@ IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target,
       }
       if (!held) break;
     }
+    last_step = null_step.cwiseAbs().maxCoeff();
     const double big = dq.cwiseAbs().maxCoeff();
     if (big > params.max_step) dq *= params.max_step / big;
     const JointVector<Dof> next = (r.q + dq).cwiseMax(lower).cwiseMin(upper);
@@ -199,12 +218,6 @@ IkResult<Dof> null_space_ik(const Robot& chain, const IkTarget& target,
       r.status = Status::NonFinite;
       return r;
     }
-    const double turn = descent.dot(previous);
-    if (turn < 0.0)
-      alpha *= 0.5;
-    else if (turn > 0.0)
-      alpha = std::min(1.2 * alpha, 10.0 * params.null_space_step);
-    previous = descent;
     settled = (next - r.q).cwiseAbs().maxCoeff() <= params.step_tolerance;
     r.q = next;
   }

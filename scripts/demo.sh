@@ -72,7 +72,7 @@ fi
 # (quick: 3 IK runs and 2 trajectory runs at K 1, 10, 20, PI OPT once; full: the seed's 20
 # and 10 runs, PI OPT's trajectory runs limited to 2 for time, and the 42 shelf pairs re-planned).
 if [ -x $bin/motif_irl_fig4_3 ]; then
-  if [ $full = 1 ]; then ik=(); traj=(--opt-runs 2); else ik=(--runs 3); traj=(--runs 2 --opt-runs 1 --samples 1,10,20); fi
+  if [ $full = 1 ]; then ik=(); traj=(); else ik=(--runs 3); traj=(--runs 2 --opt-runs 1 --samples 1,10,20); fi
   $bin/motif_irl_fig4_3 ik --out out --threads "$jobs" "${ik[@]}" | tee out/fig4_3_ik.txt
   $bin/motif_irl_fig4_3 trajectory --out out --threads "$jobs" "${traj[@]}" | tee out/fig4_3_trajectory.txt
   "$py" examples/plot_irl_fig4_3.py out

@@ -42,15 +42,26 @@ inline void check_spheres(std::string_view where, const std::vector<BodySphere>&
   }
 }
 
+namespace detail {
+
+// The hot paths' check: only a link index can make them read out of bounds (the centres'
+// values are the caller's; ObstacleCost checks them all once, at construction), and the
+// full check with its message runs only when some link is outside the chain.
+inline void check_sphere_links(std::string_view where, const std::vector<BodySphere>& spheres, Index links) {
+  for (const BodySphere& b : spheres)
+    if (b.link < 0 || b.link > links) [[unlikely]] {
+      check_spheres(where, spheres, links);
+      return;
+    }
+}
+
+}  // namespace detail
+
 /// World centres (3 x spheres) of all spheres for the configuration in `data`.
 template <int Dof>
 void sphere_centers(const SerialChain<Dof>& chain, const ChainData<Dof>& data, const std::vector<BodySphere>& spheres,
                     Eigen::Matrix3Xd& centers) {
-  // Only the link index can make this read out of bounds; the centres' values are the
-  // caller's (ObstacleCost checks them all once, at construction).
-  for (const BodySphere& b : spheres)
-    if (b.link < 0 || b.link > chain.dof()) [[unlikely]]
-      check_spheres("motif::sphere_centers", spheres, chain.dof());
+  detail::check_sphere_links("motif::sphere_centers", spheres, chain.dof());
   centers.resize(3, static_cast<Index>(spheres.size()));
   for (std::size_t s = 0; s < spheres.size(); ++s)
     centers.col(static_cast<Index>(s)) = link_point(chain, data, spheres[s].link, spheres[s].center);
@@ -65,9 +76,7 @@ void sphere_centers(const SerialChain<Dof>& chain, const std::vector<BodySphere>
   constexpr std::string_view where = "motif::sphere_centers";
   detail::require_size(where, "x", x.rows(), chain.dof(), "rows");
   detail::require_finite(where, "x", x);
-  for (const BodySphere& b : spheres)
-    if (b.link < 0 || b.link > chain.dof()) [[unlikely]]
-      check_spheres(where, spheres, chain.dof());
+  detail::check_sphere_links(where, spheres, chain.dof());
   detail::point_trajectory(chain, spheres, x, centers);
 }
 

@@ -13,11 +13,13 @@
 // Writes DIR/foothold_learning.json (plot with examples/plot_foothold_learning.py).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <motif/core/executor.hpp>
 #include <motif/locomotion/foothold_features.hpp>
@@ -25,6 +27,7 @@
 #include <motif/locomotion/foothold_ranking.hpp>
 #include <numeric>
 #include <sstream>
+#include <type_traits>
 
 #include "foot_slip_probe.hpp"
 #include "foothold_expert.hpp"
@@ -42,12 +45,13 @@ struct Options {
   int threads = 1;
   bool quick = false;
   bool lambda_path = false;  // the learning curve also scored along the whole lambda grid
+  int curve_orders = 1;      // the learning curve over this many nested orders (order 0 always)
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_foothold_learning: " << why
             << "\nusage: motif_foothold_learning [--out DIR] [--demos N] [--seed S] [--threads T] [--quick] "
-               "[--lambda-path]\n";
+               "[--lambda-path] [--curve-orders N]\n";
   std::exit(2);
 }
 
@@ -81,6 +85,8 @@ Options parse(int argc, char** argv) {
       o.quick = true;
     } else if (a == "--lambda-path") {
       o.lambda_path = true;
+    } else if (a == "--curve-orders") {
+      o.curve_orders = positive_int(a, value());
     } else {
       usage("unknown argument '" + a + "'");
     }
@@ -556,7 +562,16 @@ std::vector<PathPoint> held_out_along_path(const std::vector<motif::FootholdDemo
 template <class T>
 void write_array(std::ostream& o, const std::vector<T>& v) {
   o << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    o << (i ? ", " : "");
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(v[i])) {
+        o << "null";  // a curve point that could not be fitted
+        continue;
+      }
+    }
+    o << v[i];
+  }
   o << "]";
 }
 
@@ -800,19 +815,24 @@ int main(int argc, char** argv) {
   // The curve's subsets: the first n of one seeded random order of the training
   // demonstrations (nested, and each a mix of all courses; the walk order would make n change
   // the terrain classes too).
-  std::vector<std::size_t> curve_order(train.size());
-  std::iota(curve_order.begin(), curve_order.end(), std::size_t{0});
-  {
-    motif::Xoshiro256 rng = motif::rollout_stream(o.seed, 92, 0);
-    for (std::size_t i = curve_order.size(); i > 1; --i)
-      std::swap(curve_order[i - 1], curve_order[static_cast<std::size_t>(rng.uniform() * double(i)) % i]);
+  // With --curve-orders R the curve is fitted again on R - 1 further orders (streams 1 ...
+  // R - 1), which measures how much of its shape is the one order's luck.
+  std::vector<std::vector<std::size_t>> curve_orders(static_cast<std::size_t>(o.curve_orders));
+  for (std::size_t r = 0; r < curve_orders.size(); ++r) {
+    std::vector<std::size_t>& order = curve_orders[r];
+    order.resize(train.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    motif::Xoshiro256 rng = motif::rollout_stream(o.seed, 92, r);
+    for (std::size_t i = order.size(); i > 1; --i)
+      std::swap(order[i - 1], order[static_cast<std::size_t>(rng.uniform() * double(i)) % i]);
   }
   // Every fit is a job, run on the pool: (model, leg pair) on all training demonstrations,
   // and (model, leg pair, n) for the learning curve. A fit is single-threaded and
   // deterministic, so the results do not depend on the thread count or the order.
   struct Job {
     std::size_t model = 0;
-    int pair = 0, n = 0;  // n 0: all training demonstrations
+    int pair = 0, n = 0;    // n 0: all training demonstrations
+    std::size_t order = 0;  // which nested order the curve point's n come from
   };
   struct JobResult {
     Fitted fit;
@@ -822,10 +842,11 @@ int main(int argc, char** argv) {
   std::vector<Job> jobs;
   for (std::size_t mi = 0; mi < models.size(); ++mi)
     for (int pair = 0; pair < 2; ++pair) jobs.push_back({mi, pair, 0});
-  for (std::size_t mi = 0; mi < models.size(); ++mi)
-    for (int n : curve_sizes)
-      if (n <= static_cast<int>(train.size()))
-        for (int pair = 0; pair < 2; ++pair) jobs.push_back({mi, pair, n});
+  for (std::size_t r = 0; r < curve_orders.size(); ++r)
+    for (std::size_t mi = 0; mi < models.size(); ++mi)
+      for (int n : curve_sizes)
+        if (n <= static_cast<int>(train.size()))
+          for (int pair = 0; pair < 2; ++pair) jobs.push_back({mi, pair, n, r});
   std::vector<motif::FootholdDemonstration> te[2];
   std::vector<const Choice*> te_choice[2];
   for (int pair = 0; pair < 2; ++pair)
@@ -841,21 +862,71 @@ int main(int argc, char** argv) {
     std::vector<int> tr_course;
     const std::size_t count = job.n ? static_cast<std::size_t>(job.n) : train.size();
     for (std::size_t i = 0; i < count; ++i) {
-      const auto& d = job.n ? train[curve_order[i]] : train[i];
+      const auto& d = job.n ? train[curve_orders[job.order][i]] : train[i];
       if (is_front(d.choice->swing) == front) tr.push_back(d.d), tr_course.push_back(d.choice->course);
     }
     if (job.n && static_cast<int>(tr.size()) < folds) return;  // a curve point too small to cross-validate
     results[j].fit = fit_model(tr, tr_course, cols, layout.size());
     results[j].fitted = true;
-    if (o.lambda_path && job.n)
+    if (o.lambda_path && job.n && job.order == 0)
       results[j].path = held_out_along_path(tr, cols, layout.size(), te[job.pair], te_choice[job.pair]);
   });
   const double fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_fits).count();
   std::cout << "fits: " << jobs.size() << " (" << fit_seconds << " s on " << o.threads << " threads)\n";
-  auto result_of = [&](std::size_t mi, int pair, int n) -> const JobResult& {
+  auto result_of = [&](std::size_t mi, int pair, int n, std::size_t order = 0) -> const JobResult& {
     for (std::size_t j = 0; j < jobs.size(); ++j)
-      if (jobs[j].model == mi && jobs[j].pair == pair && jobs[j].n == n) return results[j];
+      if (jobs[j].model == mi && jobs[j].pair == pair && jobs[j].n == n && jobs[j].order == order) return results[j];
     throw std::logic_error("no such fit");
+  };
+  // The learning curve on every nested order (--curve-orders): per order the pooled top-1,
+  // regret and per-pair top-1 at the sizes order 0 has, then their mean and sd over orders.
+  auto write_curve_orders = [&](std::ostream& out, std::size_t mi, const std::vector<int>& sizes) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::size_t R = curve_orders.size();
+    std::vector<std::vector<double>> top(R), regret(R), front(R), hind(R);
+    for (std::size_t r = 0; r < R; ++r)
+      for (int n : sizes) {
+        const JobResult& f = result_of(mi, 0, n, r);
+        const JobResult& h = result_of(mi, 1, n, r);
+        if (!f.fitted || !h.fitted) {
+          for (auto* v : {&top[r], &regret[r], &front[r], &hind[r]}) v->push_back(nan);
+          continue;
+        }
+        const Outcomes out_n = pooled_outcomes(te, te_choice, f.fit.weights, h.fit.weights);
+        const Summary s_n = summarise(out_n, {});
+        top[r].push_back(s_n.top1);
+        regret[r].push_back(s_n.regret);
+        front[r].push_back(summarise(out_n, {}, 0).top1);
+        hind[r].push_back(summarise(out_n, {}, 1).top1);
+      }
+    auto by_order = [&](const char* name, const std::vector<std::vector<double>>& v) {
+      out << ",\n        \"" << name << "_by_order\": [";
+      for (std::size_t r = 0; r < R; ++r) {
+        out << (r ? ", " : "");
+        write_array(out, v[r]);
+      }
+      out << "]";
+      std::vector<double> mean, sd;
+      for (std::size_t i = 0; i < sizes.size(); ++i) {
+        double sum = 0.0, sq = 0.0;
+        int m = 0;
+        for (std::size_t r = 0; r < R; ++r)
+          if (std::isfinite(v[r][i])) sum += v[r][i], sq += v[r][i] * v[r][i], ++m;
+        mean.push_back(m ? sum / m : nan);
+        sd.push_back(m > 1 ? std::sqrt(std::max(0.0, (sq - sum * sum / m) / (m - 1))) : nan);
+      }
+      out << ", \"" << name << "_order_mean\": ";
+      write_array(out, mean);
+      out << ", \"" << name << "_order_sd\": ";
+      write_array(out, sd);
+    };
+    out << ",\n        \"orders\": " << R
+        << ", \"orders_note\": \"order r: the first n of the order drawn from "
+           "stream (seed, 92, r); order 0 is the curve above\"";
+    by_order("held_out_top1", top);
+    by_order("held_out_expert_regret", regret);
+    by_order("held_out_top1_front", front);
+    by_order("held_out_top1_hind", hind);
   };
   motif::Xoshiro256 boot_rng = motif::rollout_stream(o.seed, 93, 0);
   std::vector<Outcomes> model_outcomes;
@@ -981,6 +1052,7 @@ int main(int argc, char** argv) {
     json << ", \"held_out_top1_hind\": ";
     write_array(json, top_hind);
     if (o.lambda_path) json << ",\n        \"lambda_path\": [" << path_json << "]";
+    if (curve_orders.size() > 1) write_curve_orders(json, mi, sizes);
     json << "}}" << (mi + 1 < models.size() ? "," : "") << "\n";
   }
   json << "  },\n  \"held_out_comparisons\": {\"interval\": \"paired course bootstrap, 2000 resamples\"";

@@ -87,6 +87,13 @@ for k in models:
     line = axes[0].semilogx(c["demonstrations"], c["held_out_top1"], "o-", label=label[k])[0]
     if "held_out_expert_regret" in c:
         axes[1].semilogx(c["demonstrations"], c["held_out_expert_regret"], "o-", color=line.get_color(), label=label[k])
+    # With --curve-orders: the band of mean +- sd over the nested orders.
+    for ax, key in ((axes[0], "held_out_top1"), (axes[1], "held_out_expert_regret")):
+        if key + "_order_mean" in c:
+            mean = [float("nan") if v is None else v for v in c[key + "_order_mean"]]
+            sd = [float("nan") if v is None else v for v in c[key + "_order_sd"]]
+            ax.fill_between(c["demonstrations"], [a - b for a, b in zip(mean, sd)], [a + b for a, b in zip(mean, sd)],
+                            color=line.get_color(), alpha=0.15, linewidth=0)
     h = m["held_out"]
     n = d["demonstrations"]["training"]
     if "top1_ci95" in h:
@@ -103,7 +110,9 @@ axes[0].set_ylabel("held-out top-1 (higher is better)")
 axes[1].set_ylabel("expert's regret of the pick (lower is better)")
 held = d["models"][models[0]]["held_out"]
 fig.suptitle(f"Learning curve on {held.get('courses', '?')} held-out courses ({held['demonstrations']} demonstrations; "
-             "squares: all training data, 95% course bootstrap)")
+             "squares: all training data, 95% course bootstrap"
+             + (f"; bands: mean +- sd over {d['models'][models[0]]['learning_curve']['orders']} nested orders"
+                if "orders" in d["models"][models[0]]["learning_curve"] else "") + ")", fontsize=10)
 fig.tight_layout()
 fig.savefig(out / "foothold_learning_curve.png", dpi=90)
 print(f"wrote the foothold figures to {out}")

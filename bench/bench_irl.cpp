@@ -4,6 +4,7 @@
 // projected sample, one fit and one cross-validation at K = 100.
 #include <benchmark/benchmark.h>
 
+#include <motif/core/executor.hpp>
 #include <motif/irl/cioc.hpp>
 
 #include "irl_ik_setup.hpp"
@@ -132,6 +133,14 @@ void IrlIk_Fit(benchmark::State& state) {
   state.counters["non_zero"] = static_cast<double>((fit.weights.array() != 0.0).count());
 }
 
+// The same fit with the examples' terms on a pool of T threads (bit-identical results).
+void IrlIk_FitThreads(benchmark::State& state) {
+  const IkDomain& d = ik_domain();
+  motif::ThreadPool pool(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(motif::fit_irl(d.examples, 0.125, {}, Eigen::VectorXd(), pool).weights.data());
+}
+
 void IrlIk_CrossValidation(benchmark::State& state) {
   const IkDomain& d = ik_domain();
   for (auto _ : state) benchmark::DoNotOptimize(motif::cross_validate_irl(d.examples, 5).lambda);
@@ -146,4 +155,5 @@ BENCHMARK(CiocLossGradient)->ArgNames({"F", "D", "n"})->Args({36, 6, 700})->Unit
 BENCHMARK(IrlIk_FeaturesWithJacobian);
 BENCHMARK(IrlIk_ProjectedSample)->Unit(benchmark::kMicrosecond);
 BENCHMARK(IrlIk_Fit)->Unit(benchmark::kMillisecond);
+BENCHMARK(IrlIk_FitThreads)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(IrlIk_CrossValidation)->Unit(benchmark::kMillisecond)->Iterations(3);

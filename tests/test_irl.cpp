@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <motif/core/executor.hpp>
 #include <motif/core/random.hpp>
 #include <motif/irl/path_integral_irl.hpp>
 
@@ -130,6 +131,36 @@ TEST(Irl, RecoversSparseWeightsFromOptimalDemonstrations) {
   EXPECT_NE(strong.weights(1), 0.0);
   EXPECT_NE(strong.weights(4), 0.0);
   EXPECT_EQ(zeros_among_irrelevant(plain.weights), 0);
+}
+
+// The examples' terms run on the executor's workers and are added in example order: loss,
+// gradient, fit and cross-validation are bit-identical on one, two and three threads, and
+// equal to the sequential executor's.
+TEST(Irl, ThreadCountDoesNotChangeABit) {
+  Eigen::VectorXd w_true = Eigen::VectorXd::Zero(12);
+  w_true(2) = 1.5;
+  w_true(5) = -1.0;
+  w_true(9) = 0.7;
+  const auto examples = optimal_demonstrations(w_true, 37, 15, 5);
+  const Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(12, -0.6, 0.9);
+  Eigen::VectorXd g_seq(12), g_par(12);
+  const double loss_seq = motif::irl_loss(examples, w, &g_seq);
+  const motif::IrlFit fit_seq = motif::fit_irl(examples, 0.25);
+  const motif::IrlCrossValidation cv_seq = motif::cross_validate_irl(examples, 4);
+  for (std::size_t threads : {2, 3}) {
+    motif::ThreadPool pool(threads);
+    const double loss_par = motif::irl_loss(examples, w, &g_par, true, pool);
+    EXPECT_EQ(loss_par, loss_seq) << threads << " threads";
+    EXPECT_TRUE(g_par == g_seq) << threads << " threads";
+    const motif::IrlFit fit_par = motif::fit_irl(examples, 0.25, {}, Eigen::VectorXd(), pool);
+    EXPECT_TRUE(fit_par.weights == fit_seq.weights) << threads << " threads";
+    EXPECT_EQ(fit_par.iterations, fit_seq.iterations);
+    const motif::IrlCrossValidation cv_par = motif::cross_validate_irl(examples, 4, {}, 256.0, 1.0 / 256.0, pool);
+    EXPECT_EQ(cv_par.lambda, cv_seq.lambda);
+    EXPECT_TRUE(cv_par.held_out_loss == cv_seq.held_out_loss);
+    EXPECT_TRUE(cv_par.fit.weights == cv_seq.fit.weights) << threads << " threads";
+  }
+  EXPECT_GT((fit_seq.weights.array() != 0.0).count(), 0);
 }
 
 TEST(Irl, CrossValidationWalksDownAndStopsWhenHeldOutLossRises) {

@@ -12,17 +12,22 @@
 // bounded below. Eq 4.5's per-timestep product is the same objective with one example per
 // (demonstration, timestep) holding the feature counts from that timestep on. lambda is
 // chosen by cross-validation (`cross_validate_irl`) as the original code did.
+//
+// Every function takes an optional executor (last): the examples' terms are computed on its
+// workers and added in example order, so the result is bit-identical for any thread count.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "motif/core/check.hpp"
+#include "motif/core/executor.hpp"
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
 #include "motif/optim/lambda_search.hpp"
@@ -80,20 +85,25 @@ inline void check_irl_examples(std::string_view where, const std::vector<IrlExam
 
 /// The data term of eq 4.6 over the examples whose index passes `use(i)`, and (if gradient is
 /// not null, sized F) its gradient. Log-sum-exp is shifted by the largest exponent.
-template <class Use>
+template <class Use, class Executor = SequentialExecutor>
+requires std::predicate<Use&, std::size_t>
 double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w, Eigen::VectorXd* gradient,
-                bool include_demonstration, Use&& use) {
-  if (gradient) gradient->setZero();
-  double loss = 0.0;
-  Eigen::VectorXd exponent;
+                bool include_demonstration, Use&& use, Executor&& executor = {}) {
   // The samples' exponents -phi_ik . w over the non-zero weights only: an L1 fit spends most
   // of its iterations at weights that are mostly zero.
   std::vector<Index> active;
   for (Index j = 0; j < w.size(); ++j)
     if (w(j) != 0.0) active.push_back(j);
-  for (std::size_t i = 0; i < examples.size(); ++i) {
-    if (!use(i)) continue;
+  // Per example (column i): its loss term, the demonstration's factor in the gradient and
+  // the samples' probability-weighted features, computed on a worker and summed below in order.
+  const std::size_t n = examples.size();
+  Eigen::Matrix2Xd terms(2, static_cast<Index>(n));
+  Eigen::MatrixXd weighted(gradient ? w.size() : 0, static_cast<Index>(n));  // sum_k p_k phi_ik
+  std::vector<Eigen::VectorXd> exponents(executor.workers());
+  auto term = [&](std::size_t i, std::size_t worker) {
     const IrlExample& e = examples[i];
+    const auto col = static_cast<Index>(i);
+    Eigen::VectorXd& exponent = exponents[worker];
     const double demo = -w.dot(e.demonstration);
     exponent.setZero(e.samples.rows());
     for (Index j : active) exponent.noalias() -= w(j) * e.samples.col(j);
@@ -103,29 +113,52 @@ double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& 
     double sum = exponent.sum();
     const double demo_weight = include_demonstration ? std::exp(demo - top) : 0.0;
     sum += demo_weight;
-    loss += -demo + top + std::log(sum);
+    terms(0, col) = -demo + top + std::log(sum);
     if (gradient) {
       // d/dw: phi_i - sum_k p_k phi_ik (- p_demo phi_i), p the normalised weights.
-      *gradient += e.demonstration * (1.0 - demo_weight / sum);
+      terms(1, col) = 1.0 - demo_weight / sum;
       exponent /= sum;
-      gradient->noalias() -= e.samples.transpose() * exponent;
+      weighted.col(col).noalias() = e.samples.transpose() * exponent;
+    }
+  };
+  // One contiguous range of examples per worker: the examples' features stay with the core
+  // that read them last time (dynamic hand-out moved them between cores at every call).
+  const std::size_t ranges = std::min(executor.workers(), n);
+  executor.parallel_for(ranges, [&](std::size_t r, std::size_t worker) {
+    for (std::size_t i = n * r / ranges; i < n * (r + 1) / ranges; ++i)
+      if (use(i)) term(i, worker);
+  });
+  if (gradient) gradient->setZero();
+  double loss = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use(i)) continue;
+    const auto col = static_cast<Index>(i);
+    loss += terms(0, col);
+    if (gradient) {
+      *gradient += examples[i].demonstration * terms(1, col);
+      *gradient -= weighted.col(col);
     }
   }
   return loss;
 }
 
-inline double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w,
-                       Eigen::VectorXd* gradient = nullptr, bool include_demonstration = true) {
-  return irl_loss(examples, w, gradient, include_demonstration, [](std::size_t) { return true; });
+template <class Executor = SequentialExecutor>
+requires(!std::predicate<Executor&, std::size_t>) double irl_loss(const std::vector<IrlExample>& examples,
+                                                                  const Eigen::VectorXd& w,
+                                                                  Eigen::VectorXd* gradient = nullptr,
+                                                                  bool include_demonstration = true,
+                                                                  Executor&& executor = {}) {
+  return irl_loss(
+      examples, w, gradient, include_demonstration, [](std::size_t) { return true; }, executor);
 }
 
 namespace detail {
 
-template <class Use>
+template <class Use, class Executor>
 IrlFit fit_irl_subset(const std::vector<IrlExample>& examples, double lambda, const IrlParameters& params,
-                      const Eigen::VectorXd& w0, Use&& use) {
+                      const Eigen::VectorXd& w0, Use&& use, Executor& executor) {
   auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) {
-    return irl_loss(examples, w, &g, params.include_demonstration, use);
+    return irl_loss(examples, w, &g, params.include_demonstration, use, executor);
   };
   const Eigen::VectorXd l1 = Eigen::VectorXd::Constant(w0.size(), lambda);
   const OwlqnResult r = params.non_negative.size() == 0 ? minimize_l1(f, w0, l1, params.solver)
@@ -142,15 +175,17 @@ IrlFit fit_irl_subset(const std::vector<IrlExample>& examples, double lambda, co
 }  // namespace detail
 
 /// Minimises eq 4.6 for a given lambda >= 0, from w0 (default zero).
-inline IrlFit fit_irl(const std::vector<IrlExample>& examples, double lambda, const IrlParameters& params = {},
-                      const Eigen::VectorXd& w0 = Eigen::VectorXd()) {
+template <class Executor = SequentialExecutor>
+IrlFit fit_irl(const std::vector<IrlExample>& examples, double lambda, const IrlParameters& params = {},
+               const Eigen::VectorXd& w0 = Eigen::VectorXd(), Executor&& executor = {}) {
   constexpr std::string_view where = "motif::fit_irl";
   detail::check_irl_examples(where, examples);
   const Index f = examples.front().demonstration.size();
   const Eigen::VectorXd start = detail::check_lambda_and_start(where, lambda, w0, f);
   if (params.non_negative.size() != 0)
     detail::require_size(where, "params.non_negative", params.non_negative.size(), f);
-  return detail::fit_irl_subset(examples, lambda, params, start, [](std::size_t) { return true; });
+  return detail::fit_irl_subset(
+      examples, lambda, params, start, [](std::size_t) { return true; }, executor);
 }
 
 struct IrlCrossValidation {
@@ -166,9 +201,10 @@ struct IrlCrossValidation {
 /// the lowest loss wins ties); then refits on all
 /// examples with lambda_best * folds / (folds - 1) (the training folds held that fraction
 /// of the data term).
-inline IrlCrossValidation cross_validate_irl(const std::vector<IrlExample>& examples, int folds = 5,
-                                             const IrlParameters& params = {}, double largest = 256.0,
-                                             double smallest = 1.0 / 256.0) {
+template <class Executor = SequentialExecutor>
+IrlCrossValidation cross_validate_irl(const std::vector<IrlExample>& examples, int folds = 5,
+                                      const IrlParameters& params = {}, double largest = 256.0,
+                                      double smallest = 1.0 / 256.0, Executor&& executor = {}) {
   constexpr std::string_view where = "motif::cross_validate_irl";
   detail::check_irl_examples(where, examples);
   detail::check_lambda_search(where, examples.size(), folds, largest, smallest);
@@ -179,12 +215,14 @@ inline IrlCrossValidation cross_validate_irl(const std::vector<IrlExample>& exam
   detail::search_lambda<double>(
       folds, largest, smallest, f,
       [&](double lambda, const Eigen::VectorXd& warm, auto&& train, auto&& test) {
-        const IrlFit fit = detail::fit_irl_subset(examples, lambda, params, warm, train);
-        return std::pair{fit.weights, irl_loss(examples, fit.weights, nullptr, params.include_demonstration, test)};
+        const IrlFit fit = detail::fit_irl_subset(examples, lambda, params, warm, train, executor);
+        return std::pair{fit.weights,
+                         irl_loss(examples, fit.weights, nullptr, params.include_demonstration, test, executor)};
       },
       cv.lambdas, cv.held_out_loss, cv.lambda);
   const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
-  cv.fit = detail::fit_irl_subset(examples, refit, params, Eigen::VectorXd::Zero(f), [](std::size_t) { return true; });
+  cv.fit = detail::fit_irl_subset(
+      examples, refit, params, Eigen::VectorXd::Zero(f), [](std::size_t) { return true; }, executor);
   return cv;
 }
 

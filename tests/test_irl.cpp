@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <limits>
 #include <motif/core/executor.hpp>
 #include <motif/core/random.hpp>
 #include <motif/irl/path_integral_irl.hpp>
+#include <utility>
 
 using motif::Index;
 
@@ -34,6 +36,13 @@ std::vector<motif::IrlExample> optimal_demonstrations(const Eigen::VectorXd& w_t
     out.push_back(ex);
   }
   return out;
+}
+
+// F weights, zero but at the given (index, value) pairs.
+Eigen::VectorXd sparse_weights(Index f, std::initializer_list<std::pair<Index, double>> nonzero) {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(f);
+  for (const auto& [i, v] : nonzero) w(i) = v;
+  return w;
 }
 
 }  // namespace
@@ -95,10 +104,7 @@ TEST(Irl, L1MinimumMatchesBruteForce) {
 // direction and picks the demonstrations of new problems; irrelevant weights come out small
 // at the cross-validated lambda and exactly zero at a larger one, never without the L1 term.
 TEST(Irl, RecoversSparseWeightsFromOptimalDemonstrations) {
-  Eigen::VectorXd w_true = Eigen::VectorXd::Zero(10);
-  w_true(1) = 2.0;
-  w_true(4) = -1.0;
-  w_true(7) = 0.5;
+  const Eigen::VectorXd w_true = sparse_weights(10, {{1, 2.0}, {4, -1.0}, {7, 0.5}});
   const auto train = optimal_demonstrations(w_true, 80, 20, 1);
   const motif::IrlCrossValidation cv = motif::cross_validate_irl(train, 5);
   const Eigen::VectorXd& w = cv.fit.weights;
@@ -137,10 +143,7 @@ TEST(Irl, RecoversSparseWeightsFromOptimalDemonstrations) {
 // gradient, fit and cross-validation are bit-identical on one, two and three threads, and
 // equal to the sequential executor's.
 TEST(Irl, ThreadCountDoesNotChangeABit) {
-  Eigen::VectorXd w_true = Eigen::VectorXd::Zero(12);
-  w_true(2) = 1.5;
-  w_true(5) = -1.0;
-  w_true(9) = 0.7;
+  const Eigen::VectorXd w_true = sparse_weights(12, {{2, 1.5}, {5, -1.0}, {9, 0.7}});
   const auto examples = optimal_demonstrations(w_true, 37, 15, 5);
   const Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(12, -0.6, 0.9);
   Eigen::VectorXd g_seq(12), g_par(12);

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <concepts>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -16,6 +17,13 @@
 #include "motif/core/check.hpp"
 
 namespace motif {
+
+/// What the optimisers ask of an executor: workers() (how many workspaces to keep) and
+/// parallel_for(count, f) calling f(index, worker).
+template <class E>
+concept TaskExecutor = requires(E& e) {
+  { e.workers() } -> std::convertible_to<std::size_t>;
+};
 
 class SequentialExecutor {
  public:

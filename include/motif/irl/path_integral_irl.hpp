@@ -85,8 +85,7 @@ inline void check_irl_examples(std::string_view where, const std::vector<IrlExam
 
 /// The data term of eq 4.6 over the examples whose index passes `use(i)`, and (if gradient is
 /// not null, sized F) its gradient. Log-sum-exp is shifted by the largest exponent.
-template <class Use, class Executor = SequentialExecutor>
-requires std::predicate<Use&, std::size_t>
+template <std::predicate<std::size_t> Use, TaskExecutor Executor = SequentialExecutor>
 double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w, Eigen::VectorXd* gradient,
                 bool include_demonstration, Use&& use, Executor&& executor = {}) {
   // The samples' exponents -phi_ik . w over the non-zero weights only: an L1 fit spends most
@@ -142,12 +141,10 @@ double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& 
   return loss;
 }
 
-template <class Executor = SequentialExecutor>
-requires(!std::predicate<Executor&, std::size_t>) double irl_loss(const std::vector<IrlExample>& examples,
-                                                                  const Eigen::VectorXd& w,
-                                                                  Eigen::VectorXd* gradient = nullptr,
-                                                                  bool include_demonstration = true,
-                                                                  Executor&& executor = {}) {
+/// The same over all examples.
+template <TaskExecutor Executor = SequentialExecutor>
+double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w, Eigen::VectorXd* gradient = nullptr,
+                bool include_demonstration = true, Executor&& executor = {}) {
   return irl_loss(
       examples, w, gradient, include_demonstration, [](std::size_t) { return true; }, executor);
 }

@@ -26,6 +26,7 @@
 #include <motif/locomotion/foothold_model.hpp>
 #include <motif/locomotion/foothold_ranking.hpp>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
@@ -878,6 +879,21 @@ int main(int argc, char** argv) {
       if (jobs[j].model == mi && jobs[j].pair == pair && jobs[j].n == n && jobs[j].order == order) return results[j];
     throw std::logic_error("no such fit");
   };
+  // One point of the learning curve: model mi fitted on the first n of order r, scored on the
+  // held-out demonstrations (both leg pairs pooled, and each); empty where a pair had fewer
+  // demonstrations than folds.
+  struct CurvePoint {
+    double top1, regret, top1_noise_free, top1_front, top1_hind;
+  };
+  auto curve_point = [&](std::size_t mi, int n, std::size_t r) -> std::optional<CurvePoint> {
+    const JobResult& front = result_of(mi, 0, n, r);
+    const JobResult& hind = result_of(mi, 1, n, r);
+    if (!front.fitted || !hind.fitted) return std::nullopt;
+    const Outcomes out = pooled_outcomes(te, te_choice, front.fit.weights, hind.fit.weights);
+    const Summary pooled = summarise(out, {});
+    return CurvePoint{pooled.top1, pooled.regret, pooled.top1_noise_free, summarise(out, {}, 0).top1,
+                      summarise(out, {}, 1).top1};
+  };
   // The learning curve on every nested order (--curve-orders): per order the pooled top-1,
   // regret and per-pair top-1 at the sizes order 0 has, then their mean and sd over orders.
   auto write_curve_orders = [&](std::ostream& out, std::size_t mi, const std::vector<int>& sizes) {
@@ -886,18 +902,11 @@ int main(int argc, char** argv) {
     std::vector<std::vector<double>> top(R), regret(R), front(R), hind(R);
     for (std::size_t r = 0; r < R; ++r)
       for (int n : sizes) {
-        const JobResult& f = result_of(mi, 0, n, r);
-        const JobResult& h = result_of(mi, 1, n, r);
-        if (!f.fitted || !h.fitted) {
-          for (auto* v : {&top[r], &regret[r], &front[r], &hind[r]}) v->push_back(nan);
-          continue;
-        }
-        const Outcomes out_n = pooled_outcomes(te, te_choice, f.fit.weights, h.fit.weights);
-        const Summary s_n = summarise(out_n, {});
-        top[r].push_back(s_n.top1);
-        regret[r].push_back(s_n.regret);
-        front[r].push_back(summarise(out_n, {}, 0).top1);
-        hind[r].push_back(summarise(out_n, {}, 1).top1);
+        const std::optional<CurvePoint> p = curve_point(mi, n, r);
+        top[r].push_back(p ? p->top1 : nan);
+        regret[r].push_back(p ? p->regret : nan);
+        front[r].push_back(p ? p->top1_front : nan);
+        hind[r].push_back(p ? p->top1_hind : nan);
       }
     auto by_order = [&](const char* name, const std::vector<std::vector<double>>& v) {
       out << ",\n        \"" << name << "_by_order\": [";
@@ -1011,19 +1020,16 @@ int main(int argc, char** argv) {
     std::string path_json;
     for (int n : curve_sizes) {
       if (n > static_cast<int>(train.size())) break;
-      const JobResult& front = result_of(mi, 0, n);
-      const JobResult& hind = result_of(mi, 1, n);
-      if (!front.fitted || !hind.fitted) continue;  // fewer demonstrations than folds in a pair
-      const Outcomes out_n = pooled_outcomes(te, te_choice, front.fit.weights, hind.fit.weights);
-      const Summary s_n = summarise(out_n, {});
+      const std::optional<CurvePoint> p = curve_point(mi, n, 0);
+      if (!p) continue;  // fewer demonstrations than folds in a pair
       sizes.push_back(n);
-      top.push_back(s_n.top1);
-      regret.push_back(s_n.regret);
-      top_noise_free.push_back(s_n.top1_noise_free);
-      top_front.push_back(summarise(out_n, {}, 0).top1);
-      top_hind.push_back(summarise(out_n, {}, 1).top1);
+      top.push_back(p->top1);
+      regret.push_back(p->regret);
+      top_noise_free.push_back(p->top1_noise_free);
+      top_front.push_back(p->top1_front);
+      top_hind.push_back(p->top1_hind);
       for (int pair = 0; pair < 2 && o.lambda_path; ++pair) {
-        const JobResult& r = pair ? hind : front;
+        const JobResult& r = result_of(mi, pair, n, 0);
         std::ostringstream one;
         one << std::setprecision(6) << "{\"n\": " << n << ", \"pair\": \"" << (pair ? "hind" : "front")
             << "\", \"cv_lambda\": " << r.fit.cv.lambda << ", \"lambdas\": [";

@@ -166,6 +166,39 @@ TEST(Irl, ThreadCountDoesNotChangeABit) {
   EXPECT_GT((fit_seq.weights.array() != 0.0).count(), 0);
 }
 
+// IrlLoss, the fit's objective: its value and then its gradient are irl_loss's bit for bit,
+// the gradient is the one at the last value's weights (not an earlier one's), asking twice
+// gives the same, and a wrong-sized w is refused. 21 samples: a 16-row block and 5 left over.
+TEST(Irl, SplitLossEqualsOneCall) {
+  const auto examples = optimal_demonstrations(sparse_weights(9, {{1, 1.0}, {4, -0.5}, {7, 2.0}}), 11, 21, 8);
+  const Eigen::VectorXd w1 = Eigen::VectorXd::LinSpaced(9, -0.4, 0.8);
+  const Eigen::VectorXd w2 = sparse_weights(9, {{0, 0.3}, {4, -1.1}, {8, 0.6}});
+  motif::SequentialExecutor sequential;
+  auto odd = [](std::size_t i) { return i % 2 == 1; };
+  for (bool include : {true, false}) {
+    motif::IrlLoss loss(examples, include, odd, sequential);
+    Eigen::VectorXd g_one(9), g_split(9), g_again(9);
+    const double one = motif::irl_loss(examples, w2, &g_one, include, odd);
+    loss.value(w1);
+    EXPECT_EQ(loss.value(w2), one);
+    loss.gradient(g_split);
+    loss.gradient(g_again);
+    EXPECT_TRUE(g_split == g_one) << include;
+    EXPECT_TRUE(g_again == g_one) << include;
+    EXPECT_THROW(loss.value(Eigen::VectorXd::Zero(8)), std::invalid_argument);
+  }
+}
+
+// A sample 1,000 below the largest exponent weighs exactly 0 (exp(-1000) underflows): the
+// gradient is exactly 0, not the product of a clamped denormal weight and its feature.
+TEST(Irl, SamplesFarBelowTheLargestExponentWeighZero) {
+  const motif::IrlExample e{Eigen::VectorXd::Zero(1), (Eigen::MatrixXd(2, 1) << 0.0, 1000.0).finished()};
+  Eigen::VectorXd g(1);
+  const double loss = motif::irl_loss({e}, Eigen::VectorXd::Ones(1), &g);
+  EXPECT_EQ(g(0), 0.0);
+  EXPECT_EQ(loss, std::log(2.0));
+}
+
 TEST(Irl, CrossValidationWalksDownAndStopsWhenHeldOutLossRises) {
   Eigen::VectorXd w_true = Eigen::VectorXd::Zero(4);
   w_true(0) = 1.0;

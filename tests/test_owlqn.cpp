@@ -143,6 +143,74 @@ TEST(Owlqn, L1LogisticRegressionMeetsOptimalityConditions) {
   EXPECT_GT(zeros, 5);  // the L1 term makes the solution sparse
 }
 
+// The logistic objective as a SplitObjective: value(x) remembers x, gradient(g) works from it.
+struct SplitLogistic {
+  const Logistic& p;
+  Eigen::VectorXd at;
+  int values = 0, gradients = 0;
+  double value(const Eigen::VectorXd& x) {
+    ++values;
+    at = x;
+    Eigen::VectorXd unused;
+    return p(x, unused);
+  }
+  void gradient(Eigen::VectorXd& g) {
+    ++gradients;
+    p(at, g);
+  }
+};
+static_assert(motif::SplitObjective<SplitLogistic>);
+static_assert(!motif::SplitObjective<Logistic>);
+
+// Asked for the gradient only where the line search accepts, the solver takes the same
+// steps bit for bit as with the one-call objective, and skips the rejected trials' gradients.
+TEST(Owlqn, SplitObjectiveTakesTheSameStepsWithFewerGradients) {
+  const Logistic p = make_problem(400, 30, 7);
+  motif::OwlqnParameters params;
+  params.tolerance = 1e-14;
+  params.history = 3;  // a poorer model: more rejected trials
+  const motif::OwlqnResult whole = motif::minimize_l1(p, Eigen::VectorXd::Zero(30), 1.0, params);
+  SplitLogistic split{p, Eigen::VectorXd(), 0, 0};
+  const motif::OwlqnResult r = motif::minimize_l1(split, Eigen::VectorXd::Zero(30), 1.0, params);
+  EXPECT_TRUE(r.x == whole.x);
+  EXPECT_EQ(r.value, whole.value);
+  EXPECT_EQ(r.iterations, whole.iterations);
+  EXPECT_EQ(r.evaluations, whole.evaluations);
+  EXPECT_EQ(whole.gradient_evaluations, whole.evaluations);
+  EXPECT_EQ(r.evaluations, split.values);
+  EXPECT_EQ(r.gradient_evaluations, split.gradients);
+  EXPECT_EQ(r.gradient_evaluations, r.iterations + 1);  // the start and one per accepted step
+  ASSERT_GT(r.evaluations, r.iterations + 1) << "no trial was rejected: the test shows nothing";
+}
+
+// A split objective whose gradient is not finite at a trial point: that trial is rejected
+// (as a one-call objective's would be), and one that resizes the gradient is refused.
+TEST(Owlqn, SplitObjectiveGradientIsChecked) {
+  struct Quadratic {
+    Eigen::VectorXd at;
+    bool resize = false;
+    int nan_gradients = 0;
+    double value(const Eigen::VectorXd& x) {
+      at = x;
+      return 0.5 * (x.array() - 1.0).square().sum();
+    }
+    void gradient(Eigen::VectorXd& g) {
+      g = at.array() - 1.0;
+      if (at(0) > 0.75) {  // a full step to x = 1 is not accepted
+        g(0) = std::nan("");
+        ++nan_gradients;
+      }
+      if (resize) g.resize(1);
+    }
+  } q;
+  const motif::OwlqnResult r = motif::minimize_l1(q, Eigen::VectorXd::Zero(3), 0.0);
+  EXPECT_GT(q.nan_gradients, 0);
+  EXPECT_TRUE(r.x.allFinite());
+  EXPECT_LE(r.x(0), 0.75);
+  q.resize = true;
+  EXPECT_THROW(motif::minimize_l1(q, Eigen::VectorXd::Zero(3), 0.0), std::invalid_argument);
+}
+
 #ifdef MOTIF_HAVE_LIBLBFGS
 // The same problem solved by libLBFGS's OWL-QN: the same minimum.
 TEST(Owlqn, MatchesLibLbfgs) {

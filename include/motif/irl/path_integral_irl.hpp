@@ -83,62 +83,144 @@ inline void check_irl_examples(std::string_view where, const std::vector<IrlExam
 
 }  // namespace detail
 
+/// The data term of eq 4.6 over the examples whose index passes `use(i)`, as an OWL-QN
+/// `SplitObjective`: value(w) computes every used example's term and keeps its samples'
+/// exponentials; gradient(g) then forms phi_i - sum_k p_k phi_ik from them (the pass over all
+/// F features of every sample, which a rejected line-search trial never needs). Log-sum-exp
+/// is shifted by the largest exponent. The buffers are allocated once, in the constructor.
+template <std::predicate<std::size_t> Use, TaskExecutor Executor>
+class IrlLoss {
+ public:
+  IrlLoss(const std::vector<IrlExample>& examples, bool include_demonstration, Use use, Executor& executor)
+      : examples_(examples),
+        include_demonstration_(include_demonstration),
+        use_(std::move(use)),
+        executor_(executor),
+        features_(examples.empty() ? 0 : examples.front().demonstration.size()),
+        probabilities_(examples.size()),
+        terms_(3, static_cast<Index>(examples.size())) {
+    active_.reserve(static_cast<std::size_t>(features_));
+    Index most = 0;
+    for (std::size_t i = 0; i < examples.size(); ++i) {
+      probabilities_[i].resize(examples[i].samples.rows());
+      most = std::max(most, examples[i].samples.rows());
+    }
+    shifted_.assign(executor.workers(), Eigen::VectorXd(most));
+  }
+
+  double value(const Eigen::VectorXd& w) {
+    detail::require_size("motif::IrlLoss::value", "w", w.size(), features_);
+    // The samples' exponents -phi_ik . w over the non-zero weights only: an L1 fit spends most
+    // of its iterations at weights that are mostly zero.
+    active_.clear();
+    for (Index j = 0; j < w.size(); ++j)
+      if (w(j) != 0.0) active_.push_back(j);
+    // Per example (column i): its loss term, the demonstration's factor in the gradient and
+    // the normaliser, computed on a worker and summed below in example order.
+    for_each_used([&](std::size_t i, std::size_t worker) {
+      const IrlExample& e = examples_[i];
+      const auto col = static_cast<Index>(i);
+      Eigen::VectorXd& exponent = probabilities_[i];
+      auto shifted = shifted_[worker].head(e.samples.rows());
+      const double demo = -w.dot(e.demonstration);
+      subtract_active(e.samples, w, exponent);
+      double top = exponent.maxCoeff();
+      if (include_demonstration_) top = std::max(top, demo);
+      // Once: the loss and the gradient share the exponentials. A sample more than 708 below
+      // the largest exponent has a weight below the smallest normal double: it is taken as
+      // 0, rather than computed as a denormal (Eigen's exp takes 5-20 times longer on such
+      // inputs, and the products with them are slow too).
+      shifted = exponent.array() - top;
+      exponent = shifted.array().max(kLowestExponent).exp();
+      if (shifted.minCoeff() < kLowestExponent) exponent = (shifted.array() < kLowestExponent).select(0.0, exponent);
+      double sum = exponent.sum();
+      const double demo_weight = include_demonstration_ ? std::exp(demo - top) : 0.0;
+      sum += demo_weight;
+      terms_(0, col) = -demo + top + std::log(sum);
+      terms_(1, col) = 1.0 - demo_weight / sum;  // d/dw: phi_i - sum_k p_k phi_ik (- p_demo phi_i)
+      terms_(2, col) = sum;
+    });
+    normalised_ = false;
+    double loss = 0.0;
+    for (std::size_t i = 0; i < examples_.size(); ++i)
+      if (use_(i)) loss += terms_(0, static_cast<Index>(i));
+    return loss;
+  }
+
+  /// The gradient at the weights of the last value() call (g is sized F).
+  void gradient(Eigen::VectorXd& g) {
+    weighted_.resize(features_, static_cast<Index>(examples_.size()));  // once: a value-only loss never needs it
+    for_each_used([&](std::size_t i, std::size_t) {
+      const auto col = static_cast<Index>(i);
+      if (!normalised_) probabilities_[i] /= terms_(2, col);
+      weighted_.col(col).noalias() = examples_[i].samples.transpose() * probabilities_[i];  // sum_k p_k phi_ik
+    });
+    normalised_ = true;
+    g.setZero(features_);
+    for (std::size_t i = 0; i < examples_.size(); ++i) {
+      if (!use_(i)) continue;
+      const auto col = static_cast<Index>(i);
+      g += examples_[i].demonstration * terms_(1, col);
+      g -= weighted_.col(col);
+    }
+  }
+
+ private:
+  // exponent = -samples(:, active) w(active), each entry subtracting the active columns in
+  // order from zero (the bits of one axpy per column), but 16 rows at a time in registers
+  // rather than one pass over the whole vector per column.
+  void subtract_active(const Eigen::MatrixXd& samples, const Eigen::VectorXd& w, Eigen::VectorXd& exponent) const {
+    constexpr Index block = 16;
+    const Index k = samples.rows();
+    Index r = 0;
+    for (; r + block <= k; r += block) {
+      Eigen::Array<double, block, 1> acc = Eigen::Array<double, block, 1>::Zero();
+      for (Index j : active_) acc -= w(j) * samples.col(j).template segment<block>(r).array();
+      exponent.template segment<block>(r) = acc.matrix();
+    }
+    for (; r < k; ++r) {
+      double acc = 0.0;
+      for (Index j : active_) acc -= w(j) * samples(r, j);
+      exponent(r) = acc;
+    }
+  }
+
+  // One contiguous range of examples per worker: the examples' features stay with the core
+  // that read them last time (dynamic hand-out moved them between cores at every call).
+  template <class F>
+  void for_each_used(F&& f) {
+    const std::size_t n = examples_.size();
+    const std::size_t ranges = std::min(executor_.workers(), n);
+    executor_.parallel_for(ranges, [&](std::size_t r, std::size_t worker) {
+      for (std::size_t i = n * r / ranges; i < n * (r + 1) / ranges; ++i)
+        if (use_(i)) f(i, worker);
+    });
+  }
+
+  static constexpr double kLowestExponent = -708.0;  // exp(-708) = 3.3e-308, just above DBL_MIN
+
+  const std::vector<IrlExample>& examples_;
+  bool include_demonstration_;
+  Use use_;
+  Executor& executor_;
+  Index features_;
+  std::vector<Index> active_;
+  std::vector<Eigen::VectorXd> probabilities_;  // per example: exp(exponent - top), then divided by the sum
+  std::vector<Eigen::VectorXd> shifted_;        // per worker: exponent - top
+  Eigen::Matrix3Xd terms_;                      // per example: loss term, demonstration factor, normaliser
+  Eigen::MatrixXd weighted_;                    // per example: sum_k p_k phi_ik
+  bool normalised_ = false;
+};
+
 /// The data term of eq 4.6 over the examples whose index passes `use(i)`, and (if gradient is
-/// not null, sized F) its gradient. Log-sum-exp is shifted by the largest exponent.
+/// not null) its gradient.
 template <std::predicate<std::size_t> Use, TaskExecutor Executor = SequentialExecutor>
 double irl_loss(const std::vector<IrlExample>& examples, const Eigen::VectorXd& w, Eigen::VectorXd* gradient,
                 bool include_demonstration, Use&& use, Executor&& executor = {}) {
-  // The samples' exponents -phi_ik . w over the non-zero weights only: an L1 fit spends most
-  // of its iterations at weights that are mostly zero.
-  std::vector<Index> active;
-  for (Index j = 0; j < w.size(); ++j)
-    if (w(j) != 0.0) active.push_back(j);
-  // Per example (column i): its loss term, the demonstration's factor in the gradient and
-  // the samples' probability-weighted features, computed on a worker and summed below in order.
-  const std::size_t n = examples.size();
-  Eigen::Matrix2Xd terms(2, static_cast<Index>(n));
-  Eigen::MatrixXd weighted(gradient ? w.size() : 0, static_cast<Index>(n));  // sum_k p_k phi_ik
-  std::vector<Eigen::VectorXd> exponents(executor.workers());
-  auto term = [&](std::size_t i, std::size_t worker) {
-    const IrlExample& e = examples[i];
-    const auto col = static_cast<Index>(i);
-    Eigen::VectorXd& exponent = exponents[worker];
-    const double demo = -w.dot(e.demonstration);
-    exponent.setZero(e.samples.rows());
-    for (Index j : active) exponent.noalias() -= w(j) * e.samples.col(j);
-    double top = exponent.maxCoeff();
-    if (include_demonstration) top = std::max(top, demo);
-    exponent = (exponent.array() - top).exp();  // once: the loss and the gradient share it
-    double sum = exponent.sum();
-    const double demo_weight = include_demonstration ? std::exp(demo - top) : 0.0;
-    sum += demo_weight;
-    terms(0, col) = -demo + top + std::log(sum);
-    if (gradient) {
-      // d/dw: phi_i - sum_k p_k phi_ik (- p_demo phi_i), p the normalised weights.
-      terms(1, col) = 1.0 - demo_weight / sum;
-      exponent /= sum;
-      weighted.col(col).noalias() = e.samples.transpose() * exponent;
-    }
-  };
-  // One contiguous range of examples per worker: the examples' features stay with the core
-  // that read them last time (dynamic hand-out moved them between cores at every call).
-  const std::size_t ranges = std::min(executor.workers(), n);
-  executor.parallel_for(ranges, [&](std::size_t r, std::size_t worker) {
-    for (std::size_t i = n * r / ranges; i < n * (r + 1) / ranges; ++i)
-      if (use(i)) term(i, worker);
-  });
-  if (gradient) gradient->setZero();
-  double loss = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!use(i)) continue;
-    const auto col = static_cast<Index>(i);
-    loss += terms(0, col);
-    if (gradient) {
-      *gradient += examples[i].demonstration * terms(1, col);
-      *gradient -= weighted.col(col);
-    }
-  }
-  return loss;
+  IrlLoss loss(examples, include_demonstration, std::forward<Use>(use), executor);
+  const double value = loss.value(w);
+  if (gradient) loss.gradient(*gradient);
+  return value;
 }
 
 /// The same over all examples.
@@ -154,9 +236,7 @@ namespace detail {
 template <class Use, class Executor>
 IrlFit fit_irl_subset(const std::vector<IrlExample>& examples, double lambda, const IrlParameters& params,
                       const Eigen::VectorXd& w0, Use&& use, Executor& executor) {
-  auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) {
-    return irl_loss(examples, w, &g, params.include_demonstration, use, executor);
-  };
+  IrlLoss f(examples, params.include_demonstration, use, executor);
   const Eigen::VectorXd l1 = Eigen::VectorXd::Constant(w0.size(), lambda);
   const OwlqnResult r = params.non_negative.size() == 0 ? minimize_l1(f, w0, l1, params.solver)
                                                         : minimize_l1(f, w0, l1, params.non_negative, params.solver);

@@ -12,12 +12,19 @@
 // Optionally some coordinates are held non-negative (x_i >= 0): their orthant is fixed to the
 // positive one, which the same projection then keeps (inverse RL's sign constraints on
 // weights that would make a planner's objective unbounded).
+//
+// The objective is either a callable f(x, gradient) or a `SplitObjective` (value(x), then
+// gradient(g) at that x): the line search then asks for the gradient only at the point it
+// accepts, which saves the gradient of every rejected trial (about half of all trials on
+// the inverse-RL fits) and leaves the iterates bit for bit the same.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "motif/core/check.hpp"
@@ -46,11 +53,20 @@ struct OwlqnParameters {
   }
 };
 
+/// An objective evaluated in two steps: value(x) returns f(x) and keeps what the gradient
+/// needs; gradient(g) then writes the gradient at that last x into g (sized as x).
+template <class F>
+concept SplitObjective = requires(F& f, const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+  { f.value(x) } -> std::convertible_to<double>;
+  f.gradient(g);
+};
+
 struct OwlqnResult {
   Eigen::VectorXd x;
   double value = 0.0;  ///< F(x), the L1 term included
   int iterations = 0;
-  int evaluations = 0;  ///< calls of f
+  int evaluations = 0;           ///< values of f computed
+  int gradient_evaluations = 0;  ///< gradients of f computed (fewer for a SplitObjective)
   /// Converged (a tolerance met, or no further decrease possible in floating point),
   /// MaxIterations, or NonFinite (f or its gradient was not finite at the start point).
   Status status = Status::NotRun;
@@ -117,16 +133,34 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
   int stored = 0, next = 0;
 
   // The objective must keep its gradient's size: a resize would be written past the buffers.
-  auto call = [&](const Eigen::VectorXd& at, Eigen::VectorXd& grad) {
-    const double v = f(at, grad);
+  auto check_size = [&](const Eigen::VectorXd& grad) {
     if (grad.size() != n) [[unlikely]]
       detail::fail_argument(
           where, "f",
           "resized its gradient to " + detail::describe(grad.size()) + " entries, expected " + detail::describe(n));
-    return v;
   };
-  double fx = call(x, g);
-  ++out.evaluations;
+  // f's value at `at`; a callable writes its gradient into grad now, a split objective later.
+  auto value_at = [&](const Eigen::VectorXd& at, Eigen::VectorXd& grad) {
+    ++out.evaluations;
+    if constexpr (SplitObjective<std::remove_cvref_t<Objective>>) {
+      return static_cast<double>(f.value(at));
+    } else {
+      ++out.gradient_evaluations;
+      const double v = f(at, grad);
+      check_size(grad);
+      return v;
+    }
+  };
+  // The gradient at the last point valued (a callable's is there already).
+  auto gradient_into = [&](Eigen::VectorXd& grad) {
+    if constexpr (SplitObjective<std::remove_cvref_t<Objective>>) {
+      ++out.gradient_evaluations;
+      f.gradient(grad);
+      check_size(grad);
+    }
+  };
+  double fx = value_at(x, g);
+  gradient_into(g);
   if (!std::isfinite(fx) || !g.allFinite()) {
     out.x = x;
     out.value = fx;
@@ -186,13 +220,15 @@ OwlqnResult minimize_l1(Objective&& f, const Eigen::VectorXd& x0, const Eigen::V
       x_new = x + step * d;
       for (Index i = 0; i < n; ++i)
         if ((l1(i) != 0.0 || held(i)) && x_new(i) * orthant(i) <= 0.0) x_new(i) = 0.0;
-      fx_new = call(x_new, g_new);
-      ++out.evaluations;
-      if (std::isfinite(fx_new) && g_new.allFinite()) {
+      fx_new = value_at(x_new, g_new);
+      if (std::isfinite(fx_new)) {
         value_new = fx_new + detail::l1_norm(x_new, l1);
         if (value_new <= value + params.sufficient_decrease * pg.dot(x_new - x)) {
-          accepted = true;
-          break;
+          gradient_into(g_new);
+          if (g_new.allFinite()) {
+            accepted = true;
+            break;
+          }
         }
       }
       step *= 0.5;

@@ -1,9 +1,11 @@
-// One STOMP iteration allocates nothing: Eigen's runtime guard (EIGEN_RUNTIME_NO_MALLOC)
+// One STOMP iteration (and an IRL fit) allocates nothing: Eigen's runtime guard (EIGEN_RUNTIME_NO_MALLOC)
 // catches Eigen allocations, and a counting global operator new catches all the others.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <motif/core/random.hpp>
+#include <motif/irl/path_integral_irl.hpp>
 #include <motif/optim/owlqn.hpp>
 #include <motif/policy/pi2.hpp>
 #include <new>
@@ -120,6 +122,42 @@ TEST(NoAllocation, OwlqnIterations) {
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_GT(calls, 20);
   EXPECT_GT(r.iterations, 10);
+  EXPECT_EQ(allocations.load() - before, 0);
+}
+
+// The IRL fit's objective allocates its buffers when it is built and at its first gradient;
+// from then on the whole fit (OWL-QN's workspace sized first) allocates nothing.
+TEST(NoAllocation, IrlLossInsideOwlqn) {
+  motif::Xoshiro256 rng(5);
+  std::vector<motif::IrlExample> examples(7);
+  for (auto& e : examples) {
+    e.demonstration = Eigen::VectorXd::Zero(12);
+    e.samples.resize(37, 12);
+    for (Eigen::Index r = 0; r < 37; ++r)
+      for (Eigen::Index c = 0; c < 12; ++c) e.samples(r, c) = motif::standard_normal(rng);
+  }
+  motif::SequentialExecutor sequential;
+  auto all = [](std::size_t) { return true; };
+  motif::IrlLoss loss(examples, true, all, sequential);
+  Eigen::VectorXd g(12);
+  loss.value(Eigen::VectorXd::Zero(12));
+  loss.gradient(g);
+  struct Guarded {  // forbids Eigen's allocations from the solver's first call on
+    decltype(loss)& inner;
+    int values = 0;
+    double value(const Eigen::VectorXd& w) {
+      if (values++ == 0) Eigen::internal::set_is_malloc_allowed(false);
+      return inner.value(w);
+    }
+    void gradient(Eigen::VectorXd& grad) { inner.gradient(grad); }
+  } guarded{loss};
+  motif::OwlqnParameters p;
+  p.max_iterations = 40;
+  const long before = allocations.load();
+  const motif::OwlqnResult r = motif::minimize_l1(guarded, Eigen::VectorXd::Zero(12), 0.05, p);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_GT(r.iterations, 5);
+  EXPECT_GT((r.x.array() != 0.0).count(), 0);
   EXPECT_EQ(allocations.load() - before, 0);
 }
 

@@ -128,8 +128,8 @@ class IrlLoss {
       if (include_demonstration_) top = std::max(top, demo);
       // Once: the loss and the gradient share the exponentials. A sample more than 708 below
       // the largest exponent has a weight below the smallest normal double: it is taken as
-      // 0, rather than computed as a denormal (Eigen's exp takes 5-20 times longer on such
-      // inputs, and the products with them are slow too).
+      // 0, rather than computed as a denormal (Eigen's exp clamps such inputs to 5.6e-309 and
+      // takes about six times longer on each).
       shifted = exponent.array() - top;
       exponent = shifted.array().max(kLowestExponent).exp();
       if (shifted.minCoeff() < kLowestExponent) exponent = (shifted.array() < kLowestExponent).select(0.0, exponent);

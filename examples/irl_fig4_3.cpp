@@ -16,7 +16,9 @@
 // per problem); the learned w~ re-solves every instance the same way; the run's value is the
 // mean over instances of w* . (phi~ - phi*). On trajectories the features are scaled by their
 // spread before learning and the squared rates held non-negative (pi_loc), or not
-// (pi_loc_unsigned, the ablation); in IK, pi_loc_scaled is the ablation that scales. Writes DIR/fig4_3_ik.json and
+// (pi_loc_unsigned, the ablation); in IK, pi_loc_scaled is the ablation that scales, and
+// --pi-loc-lambda L fits PI LOC at a fixed lambda instead of cross-validating (an ablation of
+// the lambda choice). Writes DIR/fig4_3_ik.json and
 // DIR/fig4_3_trajectory.json (plot with examples/plot_irl_fig4_3.py).
 #include <algorithm>
 #include <chrono>
@@ -52,13 +54,14 @@ struct Options {
   double sample_sigma = irl_traj::sample_sigma;  // trajectories: of eps ~ N(0, sigma^2 R^-1)
   int opt_runs = 0;    // trajectories: PI OPT's runs (0: all; each costs 100 x 6 STOMP solves)
   int cost_to_go = 1;  // trajectories: examples per demonstration, features from evenly spaced columns on (eq 4.5)
+  double pi_loc_lambda = 0.0;  // IK ablation: PI LOC fitted at this lambda instead of cross-validating (0: off)
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_irl_fig4_3: " << why
             << "\nusage: motif_irl_fig4_3 ik|trajectory|all [--runs N] [--samples K1,K2,...]"
                " [--methods pi_loc,pi_loc_unsigned,pi_loc_scaled,pi_opt,relent,cioc] [--opt-runs N] [--sample-sigma S] "
-               "[--cost-to-go N]"
+               "[--cost-to-go N] [--pi-loc-lambda L]"
                " [--seed S] [--threads T] [--out DIR]"
                " [--quick]\n";
   std::exit(2);
@@ -118,6 +121,12 @@ Options parse(int argc, char** argv) {
       o.opt_runs = positive_int(a, value());
     } else if (a == "--cost-to-go") {
       o.cost_to_go = positive_int(a, value());
+    } else if (a == "--pi-loc-lambda") {
+      const std::string v = value();
+      char* end = nullptr;
+      o.pi_loc_lambda = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(o.pi_loc_lambda > 0.0) || !std::isfinite(o.pi_loc_lambda))
+        usage("--pi-loc-lambda needs a positive number, not '" + v + "'");
     } else if (a == "--quick") {
       o.quick = true;
     } else {
@@ -453,9 +462,14 @@ int run_ik(Options o) {
             if (rows[i] > 0)
               examples.push_back({phi_star[i].cwiseQuotient(scale),
                                   sample_phi[i].topRows(rows[i]) * scale.cwiseInverse().asDiagonal()});
-          const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 5);
-          rr.weights = cv.fit.weights.cwiseQuotient(scale);
-          rr.lambda = cv.lambda;
+          if (o.pi_loc_lambda > 0.0) {  // the ablation: one fit at a fixed lambda
+            rr.weights = motif::fit_irl(examples, o.pi_loc_lambda).weights.cwiseQuotient(scale);
+            rr.lambda = o.pi_loc_lambda;
+          } else {
+            const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 5);
+            rr.weights = cv.fit.weights.cwiseQuotient(scale);
+            rr.lambda = cv.lambda;
+          }
         } else {  // relent
           std::vector<motif::RelEntExample> examples;
           for (std::size_t i = 0; i < instances.size(); ++i) {
@@ -498,6 +512,7 @@ int run_ik(Options o) {
        << ", \"sigmoid_centres\": [" << irl_ik::sigmoid_lo << ", " << irl_ik::sigmoid_hi
        << ", 10], \"gaussian_sigma\": " << irl_ik::gaussian_sigma << ", \"sample_sigma\": " << irl_ik::sample_sigma
        << ", \"projection_iterations\": " << irl_ik::projection_iterations << ", \"folds\": 5"
+       << ", \"pi_loc_lambda\": " << (o.pi_loc_lambda > 0.0 ? std::to_string(o.pi_loc_lambda) : "\"cross-validated\"")
        << ", \"cioc_step\": " << irl_ik::cioc_step << ", \"cioc_skipped\": " << cioc_skipped
        << ", \"cioc_final_shift\": " << cioc_shift;
   cioc_curve.write(json);
@@ -520,6 +535,7 @@ int run_trajectory(Options o) {
   if (o.methods.empty()) o.methods = {"pi_loc", "pi_loc_unsigned", "pi_opt", "relent", "cioc"};
   for (const auto& m : o.methods)
     if (m == "pi_loc_scaled") usage("pi_loc_scaled is an IK-domain ablation (PI LOC scales on trajectories)");
+  if (o.pi_loc_lambda > 0.0) usage("--pi-loc-lambda is an IK-domain ablation");
   const auto t0 = std::chrono::steady_clock::now();
   const std::unique_ptr<irl_traj::Domain> domain = irl_traj::make_domain();
   const irl_traj::Domain& d = *domain;

@@ -75,6 +75,14 @@ int positive_int(const std::string& flag, const std::string& s) {
   return static_cast<int>(v);
 }
 
+double positive_double(const std::string& flag, const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v))
+    usage(flag + " needs a positive number, not '" + s + "'");
+  return v;
+}
+
 Options parse(int argc, char** argv) {
   Options o;
   if (argc < 2) usage("name a domain");
@@ -112,21 +120,13 @@ Options parse(int argc, char** argv) {
     } else if (a == "--out") {
       o.out = value();
     } else if (a == "--sample-sigma") {
-      const std::string v = value();
-      char* end = nullptr;
-      o.sample_sigma = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(o.sample_sigma > 0.0) || !std::isfinite(o.sample_sigma))
-        usage("--sample-sigma needs a positive number, not '" + v + "'");
+      o.sample_sigma = positive_double(a, value());
     } else if (a == "--opt-runs") {
       o.opt_runs = positive_int(a, value());
     } else if (a == "--cost-to-go") {
       o.cost_to_go = positive_int(a, value());
     } else if (a == "--pi-loc-lambda") {
-      const std::string v = value();
-      char* end = nullptr;
-      o.pi_loc_lambda = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(o.pi_loc_lambda > 0.0) || !std::isfinite(o.pi_loc_lambda))
-        usage("--pi-loc-lambda needs a positive number, not '" + v + "'");
+      o.pi_loc_lambda = positive_double(a, value());
     } else if (a == "--quick") {
       o.quick = true;
     } else {

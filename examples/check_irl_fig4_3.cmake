@@ -27,6 +27,23 @@ require_fields(fig4_3_ik.json "${json}" sample_counts w_star feature_names setup
                methods,pi_loc,5,cost_difference_mean methods,pi_loc,5,cost_difference_sd
                methods,pi_loc,1,weights_last_run methods,relent,5,ess_median methods,relent,5,zero_optimality methods,pi_opt,5,cost_difference_mean
                methods,cioc,1,cost_difference_mean methods,cioc,5,weights_last_run setup,cioc_skipped)
+if(NOT json MATCHES "\"pi_loc_lambda\": \"cross-validated\"")
+  message(FATAL_ERROR "fig4_3_ik.json does not say that PI LOC's lambda was cross-validated")
+endif()
+# The fixed-lambda ablation: recorded in the setup, and the lambda every PI LOC fit used.
+execute_process(COMMAND ${EXE} ik --runs 1 --samples 1,5 --methods pi_loc --pi-loc-lambda 0.0009765625
+                        --out ${OUT}/fixed RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "motif_irl_fig4_3 ik --pi-loc-lambda exited with ${rc}")
+endif()
+file(READ ${OUT}/fixed/fig4_3_ik.json fixed)
+string(JSON recorded GET "${fixed}" setup pi_loc_lambda)
+foreach(k 1 5)
+  string(JSON used GET "${fixed}" methods pi_loc ${k} lambda 0)
+  if(NOT recorded EQUAL 0.0009765625 OR NOT used EQUAL 0.0009765625)
+    message(FATAL_ERROR "--pi-loc-lambda 2^-10: setup says ${recorded}, the K ${k} fit used ${used}")
+  endif()
+endforeach()
 # The trajectory domain, reduced: one run, K = 2, the sign-constrained method and CIOC.
 execute_process(COMMAND ${EXE} trajectory --quick --samples 2 --methods pi_loc,cioc --out ${OUT}/traj
                 RESULT_VARIABLE rc)

@@ -512,8 +512,12 @@ int run_ik(Options o) {
        << ", \"sigmoid_centres\": [" << irl_ik::sigmoid_lo << ", " << irl_ik::sigmoid_hi
        << ", 10], \"gaussian_sigma\": " << irl_ik::gaussian_sigma << ", \"sample_sigma\": " << irl_ik::sample_sigma
        << ", \"projection_iterations\": " << irl_ik::projection_iterations << ", \"folds\": 5"
-       << ", \"pi_loc_lambda\": " << (o.pi_loc_lambda > 0.0 ? std::to_string(o.pi_loc_lambda) : "\"cross-validated\"")
-       << ", \"cioc_step\": " << irl_ik::cioc_step << ", \"cioc_skipped\": " << cioc_skipped
+       << ", \"pi_loc_lambda\": ";
+  if (o.pi_loc_lambda > 0.0)
+    json << o.pi_loc_lambda;
+  else
+    json << "\"cross-validated\"";
+  json << ", \"cioc_step\": " << irl_ik::cioc_step << ", \"cioc_skipped\": " << cioc_skipped
        << ", \"cioc_final_shift\": " << cioc_shift;
   cioc_curve.write(json);
   json << ", \"expert_unsettled\": " << expert_unsettled << ", \"projection_failures\": " << projection_failures

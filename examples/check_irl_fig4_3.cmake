@@ -27,6 +27,19 @@ require_fields(fig4_3_ik.json "${json}" sample_counts w_star feature_names setup
                methods,pi_loc,5,cost_difference_mean methods,pi_loc,5,cost_difference_sd
                methods,pi_loc,1,weights_last_run methods,relent,5,ess_median methods,relent,5,zero_optimality methods,pi_opt,5,cost_difference_mean
                methods,cioc,1,cost_difference_mean methods,cioc,5,weights_last_run setup,cioc_skipped)
+# The cost difference by feature and the samples' change by feature: one entry per feature.
+function(require_per_feature file json)
+  string(JSON f LENGTH "${json}" feature_names)
+  foreach(path ${ARGN})
+    string(REPLACE "," ";" keys "${path}")
+    string(JSON n LENGTH "${json}" ${keys})
+    if(NOT n EQUAL f)
+      message(FATAL_ERROR "${file}: ${path} has ${n} entries, not one per feature (${f})")
+    endif()
+  endforeach()
+endfunction()
+require_per_feature(fig4_3_ik.json "${json}" setup,sample_true_cost_change_by_feature
+                    methods,pi_loc,5,cost_difference_by_feature_mean methods,cioc,1,cost_difference_by_feature_mean)
 if(NOT json MATCHES "\"pi_loc_lambda\": \"cross-validated\"")
   message(FATAL_ERROR "fig4_3_ik.json does not say that PI LOC's lambda was cross-validated")
 endif()
@@ -54,6 +67,8 @@ file(READ ${OUT}/traj/fig4_3_trajectory.json json)
 require_fields(fig4_3_trajectory.json "${json}" sample_counts w_star feature_names setup,problems
                methods,pi_loc,2,cost_difference_mean methods,pi_loc,2,weights_last_run
                methods,cioc,2,cost_difference_mean setup,cioc_lambdas)
+require_per_feature(fig4_3_trajectory.json "${json}" setup,sample_true_cost_change_by_feature
+                    methods,pi_loc,2,cost_difference_by_feature_mean)
 string(JSON n LENGTH "${json}" feature_names)
 if(NOT n EQUAL 36)
   message(FATAL_ERROR "fig4_3_trajectory.json has ${n} feature names, not 36")

@@ -205,6 +205,8 @@ struct RunResult {  // one run at one sample count
   double zero_optimality = 0.0;            // RelEnt: <= 1 when w = 0 is its exact optimum (the slack decides)
   bool done = false;                       // false for runs a method skipped (--opt-runs)
   Eigen::VectorXd weights;
+  Eigen::VectorXd difference_by_feature;   // w*_j (phi~_j - phi*_j), mean over the instances
+  Eigen::VectorXd difference_by_instance;  // w* . (phi~_i - phi*_i) per instance
 };
 
 // One method's block of the JSON: per sample count, the run statistics.
@@ -259,6 +261,16 @@ void write_method(std::ostream& json, const std::string& name, const std::vector
       json << ", \"largest_weight_mean\": " << mean(top) << ", \"zero_optimality\": ";
       write_array(json, zero);
     }
+    Eigen::VectorXd by_feature = Eigen::VectorXd::Zero(done.back().weights.size());
+    Eigen::VectorXd by_instance = Eigen::VectorXd::Zero(done.back().difference_by_instance.size());
+    for (const auto& r : done) {
+      by_feature += r.difference_by_feature / static_cast<double>(done.size());
+      by_instance += r.difference_by_instance / static_cast<double>(done.size());
+    }
+    json << ",\n        \"cost_difference_by_feature_mean\": ";
+    write_vector(json, by_feature);
+    json << ",\n        \"cost_difference_by_instance_mean\": ";
+    write_vector(json, by_instance);
     json << ",\n        \"weights_last_run\": ";
     write_vector(json, done.back().weights);
     json << "}" << (ki + 1 < samples.size() ? "," : "") << "\n";
@@ -295,6 +307,23 @@ Eigen::VectorXd feature_spread(const Eigen::MatrixXd& all) {
   for (Index j = 0; j < scale.size(); ++j)
     if (!(scale(j) > 0.0)) scale(j) = 1.0;
   return scale;
+}
+
+// How much of the true cost each feature moves between a demonstration and its local
+// samples: per feature, the sum over the rows of |w*_j (phi_kj - phi*_j)|. A feature that the
+// samples never move cannot be identified from them, whatever its weight in w*.
+Eigen::VectorXd sample_change_by_feature(const Eigen::MatrixXd& samples, const Eigen::VectorXd& demo,
+                                         const Eigen::VectorXd& w_star) {
+  return ((samples.rowwise() - demo.transpose()).array().abs().colwise().sum().transpose() * w_star.array().abs())
+      .matrix();
+}
+
+// Writes the per-run sums of sample_change_by_feature as one mean per sample row.
+void write_sample_change(std::ostream& json, const std::vector<Eigen::VectorXd>& sums, double rows) {
+  Eigen::VectorXd total = Eigen::VectorXd::Zero(sums.front().size());
+  for (const auto& v : sums) total += v;
+  json << ", \"sample_true_cost_change_by_feature\": ";
+  write_vector(json, total / rows);
 }
 
 // Panel (a).
@@ -337,6 +366,8 @@ int run_ik(Options o) {
       M,
       std::vector<std::vector<RunResult>>(o.samples.size(), std::vector<RunResult>(static_cast<std::size_t>(o.runs))));
   std::vector<int> run_failures(static_cast<std::size_t>(o.runs), 0);
+  std::vector<Eigen::VectorXd> sample_change(static_cast<std::size_t>(o.runs), Eigen::VectorXd::Zero(F));
+  std::vector<Index> sample_rows(static_cast<std::size_t>(o.runs), 0);
   int cioc_skipped = 0;
   double cioc_shift = 0.0;
   CiocCurve cioc_curve;
@@ -350,11 +381,15 @@ int run_ik(Options o) {
       compare_weights(w_star, rr);
       double diff = 0.0;
       Eigen::VectorXd phi(F);
+      rr.difference_by_feature = Eigen::VectorXd::Zero(F);
+      rr.difference_by_instance.resize(static_cast<Index>(instances.size()));
       for (std::size_t i = 0; i < instances.size(); ++i) {
         const auto r = irl_ik::solve(f, rr.weights, instances[i]);
         if (r.status != motif::Status::Converged) ++rr.resolve_unsettled;
         f.features(r.q, phi);
         diff += w_star.dot(phi - phi_star[i]);
+        rr.difference_by_instance(static_cast<Index>(i)) = w_star.dot(phi - phi_star[i]);
+        rr.difference_by_feature += w_star.cwiseProduct(phi - phi_star[i]) / static_cast<double>(instances.size());
       }
       rr.cost_difference = diff / static_cast<double>(instances.size());
       rr.normalised = diff / true_total;
@@ -375,6 +410,8 @@ int run_ik(Options o) {
         liw(static_cast<Index>(s)) =
             0.5 * (qs[s] - demo[i]).squaredNorm() / (irl_ik::sample_sigma * irl_ik::sample_sigma);
       }
+      sample_change[run_index] += sample_change_by_feature(m, phi_star[i], w_star);
+      sample_rows[run_index] += m.rows();
       sample_phi.push_back(m);
       sample_log_iw.push_back(liw);
     }
@@ -520,6 +557,8 @@ int run_ik(Options o) {
   json << ", \"cioc_step\": " << irl_ik::cioc_step << ", \"cioc_skipped\": " << cioc_skipped
        << ", \"cioc_final_shift\": " << cioc_shift;
   cioc_curve.write(json);
+  write_sample_change(json, sample_change,
+                      static_cast<double>(std::accumulate(sample_rows.begin(), sample_rows.end(), Index{0})));
   json << ", \"expert_unsettled\": " << expert_unsettled << ", \"projection_failures\": " << projection_failures
        << ", \"true_total_cost\": " << true_total << "},\n  \"w_star\": ";
   write_vector(json, w_star);
@@ -597,6 +636,8 @@ int run_trajectory(Options o) {
       o.methods.size(),
       std::vector<std::vector<RunResult>>(o.samples.size(), std::vector<RunResult>(static_cast<std::size_t>(o.runs))));
   std::vector<int> better(static_cast<std::size_t>(o.runs), 0);
+  // per run, P x F: row i sums problem i's samples
+  std::vector<Eigen::MatrixXd> sample_change(static_cast<std::size_t>(o.runs), Eigen::MatrixXd::Zero(P, F));
   double cioc_shift = 0.0;
   bool cioc_stopped_early = false;
   int cioc_definite_under_w_star = 0;
@@ -625,6 +666,8 @@ int run_trajectory(Options o) {
       sample_liw.push_back(std::move(liw));
       // How locally optimal the demonstration is: samples that the expert's own cost prefers.
       better[run_index] += static_cast<int>(((m * w_star).array() < w_star.dot(phi_star[i])).count());
+      sample_change[run_index].row(static_cast<Index>(i)) +=
+          sample_change_by_feature(m, phi_star[i], w_star).transpose();
       sample_phi.push_back(std::move(m));
     }
     // Re-solves every problem under w with the demonstration's seed: the cost difference.
@@ -632,10 +675,15 @@ int run_trajectory(Options o) {
       rr.done = true;
       compare_weights(w_star, rr);
       double diff = 0.0;
+      rr.difference_by_feature = Eigen::VectorXd::Zero(F);
+      rr.difference_by_instance.resize(static_cast<Index>(P));
       for (std::size_t i = 0; i < P; ++i) {
         const motif::Result<7> r = irl_traj::solve(d, i, rr.weights);
         if (!std::isfinite(r.cost)) ++rr.resolve_unsettled;
-        diff += w_star.dot(irl_traj::summed_features(d, r.trajectory, dts[i], w, buf) - phi_star[i]);
+        const Eigen::VectorXd delta = irl_traj::summed_features(d, r.trajectory, dts[i], w, buf) - phi_star[i];
+        diff += w_star.dot(delta);
+        rr.difference_by_instance(static_cast<Index>(i)) = w_star.dot(delta);
+        rr.difference_by_feature += w_star.cwiseProduct(delta) / static_cast<double>(P);
       }
       rr.cost_difference = diff / static_cast<double>(P);
       rr.normalised = diff / true_total;
@@ -831,6 +879,19 @@ int run_trajectory(Options o) {
        << ", \"cioc_shift_stopped_early\": " << (cioc_stopped_early ? "true" : "false")
        << ", \"cioc_demonstrations_locally_optimal_under_w_star\": " << cioc_definite_under_w_star;
   cioc_curve.write(json);
+  {
+    Eigen::MatrixXd by_problem = Eigen::MatrixXd::Zero(static_cast<Index>(P), F);
+    for (const auto& m : sample_change) by_problem += m;
+    by_problem /= static_cast<double>(o.runs) * k_max;  // per sample
+    json << ", \"sample_true_cost_change_by_feature\": ";
+    write_vector(json, by_problem.colwise().mean().transpose());
+    json << ", \"sample_true_cost_change_by_problem\": [";
+    for (Index i = 0; i < by_problem.rows(); ++i) {
+      json << (i ? ", " : "");
+      write_vector(json, by_problem.row(i).transpose());
+    }
+    json << "]";
+  }
   json << ", \"cost_to_go_starts\": " << starts << ", \"true_total_cost\": " << true_total << "},\n  \"w_star\": ";
   write_vector(json, w_star);
   json << ",\n  \"feature_names\": ";

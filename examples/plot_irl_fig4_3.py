@@ -7,6 +7,9 @@ DIR), whichever exist:
   irl_relent_ess.png          RelEnt's median effective sample size against K, both domains;
   irl_ik_weights.png,         learned (PI LOC, last run, largest K) against true weights.
   irl_trajectory_weights.png
+  irl_cost_by_feature.png     per feature group, the share of the true cost that the local
+                              samples move (what the learner can see) beside the share of the
+                              re-solves' cost difference (what it got wrong), both domains.
 """
 import json
 import sys
@@ -29,6 +32,21 @@ def runs_of(per_k, k):
 
 
 ess_curves = []
+by_feature = []  # (title, names, sample change, {label: cost difference by feature})
+
+
+def group_of(domain, name):
+    if domain == "ik":
+        return {"joint_limit_lower": "joint limits", "joint_limit_upper": "joint limits",
+                "manipulability": "manip.", "occlusion_wrist": "occlusion", "occlusion_elbow": "occlusion",
+                "elbow_x": "elbow x", "elbow_z": "elbow z", "joint_gaussian": "gaussians"}[name.split("[")[0]]
+    if name == "potential" or name.startswith("sigmoid") or name == "collision":
+        return "obstacle"
+    if name.startswith("ee_"):
+        return "tool rates"
+    return {"qd": "joint vel.", "qdd": "joint acc."}.get(name.split("[")[0], name)
+
+
 for domain, (letter, title, unit) in panels.items():
     path = out / f"fig4_3_{domain}.json"
     if not path.exists():
@@ -58,6 +76,15 @@ for domain, (letter, title, unit) in panels.items():
     fig.tight_layout()
     fig.savefig(out / f"fig4_3{letter}.png", dpi=130)
     print("wrote", out / f"fig4_3{letter}.png")
+
+    if "sample_true_cost_change_by_feature" in data["setup"]:
+        shown = {}
+        for name, ksel in (("pi_loc", ks[-1]), ("pi_opt", 10 if 10 in ks else ks[-1])):
+            if name in data["methods"] and "cost_difference_by_feature_mean" in data["methods"][name][str(ksel)]:
+                shown[f"{labels[name]}, K = {ksel}: re-solves' cost difference"] = \
+                    data["methods"][name][str(ksel)]["cost_difference_by_feature_mean"]
+        by_feature.append((domain, title, data["feature_names"], data["setup"]["sample_true_cost_change_by_feature"],
+                           shown))
 
     w_star = np.array(data["w_star"])
     k_last = str(ks[-1])
@@ -97,3 +124,31 @@ if ess_curves:
     fig.tight_layout()
     fig.savefig(out / "irl_relent_ess.png", dpi=130)
     print("wrote", out / "irl_relent_ess.png")
+
+if by_feature:
+    fig, axes = plt.subplots(1, len(by_feature), figsize=(6 * len(by_feature), 4), squeeze=False)
+    for ax, (domain, title, names, change, shown) in zip(axes[0], by_feature):
+        groups = []
+        for n in names:
+            if group_of(domain, n) not in groups:
+                groups.append(group_of(domain, n))
+
+        def share(values):
+            per = np.array([sum(v for n, v in zip(names, values) if group_of(domain, n) == g) for g in groups])
+            total = np.abs(per).sum()
+            return per / total if total > 0 else per
+
+        series = [("local samples: |w*_j (phi_kj - phi*_j)|", change)] + list(shown.items())
+        width = 0.8 / len(series)
+        x = np.arange(len(groups))
+        for i, (label, values) in enumerate(series):
+            ax.bar(x + (i - (len(series) - 1) / 2) * width, share(values), width=width, label=label)
+        ax.set_xticks(x)
+        ax.set_xticklabels(groups, rotation=30, fontsize=8)
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        ax.set_ylabel("share of the total (signed)")
+        ax.set_title(title)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "irl_cost_by_feature.png", dpi=130)
+    print("wrote", out / "irl_cost_by_feature.png")

@@ -32,7 +32,7 @@ def runs_of(per_k, k):
 
 
 ess_curves = []
-by_feature = []  # (title, names, sample change, {label: cost difference by feature})
+by_feature = []  # (domain, title, names, [(label, sample change)], {label: cost difference by feature})
 
 
 def group_of(domain, name):
@@ -83,8 +83,21 @@ for domain, (letter, title, unit) in panels.items():
             if name in data["methods"] and "cost_difference_by_feature_mean" in data["methods"][name][str(ksel)]:
                 shown[f"{labels[name]}, K = {ksel}: re-solves' cost difference"] = \
                     data["methods"][name][str(ksel)]["cost_difference_by_feature_mean"]
-        by_feature.append((domain, title, data["feature_names"], data["setup"]["sample_true_cost_change_by_feature"],
-                           shown))
+        samples = [("local samples: |w*_j (phi_kj - phi*_j)|", data["setup"]["sample_true_cost_change_by_feature"])]
+        if "sample_true_cost_change_by_problem" in data["setup"]:
+            # Trajectories: problems whose samples flip the collision flag apart from the rest
+            # (where the expert's own plan touches the shelf, the flag dominates).
+            rows = data["setup"]["sample_true_cost_change_by_problem"]
+            flag = data["feature_names"].index("collision")
+            names = data["setup"]["problems"]
+            hit = [i for i, r in enumerate(rows) if r[flag] > 0]
+            rest = [i for i, r in enumerate(rows) if r[flag] == 0]
+            samples = []
+            for label, idx in ((f"local samples, {len(rest)} problems without flag changes", rest),
+                               ("local samples, " + ", ".join(names[i] for i in hit) + " (flag changes)", hit)):
+                if idx:
+                    samples.append((label, list(np.mean([rows[i] for i in idx], axis=0))))
+        by_feature.append((domain, title, data["feature_names"], samples, shown))
 
     w_star = np.array(data["w_star"])
     k_last = str(ks[-1])
@@ -127,7 +140,7 @@ if ess_curves:
 
 if by_feature:
     fig, axes = plt.subplots(1, len(by_feature), figsize=(6 * len(by_feature), 4), squeeze=False)
-    for ax, (domain, title, names, change, shown) in zip(axes[0], by_feature):
+    for ax, (domain, title, names, samples, shown) in zip(axes[0], by_feature):
         groups = []
         for n in names:
             if group_of(domain, n) not in groups:
@@ -138,7 +151,7 @@ if by_feature:
             total = np.abs(per).sum()
             return per / total if total > 0 else per
 
-        series = [("local samples: |w*_j (phi_kj - phi*_j)|", change)] + list(shown.items())
+        series = samples + list(shown.items())
         width = 0.8 / len(series)
         x = np.arange(len(groups))
         for i, (label, values) in enumerate(series):

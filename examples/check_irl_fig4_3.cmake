@@ -66,6 +66,7 @@ endif()
 file(READ ${OUT}/traj/fig4_3_trajectory.json json)
 require_fields(fig4_3_trajectory.json "${json}" sample_counts w_star feature_names setup,problems
                methods,pi_loc,2,cost_difference_mean methods,pi_loc,2,weights_last_run
+               methods,pi_loc,2,samples_colliding_mean setup,sample_true_cost_change_by_problem
                methods,cioc,2,cost_difference_mean setup,cioc_lambdas)
 require_per_feature(fig4_3_trajectory.json "${json}" setup,sample_true_cost_change_by_feature
                     methods,pi_loc,2,cost_difference_by_feature_mean)

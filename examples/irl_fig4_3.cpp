@@ -207,6 +207,7 @@ struct RunResult {  // one run at one sample count
   Eigen::VectorXd weights;
   Eigen::VectorXd difference_by_feature;   // w*_j (phi~_j - phi*_j), mean over the instances
   Eigen::VectorXd difference_by_instance;  // w* . (phi~_i - phi*_i) per instance
+  double samples_colliding = -1.0;         // trajectories: the fraction of the samples in use with a colliding column
 };
 
 // One method's block of the JSON: per sample count, the run statistics.
@@ -271,6 +272,11 @@ void write_method(std::ostream& json, const std::string& name, const std::vector
     write_vector(json, by_feature);
     json << ",\n        \"cost_difference_by_instance_mean\": ";
     write_vector(json, by_instance);
+    if (done.back().samples_colliding >= 0.0) {
+      std::vector<double> colliding;
+      for (const auto& r : done) colliding.push_back(r.samples_colliding);
+      json << ", \"samples_colliding_mean\": " << mean(colliding);
+    }
     json << ",\n        \"weights_last_run\": ";
     write_vector(json, done.back().weights);
     json << "}" << (ki + 1 < samples.size() ? "," : "") << "\n";
@@ -750,12 +756,14 @@ int run_trajectory(Options o) {
         pp.irl.non_negative = sign_mask;
         pp.initial_weights = scale;  // ones, in scaled units
         pp.cross_validate_at = o.samples;
+        int optima_colliding = 0;  // over the iterations so far and the problems
         auto optimum = [&](int k, std::size_t i, const Eigen::VectorXd& w_scaled) {
           const std::uint64_t seed = 9000000ULL + 100000ULL * run_index + 100ULL * static_cast<std::uint64_t>(k) + i;
           const motif::Result<7> r = irl_traj::solve(d, i, w_scaled.cwiseQuotient(scale), seed);
           const Eigen::VectorXd phi = irl_traj::summed_features(d, r.trajectory, dts[i], w, buf);
-          return Eigen::VectorXd(
-              (phi.allFinite() ? phi : phi_star[i]).cwiseQuotient(scale));  // a diverged solve teaches nothing
+          const Eigen::VectorXd& added = phi.allFinite() ? phi : phi_star[i];  // a diverged solve teaches nothing
+          optima_colliding += added(f.collision_row()) > 0.0;
+          return Eigen::VectorXd(added.cwiseQuotient(scale));
         };
         std::size_t next = 0;
         const auto tf = std::chrono::steady_clock::now();
@@ -765,6 +773,7 @@ int run_trajectory(Options o) {
           rr.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
           rr.weights = w_scaled.cwiseQuotient(scale);
           rr.lambda = lambda;
+          rr.samples_colliding = optima_colliding / (static_cast<double>(k) * static_cast<double>(P));
           evaluate(rr);
           results[mi][next++][run_index] = rr;
         });
@@ -779,6 +788,10 @@ int run_trajectory(Options o) {
         }
         const Eigen::VectorXd scale = feature_spread(all);
         RunResult rr;
+        int colliding = 0;
+        for (std::size_t i = 0; i < P; ++i)
+          colliding += static_cast<int>((sample_phi[i].col(f.collision_row()).head(k).array() > 0.0).count());
+        rr.samples_colliding = colliding / (static_cast<double>(k) * static_cast<double>(P));
         const auto tf = std::chrono::steady_clock::now();
         if (method == "relent") {
           std::vector<motif::RelEntExample> examples;

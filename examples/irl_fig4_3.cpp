@@ -393,9 +393,10 @@ int run_ik(Options o) {
         const auto r = irl_ik::solve(f, rr.weights, instances[i]);
         if (r.status != motif::Status::Converged) ++rr.resolve_unsettled;
         f.features(r.q, phi);
-        diff += w_star.dot(phi - phi_star[i]);
-        rr.difference_by_instance(static_cast<Index>(i)) = w_star.dot(phi - phi_star[i]);
-        rr.difference_by_feature += w_star.cwiseProduct(phi - phi_star[i]) / static_cast<double>(instances.size());
+        const Eigen::VectorXd delta = phi - phi_star[i];
+        rr.difference_by_instance(static_cast<Index>(i)) = w_star.dot(delta);
+        diff += rr.difference_by_instance(static_cast<Index>(i));
+        rr.difference_by_feature += w_star.cwiseProduct(delta) / static_cast<double>(instances.size());
       }
       rr.cost_difference = diff / static_cast<double>(instances.size());
       rr.normalised = diff / true_total;
@@ -687,8 +688,8 @@ int run_trajectory(Options o) {
         const motif::Result<7> r = irl_traj::solve(d, i, rr.weights);
         if (!std::isfinite(r.cost)) ++rr.resolve_unsettled;
         const Eigen::VectorXd delta = irl_traj::summed_features(d, r.trajectory, dts[i], w, buf) - phi_star[i];
-        diff += w_star.dot(delta);
         rr.difference_by_instance(static_cast<Index>(i)) = w_star.dot(delta);
+        diff += rr.difference_by_instance(static_cast<Index>(i));
         rr.difference_by_feature += w_star.cwiseProduct(delta) / static_cast<double>(P);
       }
       rr.cost_difference = diff / static_cast<double>(P);

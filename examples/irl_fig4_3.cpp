@@ -324,14 +324,6 @@ Eigen::VectorXd sample_change_by_feature(const Eigen::MatrixXd& samples, const E
       .matrix();
 }
 
-// Writes the per-run sums of sample_change_by_feature as one mean per sample row.
-void write_sample_change(std::ostream& json, const std::vector<Eigen::VectorXd>& sums, double rows) {
-  Eigen::VectorXd total = Eigen::VectorXd::Zero(sums.front().size());
-  for (const auto& v : sums) total += v;
-  json << ", \"sample_true_cost_change_by_feature\": ";
-  write_vector(json, total / rows);
-}
-
 // Panel (a).
 int run_ik(Options o) {
   if (o.runs == 0) o.runs = 20;
@@ -564,8 +556,12 @@ int run_ik(Options o) {
   json << ", \"cioc_step\": " << irl_ik::cioc_step << ", \"cioc_skipped\": " << cioc_skipped
        << ", \"cioc_final_shift\": " << cioc_shift;
   cioc_curve.write(json);
-  write_sample_change(json, sample_change,
-                      static_cast<double>(std::accumulate(sample_rows.begin(), sample_rows.end(), Index{0})));
+  {
+    Eigen::VectorXd change = Eigen::VectorXd::Zero(F);  // per sample, over runs and instances
+    for (const auto& v : sample_change) change += v;
+    json << ", \"sample_true_cost_change_by_feature\": ";
+    write_vector(json, change / static_cast<double>(std::accumulate(sample_rows.begin(), sample_rows.end(), Index{0})));
+  }
   json << ", \"expert_unsettled\": " << expert_unsettled << ", \"projection_failures\": " << projection_failures
        << ", \"true_total_cost\": " << true_total << "},\n  \"w_star\": ";
   write_vector(json, w_star);

@@ -89,12 +89,12 @@ for domain, (letter, title, unit) in panels.items():
             # (where the expert's own plan touches the shelf, the flag dominates).
             rows = data["setup"]["sample_true_cost_change_by_problem"]
             flag = data["feature_names"].index("collision")
-            names = data["setup"]["problems"]
+            problems = data["setup"]["problems"]
             hit = [i for i, r in enumerate(rows) if r[flag] > 0]
             rest = [i for i, r in enumerate(rows) if r[flag] == 0]
             samples = []
             for label, idx in ((f"local samples, {len(rest)} problems without flag changes", rest),
-                               ("local samples, " + ", ".join(names[i] for i in hit) + " (flag changes)", hit)):
+                               ("local samples, " + ", ".join(problems[i] for i in hit) + " (flag changes)", hit)):
                 if idx:
                     samples.append((label, list(np.mean([rows[i] for i in idx], axis=0))))
         by_feature.append((domain, title, data["feature_names"], samples, shown))

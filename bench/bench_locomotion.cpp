@@ -171,6 +171,32 @@ std::vector<motif::FootholdDemonstration> ranking_problem(int demos, int feature
   return out;
 }
 
+// The same with template-like features: Gaussian kernels exp(-h |z - c_k|^2) of a latent
+// 6-D patch z against `features` centres drawn like it (h: half of them above 1/2 on
+// average), so that the columns are strongly correlated, as the experiment's templates are.
+std::vector<motif::FootholdDemonstration> template_ranking_problem(int demos, int features) {
+  motif::Xoshiro256 rng(10);
+  constexpr int latent = 6;
+  Eigen::MatrixXd centres(features, latent);
+  for (Index i = 0; i < centres.size(); ++i) centres.data()[i] = motif::standard_normal(rng);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(features);
+  for (int j = 0; j < features; j += 25) w(j) = 2.0 * motif::standard_normal(rng);
+  const double h = std::log(2.0) / (2.0 * latent);  // the median squared distance is about 2 * latent
+  std::vector<motif::FootholdDemonstration> out(static_cast<std::size_t>(demos));
+  for (auto& d : out) {
+    d.candidates.resize(35, features);
+    for (Index i = 0; i < 35; ++i) {
+      Eigen::Matrix<double, 1, latent> z;
+      for (int k = 0; k < latent; ++k) z(k) = motif::standard_normal(rng);
+      for (Index j = 0; j < features; ++j) d.candidates(i, j) = std::exp(-h * (centres.row(j) - z).squaredNorm());
+    }
+    Eigen::VectorXd r = d.candidates * w;
+    for (Index i = 0; i < r.size(); ++i) r(i) += 0.5 * motif::standard_normal(rng);
+    r.maxCoeff(&d.chosen);
+  }
+  return out;
+}
+
 void RankingLossGradient(benchmark::State& state) {
   const auto demos = ranking_problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const Eigen::VectorXd w = Eigen::VectorXd::Constant(state.range(1), 0.01);
@@ -180,16 +206,39 @@ void RankingLossGradient(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<long>(state.iterations()) * state.range(0) * 35 * state.range(1) * 8);
 }
 
-void RankingFit(benchmark::State& state) {
-  const auto demos = ranking_problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  int iterations = 0;
+// One fit at lambda 4 from zero, by the default solver (proximal Newton on a working set)
+// or, as the baseline, the seed's OWL-QN to the tolerance the experiment used before (1e-7).
+void fit_benchmark(benchmark::State& state, const std::vector<motif::FootholdDemonstration>& demos,
+                   motif::RankingSolver::Method method) {
+  motif::RankingSolver solver;
+  solver.method = method;
+  solver.owlqn.tolerance = 1e-7;
+  motif::RankingFit fit;
   for (auto _ : state) {
-    const motif::RankingFit fit = motif::fit_ranking(demos, 4.0);
-    iterations = fit.iterations;
+    fit = motif::fit_ranking(demos, 4.0, solver);
     benchmark::DoNotOptimize(fit.weights.data());
   }
   state.counters["pairs"] = static_cast<double>(state.range(0) * 34);
-  state.counters["iterations"] = iterations;
+  state.counters["iterations"] = fit.iterations;
+  state.counters["J"] = fit.loss;
+  state.counters["non_zero"] = static_cast<double>((fit.weights.array() != 0.0).count());
+}
+
+void RankingFit(benchmark::State& state) {
+  fit_benchmark(state, ranking_problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))),
+                motif::RankingSolver::Method::Newton);
+}
+void RankingFit_Owlqn(benchmark::State& state) {
+  fit_benchmark(state, ranking_problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))),
+                motif::RankingSolver::Method::Owlqn);
+}
+void RankingFitTemplates(benchmark::State& state) {
+  fit_benchmark(state, template_ranking_problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))),
+                motif::RankingSolver::Method::Newton);
+}
+void RankingFitTemplates_Owlqn(benchmark::State& state) {
+  fit_benchmark(state, template_ranking_problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))),
+                motif::RankingSolver::Method::Owlqn);
 }
 
 }  // namespace
@@ -201,3 +250,14 @@ BENCHMARK(TemplateFeatures_Baseline)->ArgName("per_scale")->Arg(16)->Arg(316)->U
 BENCHMARK(PoseFinder)->Unit(benchmark::kMicrosecond);
 BENCHMARK(RankingLossGradient)->ArgNames({"demos", "F"})->Args({300, 1000})->Unit(benchmark::kMillisecond);
 BENCHMARK(RankingFit)->ArgNames({"demos", "F"})->Args({300, 1000})->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(RankingFit_Owlqn)->ArgNames({"demos", "F"})->Args({300, 1000})->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(RankingFitTemplates)
+    ->ArgNames({"demos", "F"})
+    ->Args({480, 1000})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+BENCHMARK(RankingFitTemplates_Owlqn)
+    ->ArgNames({"demos", "F"})
+    ->Args({480, 1000})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);

@@ -386,9 +386,7 @@ Fitted fit_model(const std::vector<motif::FootholdDemonstration>& full, const st
   out.folds_by_course = !fold_of.empty();
   const Index f = static_cast<Index>(cols.size());
   const std::vector<motif::FootholdDemonstration> demos = scaled(full, cols, out.scale);
-  motif::OwlqnParameters solver;
-  solver.tolerance = 1e-7;
-  out.cv = motif::cross_validate_ranking(demos, folds, solver, 64.0, 1.0 / 256.0, fold_of);
+  out.cv = motif::cross_validate_ranking(demos, folds, motif::RankingSolver{}, 64.0, 1.0 / 256.0, fold_of);
   out.weights = Eigen::VectorXd::Zero(width);
   for (Index j = 0; j < f; ++j) out.weights(cols[static_cast<std::size_t>(j)]) = out.cv.fit.weights(j) / out.scale(j);
   const std::size_t best = static_cast<std::size_t>(
@@ -546,12 +544,10 @@ std::vector<PathPoint> held_out_along_path(const std::vector<motif::FootholdDemo
                                            const std::vector<const Choice*>& test_choice) {
   Eigen::VectorXd scale;
   const std::vector<motif::FootholdDemonstration> demos = scaled(full, cols, scale);
-  motif::OwlqnParameters solver;
-  solver.tolerance = 1e-7;
   std::vector<PathPoint> path;
   Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Index>(cols.size()));
   for (double lambda = 64.0; lambda >= 1.0 / 256.0; lambda /= 2.0) {
-    w = motif::fit_ranking(demos, lambda, solver, w).weights;
+    w = motif::fit_ranking(demos, lambda, {}, w).weights;
     Eigen::VectorXd full_w = Eigen::VectorXd::Zero(width);
     for (std::size_t j = 0; j < cols.size(); ++j)
       full_w(cols[j]) = w(static_cast<Index>(j)) / scale(static_cast<Index>(j));

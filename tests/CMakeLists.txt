@@ -94,9 +94,9 @@ if(TARGET motif_mujoco)
   target_compile_definitions(test_littledog_walk PRIVATE MOTIF_FIGURES="${PROJECT_SOURCE_DIR}/docs/figures")
 endif()
 
-# OWL-QN, checked against libLBFGS's OWL-QN and liblinear's L1 logistic regression when
+# OWL-QN and the proximal Newton L1 logistic solver, checked against libLBFGS's OWL-QN and liblinear's L1 logistic regression when
 # they are installed (tests/reference_l1.hpp wraps both).
-motif_test(test_owlqn test_owlqn.cpp)
+motif_test(test_owlqn test_owlqn.cpp test_l1_logistic.cpp)
 foreach(ref motif_reference_lbfgs motif_reference_liblinear)
   if(TARGET ${ref})
     target_link_libraries(test_owlqn PRIVATE ${ref})

@@ -96,18 +96,22 @@ TEST(FootholdRanking, MatchesLiblinearOnTheExplicitPairs) {
       }
   for (double lambda : {0.5, 4.0, 30.0}) {
     const Eigen::VectorXd theirs = motif::reference::LiblinearL1Logistic(x, y).solve(1.0 / (2.0 * lambda), 1e-9);
-    motif::OwlqnParameters tight;
-    tight.tolerance = 1e-14;
-    const motif::RankingFit ours = motif::fit_ranking(demos, lambda, tight);
-    const double j_theirs = j_by_pairs(demos, theirs, lambda);
-    EXPECT_LE(ours.loss, j_theirs + 1e-7 * j_theirs) << lambda;
-    EXPECT_NEAR(ours.loss, j_theirs, 1e-5 * j_theirs) << lambda;
-    for (Index j = 0; j < 6; ++j) {
-      if (std::abs(theirs(j)) > 1e-3) {
-        EXPECT_NE(ours.weights(j), 0.0) << lambda << " " << j;
-      }
-      if (std::abs(ours.weights(j)) > 1e-3) {
-        EXPECT_NE(theirs(j), 0.0) << lambda << " " << j;
+    motif::RankingSolver owlqn;  // both solvers: the default Newton and the seed's OWL-QN
+    owlqn.method = motif::RankingSolver::Method::Owlqn;
+    owlqn.owlqn.tolerance = 1e-14;
+    for (const motif::RankingSolver& solver : {motif::RankingSolver{}, owlqn}) {
+      const motif::RankingFit ours = motif::fit_ranking(demos, lambda, solver);
+      const double j_theirs = j_by_pairs(demos, theirs, lambda);
+      EXPECT_EQ(ours.status, motif::Status::Converged) << lambda;
+      EXPECT_LE(ours.loss, j_theirs + 1e-7 * j_theirs) << lambda;
+      EXPECT_NEAR(ours.loss, j_theirs, 1e-5 * j_theirs) << lambda;
+      for (Index j = 0; j < 6; ++j) {
+        if (std::abs(theirs(j)) > 1e-3) {
+          EXPECT_NE(ours.weights(j), 0.0) << lambda << " " << j;
+        }
+        if (std::abs(ours.weights(j)) > 1e-3) {
+          EXPECT_NE(theirs(j), 0.0) << lambda << " " << j;
+        }
       }
     }
   }

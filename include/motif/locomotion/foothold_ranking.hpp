@@ -7,9 +7,12 @@
 //
 //     J(w) = sum_demonstrations sum_{i != c} log(1 + exp(-w . (x_c - x_i))) + lambda |w|_1,
 //
-// minimised by OWL-QN (optim/owlqn.hpp), lambda by cross-validation with folds by
-// demonstration (optim/lambda_search.hpp). The differences are never formed: per
-// demonstration one product X w gives every margin and one X' u the gradient.
+// lambda by cross-validation with folds by demonstration (optim/lambda_search.hpp). J is
+// minimised by proximal Newton steps on a working set of features (optim/l1_logistic.hpp)
+// over the differences formed once as rows of one matrix, or, as the seed, by OWL-QN
+// (optim/owlqn.hpp) without forming them: per demonstration one product X w gives every
+// margin and one X' u the gradient. Both reach the same minimum; on correlated template
+// features Newton needs a dozen passes over the data where OWL-QN needs hundreds.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +24,7 @@
 #include "motif/core/check.hpp"
 #include "motif/core/status.hpp"
 #include "motif/core/types.hpp"
+#include "motif/optim/l1_logistic.hpp"
 #include "motif/optim/lambda_search.hpp"
 #include "motif/optim/owlqn.hpp"
 
@@ -35,9 +39,18 @@ struct FootholdDemonstration {
 
 struct RankingFit {
   Eigen::VectorXd weights;
-  double loss = 0.0;  ///< J at the weights, the L1 term included
-  int iterations = 0;
+  double loss = 0.0;   ///< J at the weights, the L1 term included
+  int iterations = 0;  ///< Newton steps or OWL-QN iterations
   Status status = Status::NotRun;
+};
+
+/// How J is minimised: proximal Newton on a working set of features (the default), or
+/// OWL-QN on all of them (the seed's solver, a second path to the same minimum).
+struct RankingSolver {
+  enum class Method { Newton, Owlqn };
+  Method method = Method::Newton;
+  L1LogisticParameters newton;
+  OwlqnParameters owlqn;
 };
 
 namespace detail {
@@ -64,14 +77,6 @@ inline Index largest_candidate_set(const std::vector<FootholdDemonstration>& dem
   return n;
 }
 
-// log(1 + exp(-m)) without overflow, and its derivative's magnitude 1 / (1 + exp(m)).
-inline double softplus_of_minus(double m) noexcept {
-  return std::max(-m, 0.0) + std::log1p(std::exp(-std::abs(m)));
-}
-inline double sigmoid_of_minus(double m) noexcept {
-  return m >= 0.0 ? std::exp(-m) / (1.0 + std::exp(-m)) : 1.0 / (1.0 + std::exp(m));
-}
-
 // The data term over the demonstrations `use` selects; scores and u are scratch of at least
 // the largest candidate set (so that the solver's iterations do not allocate).
 template <class Use>
@@ -90,8 +95,8 @@ double ranking_loss(const std::vector<FootholdDemonstration>& demos, const Eigen
     for (Index i = 0; i < n; ++i) {
       if (i == e.chosen) continue;
       const double m = sc - s(i);
-      loss += softplus_of_minus(m);
-      const double v = sigmoid_of_minus(m);
+      loss += log1p_exp_minus(m);
+      const double v = logistic_of_minus(m);
       u(i) = v;
       total += v;
     }
@@ -104,14 +109,51 @@ double ranking_loss(const std::vector<FootholdDemonstration>& demos, const Eigen
   return loss;
 }
 
+// Every difference x_c - x_i as a row of one matrix, the demonstrations in order, each one's
+// candidates in order without the chosen; `first[d]` is demonstration d's first row.
+struct RankingPairs {
+  Eigen::MatrixXd differences;
+  std::vector<Index> first;
+};
+
+inline RankingPairs ranking_pairs(const std::vector<FootholdDemonstration>& demos) {
+  RankingPairs p;
+  Index rows = 0;
+  for (const auto& e : demos) p.first.push_back(rows), rows += e.candidates.rows() - 1;
+  const Index f = demos.front().candidates.cols();
+  p.differences.resize(rows, f);
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    const FootholdDemonstration& e = demos[d];
+    const Index n = e.candidates.rows(), c = e.chosen, r = p.first[d];
+    for (Index j = 0; j < f; ++j) {
+      const double chosen = e.candidates(c, j);
+      for (Index i = 0; i < c; ++i) p.differences(r + i, j) = chosen - e.candidates(i, j);
+      for (Index i = c + 1; i < n; ++i) p.differences(r + i - 1, j) = chosen - e.candidates(i, j);
+    }
+  }
+  return p;
+}
+
+// Fits J over the demonstrations `use` selects; `pairs` (the Newton solver's rows) is
+// formed by the caller once for all of them.
 template <class Use>
-RankingFit fit_ranking_subset(const std::vector<FootholdDemonstration>& demos, double lambda,
-                              const OwlqnParameters& solver, const Eigen::VectorXd& start, Use&& use) {
-  const Index n = largest_candidate_set(demos);
-  Eigen::VectorXd scores(n), u(n);
-  const OwlqnResult r = minimize_l1(
-      [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) { return ranking_loss(demos, w, &g, use, scores, u); }, start,
-      lambda, solver);
+RankingFit fit_ranking_subset(const std::vector<FootholdDemonstration>& demos, const RankingPairs* pairs, double lambda,
+                              const RankingSolver& solver, const Eigen::VectorXd& start, Use&& use) {
+  if (solver.method == RankingSolver::Method::Owlqn) {
+    const Index n = largest_candidate_set(demos);
+    Eigen::VectorXd scores(n), u(n);
+    const OwlqnResult r = minimize_l1(
+        [&](const Eigen::VectorXd& w, Eigen::VectorXd& g) { return ranking_loss(demos, w, &g, use, scores, u); }, start,
+        lambda, solver.owlqn);
+    return {r.x, r.value, r.iterations, r.status};
+  }
+  std::vector<Index> rows;
+  for (std::size_t d = 0; d < demos.size(); ++d)
+    if (use(d))
+      for (Index i = 0; i + 1 < demos[d].candidates.rows(); ++i) rows.push_back(pairs->first[d] + i);
+  if (rows.empty()) return {start, 0.0, 0, Status::Converged};  // single-candidate sets only: no pair
+  const L1LogisticResult r = minimize_l1_logistic(pairs->differences, rows, start,
+                                                  Eigen::VectorXd::Constant(start.size(), lambda), solver.newton);
   return {r.x, r.value, r.iterations, r.status};
 }
 
@@ -133,11 +175,13 @@ inline double ranking_loss(const std::vector<FootholdDemonstration>& demos, cons
 
 /// Minimises J for a given lambda >= 0, from w0 (default zero).
 inline RankingFit fit_ranking(const std::vector<FootholdDemonstration>& demos, double lambda,
-                              const OwlqnParameters& solver = {}, const Eigen::VectorXd& w0 = Eigen::VectorXd()) {
+                              const RankingSolver& solver = {}, const Eigen::VectorXd& w0 = Eigen::VectorXd()) {
   constexpr std::string_view where = "motif::fit_ranking";
   detail::check_demonstrations(where, demos);
   const Eigen::VectorXd start = detail::check_lambda_and_start(where, lambda, w0, demos.front().candidates.cols());
-  return detail::fit_ranking_subset(demos, lambda, solver, start, [](std::size_t) { return true; });
+  detail::RankingPairs pairs;
+  if (solver.method == RankingSolver::Method::Newton) pairs = detail::ranking_pairs(demos);
+  return detail::fit_ranking_subset(demos, &pairs, lambda, solver, start, [](std::size_t) { return true; });
 }
 
 /// How well weights rank the expert's choices: the fraction of demonstrations whose choice
@@ -189,7 +233,7 @@ struct RankingCrossValidation {
 /// stopped once the held-out loss rises), then a refit on everything with lambda_best *
 /// folds / (folds - 1), started from the folds' mean weights at lambda_best.
 inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdDemonstration>& demos, int folds = 5,
-                                                     const OwlqnParameters& solver = {}, double largest = 256.0,
+                                                     const RankingSolver& solver = {}, double largest = 256.0,
                                                      double smallest = 1.0 / 1024.0,
                                                      const std::vector<int>& fold_of = {}) {
   constexpr std::string_view where = "motif::cross_validate_ranking";
@@ -203,6 +247,8 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
   double current = -1.0;
   Index wrong = 0, pairs = 0, first = 0;
   Eigen::VectorXd refit_start = Eigen::VectorXd::Zero(f);  // the folds' mean at the best lambda
+  detail::RankingPairs differences;                        // every fit's rows are some of these
+  if (solver.method == RankingSolver::Method::Newton) differences = detail::ranking_pairs(demos);
   const auto close_lambda = [&] {
     if (current < 0.0) return;
     cv.held_out_pair_error.push_back(pairs ? static_cast<double>(wrong) / static_cast<double>(pairs) : 0.0);
@@ -216,7 +262,7 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
           current = lambda;
           wrong = pairs = first = 0;
         }
-        RankingFit fit = detail::fit_ranking_subset(demos, lambda, solver, warm, train);
+        RankingFit fit = detail::fit_ranking_subset(demos, &differences, lambda, solver, warm, train);
         for (std::size_t d = 0; d < demos.size(); ++d) {
           if (!test(d)) continue;
           const FootholdDemonstration& e = demos[d];
@@ -235,7 +281,8 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
       cv.lambdas, cv.held_out_loss, cv.lambda, &refit_start, fold_of);
   close_lambda();
   const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
-  cv.fit = detail::fit_ranking_subset(demos, refit, solver, refit_start, [](std::size_t) { return true; });
+  cv.fit =
+      detail::fit_ranking_subset(demos, &differences, refit, solver, refit_start, [](std::size_t) { return true; });
   return cv;
 }
 

@@ -8,11 +8,11 @@
 //     J(w) = sum_demonstrations sum_{i != c} log(1 + exp(-w . (x_c - x_i))) + lambda |w|_1,
 //
 // lambda by cross-validation with folds by demonstration (optim/lambda_search.hpp). J is
-// minimised by proximal Newton steps on a working set of features (optim/l1_logistic.hpp)
-// over the differences formed once as rows of one matrix, or, as the seed, by OWL-QN
-// (optim/owlqn.hpp) without forming them: per demonstration one product X w gives every
-// margin and one X' u the gradient. Both reach the same minimum; on correlated template
-// features Newton needs a dozen passes over the data where OWL-QN needs hundreds.
+// minimised by proximal Newton steps on a working set of features (optim/l1_logistic.hpp),
+// or, as the seed, by OWL-QN (optim/owlqn.hpp). Neither forms the differences: per
+// demonstration one product X w gives every margin and one X' u the gradient. Both reach the
+// same minimum; on correlated template features Newton needs a dozen passes over the data
+// where OWL-QN needs hundreds.
 #pragma once
 
 #include <Eigen/Core>
@@ -109,35 +109,60 @@ double ranking_loss(const std::vector<FootholdDemonstration>& demos, const Eigen
   return loss;
 }
 
-// Every difference x_c - x_i as a row of one matrix, the demonstrations in order, each one's
-// candidates in order without the chosen; `first[d]` is demonstration d's first row.
-struct RankingPairs {
-  Eigen::MatrixXd differences;
-  std::vector<Index> first;
-};
+// The pairs of the demonstrations in use as the rows of an L1 logistic regression
+// (LogisticRows): row x_c - x_i for every candidate i != c of each, in order. The rows are
+// never formed: A' s is per demonstration X' v (v_i = -s_i, v_c = sum s_i), and a working
+// set's columns are gathered from the candidates.
+struct RankingRows {
+  const std::vector<FootholdDemonstration>* demos;
+  std::vector<std::size_t> used;
+  Index pairs = 0;
+  mutable Eigen::VectorXd v;
 
-inline RankingPairs ranking_pairs(const std::vector<FootholdDemonstration>& demos) {
-  RankingPairs p;
-  Index rows = 0;
-  for (const auto& e : demos) p.first.push_back(rows), rows += e.candidates.rows() - 1;
-  const Index f = demos.front().candidates.cols();
-  p.differences.resize(rows, f);
-  for (std::size_t d = 0; d < demos.size(); ++d) {
-    const FootholdDemonstration& e = demos[d];
-    const Index n = e.candidates.rows(), c = e.chosen, r = p.first[d];
-    for (Index j = 0; j < f; ++j) {
-      const double chosen = e.candidates(c, j);
-      for (Index i = 0; i < c; ++i) p.differences(r + i, j) = chosen - e.candidates(i, j);
-      for (Index i = c + 1; i < n; ++i) p.differences(r + i - 1, j) = chosen - e.candidates(i, j);
+  template <class Use>
+  RankingRows(const std::vector<FootholdDemonstration>& all, Use&& use) : demos(&all) {
+    for (std::size_t d = 0; d < all.size(); ++d)
+      if (use(d)) used.push_back(d), pairs += all[d].candidates.rows() - 1;
+    v.resize(largest_candidate_set(all));
+  }
+  Index rows() const { return pairs; }
+  Index cols() const { return demos->front().candidates.cols(); }
+  void transpose_product(const Eigen::VectorXd& s, Eigen::VectorXd& g) const {
+    g.setZero(cols());
+    Index r = 0;
+    for (std::size_t d : used) {
+      const FootholdDemonstration& e = (*demos)[d];
+      const Index n = e.candidates.rows();
+      double total = 0.0;
+      for (Index i = 0, k = 0; i < n; ++i) {
+        if (i == e.chosen) continue;
+        v(i) = -s(r + k);
+        total += s(r + k++);
+      }
+      v(e.chosen) = total;
+      g.noalias() += e.candidates.transpose() * v.head(n);
+      r += n - 1;
     }
   }
-  return p;
-}
+  void gather(const std::vector<Index>& columns, Eigen::Ref<Eigen::MatrixXd> p) const {
+    Index r = 0;
+    for (std::size_t d : used) {
+      const FootholdDemonstration& e = (*demos)[d];
+      const Index n = e.candidates.rows(), c = e.chosen;
+      for (std::size_t q = 0; q < columns.size(); ++q) {
+        const auto x = e.candidates.col(columns[q]);
+        const Index col = static_cast<Index>(q);
+        for (Index i = 0; i < c; ++i) p(r + i, col) = x(c) - x(i);
+        for (Index i = c + 1; i < n; ++i) p(r + i - 1, col) = x(c) - x(i);
+      }
+      r += n - 1;
+    }
+  }
+};
 
-// Fits J over the demonstrations `use` selects; `pairs` (the Newton solver's rows) is
-// formed by the caller once for all of them.
+// Fits J over the demonstrations `use` selects.
 template <class Use>
-RankingFit fit_ranking_subset(const std::vector<FootholdDemonstration>& demos, const RankingPairs* pairs, double lambda,
+RankingFit fit_ranking_subset(const std::vector<FootholdDemonstration>& demos, double lambda,
                               const RankingSolver& solver, const Eigen::VectorXd& start, Use&& use) {
   if (solver.method == RankingSolver::Method::Owlqn) {
     const Index n = largest_candidate_set(demos);
@@ -147,13 +172,10 @@ RankingFit fit_ranking_subset(const std::vector<FootholdDemonstration>& demos, c
         lambda, solver.owlqn);
     return {r.x, r.value, r.iterations, r.status};
   }
-  std::vector<Index> rows;
-  for (std::size_t d = 0; d < demos.size(); ++d)
-    if (use(d))
-      for (Index i = 0; i + 1 < demos[d].candidates.rows(); ++i) rows.push_back(pairs->first[d] + i);
-  if (rows.empty()) return {start, 0.0, 0, Status::Converged};  // single-candidate sets only: no pair
-  const L1LogisticResult r = minimize_l1_logistic(pairs->differences, rows, start,
-                                                  Eigen::VectorXd::Constant(start.size(), lambda), solver.newton);
+  const RankingRows rows(demos, use);
+  if (rows.rows() == 0) return {start, 0.0, 0, Status::Converged};  // single-candidate sets only: no pair
+  const L1LogisticResult r =
+      minimize_l1_logistic(rows, start, Eigen::VectorXd::Constant(start.size(), lambda), solver.newton);
   return {r.x, r.value, r.iterations, r.status};
 }
 
@@ -179,9 +201,7 @@ inline RankingFit fit_ranking(const std::vector<FootholdDemonstration>& demos, d
   constexpr std::string_view where = "motif::fit_ranking";
   detail::check_demonstrations(where, demos);
   const Eigen::VectorXd start = detail::check_lambda_and_start(where, lambda, w0, demos.front().candidates.cols());
-  detail::RankingPairs pairs;
-  if (solver.method == RankingSolver::Method::Newton) pairs = detail::ranking_pairs(demos);
-  return detail::fit_ranking_subset(demos, &pairs, lambda, solver, start, [](std::size_t) { return true; });
+  return detail::fit_ranking_subset(demos, lambda, solver, start, [](std::size_t) { return true; });
 }
 
 /// How well weights rank the expert's choices: the fraction of demonstrations whose choice
@@ -247,8 +267,6 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
   double current = -1.0;
   Index wrong = 0, pairs = 0, first = 0;
   Eigen::VectorXd refit_start = Eigen::VectorXd::Zero(f);  // the folds' mean at the best lambda
-  detail::RankingPairs differences;                        // every fit's rows are some of these
-  if (solver.method == RankingSolver::Method::Newton) differences = detail::ranking_pairs(demos);
   const auto close_lambda = [&] {
     if (current < 0.0) return;
     cv.held_out_pair_error.push_back(pairs ? static_cast<double>(wrong) / static_cast<double>(pairs) : 0.0);
@@ -262,7 +280,7 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
           current = lambda;
           wrong = pairs = first = 0;
         }
-        RankingFit fit = detail::fit_ranking_subset(demos, &differences, lambda, solver, warm, train);
+        RankingFit fit = detail::fit_ranking_subset(demos, lambda, solver, warm, train);
         for (std::size_t d = 0; d < demos.size(); ++d) {
           if (!test(d)) continue;
           const FootholdDemonstration& e = demos[d];
@@ -281,8 +299,7 @@ inline RankingCrossValidation cross_validate_ranking(const std::vector<FootholdD
       cv.lambdas, cv.held_out_loss, cv.lambda, &refit_start, fold_of);
   close_lambda();
   const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
-  cv.fit =
-      detail::fit_ranking_subset(demos, &differences, refit, solver, refit_start, [](std::size_t) { return true; });
+  cv.fit = detail::fit_ranking_subset(demos, refit, solver, refit_start, [](std::size_t) { return true; });
   return cv;
 }
 

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -28,6 +29,21 @@
 #include "motif/optim/owlqn.hpp"
 
 namespace motif {
+
+/// The examples of an L1-regularised logistic regression as the solver reads them: rows()
+/// examples (each with its label folded in) of cols() columns; transpose_product(s, g) sets
+/// g = A' s for s of rows() entries (one pass over A: the optimality check of every column);
+/// gather(columns, p) writes A's listed columns into the rows() x columns.size() block p
+/// (the working set). A model need not store A: the foothold ranking's rows are differences
+/// of candidates it never forms.
+template <class A>
+concept LogisticRows = requires(const A& a, const Eigen::VectorXd& s, Eigen::VectorXd& g,
+                                const std::vector<Index>& columns, Eigen::MatrixXd& p) {
+  { a.rows() } -> std::convertible_to<Index>;
+  { a.cols() } -> std::convertible_to<Index>;
+  a.transpose_product(s, g);
+  a.gather(columns, Eigen::Ref<Eigen::MatrixXd>(p));
+};
 
 struct L1LogisticParameters {
   int max_iterations = 200;  ///< Newton steps, over all rounds
@@ -178,7 +194,7 @@ inline void solve_l1_model(const Eigen::MatrixXd& h, const Eigen::VectorXd& g, c
 // Scratch of the Newton steps on one working set (p: its gathered columns).
 struct L1NewtonScratch {
   Eigen::VectorXd margins, trial, pd, s, root_h, g, pg, d, hd;
-  Eigen::MatrixXf scaled, hf;
+  Eigen::MatrixXf scaled, hf;  // scaled: rows x capacity (fresh pages are dear: grown, not reallocated)
   Eigen::MatrixXd h;
   L1ModelScratch model;
 };
@@ -186,9 +202,9 @@ struct L1NewtonScratch {
 // Newton steps on min sum_i log(1 + exp(-(P x)_i)) + c . |x| from x until the subgradient is
 // at most `stop`, at most `budget` steps. Returns the status; `steps` counts them, and
 // `at_floor` says whether it stopped at the floating-point floor instead (below).
-inline Status newton_l1_logistic(const Eigen::MatrixXd& p, Eigen::VectorXd& x, const Eigen::VectorXd& c, double stop,
-                                 int budget, const L1LogisticParameters& params, L1NewtonScratch& w, int& steps,
-                                 bool& at_floor) {
+inline Status newton_l1_logistic(const Eigen::Ref<const Eigen::MatrixXd>& p, Eigen::VectorXd& x,
+                                 const Eigen::VectorXd& c, double stop, int budget, const L1LogisticParameters& params,
+                                 L1NewtonScratch& w, int& steps, bool& at_floor) {
   at_floor = false;
   const Index rows = p.rows(), n = p.cols();
   w.margins.noalias() = p * x;
@@ -208,9 +224,11 @@ inline Status newton_l1_logistic(const Eigen::MatrixXd& p, Eigen::VectorXd& x, c
     if (steps == budget) return Status::MaxIterations;
     // The Hessian P' diag(s (1 - s)) P, in single precision; a ridge of its rounding (1e-7 of
     // the largest diagonal entry) keeps it definite where columns are nearly dependent.
-    w.scaled = (w.root_h.asDiagonal() * p).cast<float>();
+    if (w.scaled.rows() != rows || w.scaled.cols() < n) w.scaled.resize(rows, std::max(n, w.scaled.cols() * 3 / 2));
+    auto scaled = w.scaled.leftCols(n);
+    scaled = (w.root_h.asDiagonal() * p).cast<float>();
     w.hf.setZero(n, n);
-    w.hf.selfadjointView<Eigen::Lower>().rankUpdate(w.scaled.transpose());
+    w.hf.selfadjointView<Eigen::Lower>().rankUpdate(scaled.transpose());
     w.hf.triangularView<Eigen::StrictlyUpper>() = w.hf.transpose();
     w.h = w.hf.cast<double>();
     w.h.diagonal().array() += 1e-7 * std::max(w.h.diagonal().maxCoeff(), 1.0);
@@ -239,6 +257,26 @@ inline Status newton_l1_logistic(const Eigen::MatrixXd& p, Eigen::VectorXd& x, c
   }
 }
 
+// The dense model of LogisticRows: the listed rows of a matrix.
+struct DenseLogisticRows {
+  const Eigen::MatrixXd* a;
+  const std::vector<Index>* list;
+  mutable Eigen::VectorXd scattered;
+
+  Index rows() const { return static_cast<Index>(list->size()); }
+  Index cols() const { return a->cols(); }
+  void transpose_product(const Eigen::VectorXd& s, Eigen::VectorXd& g) const {
+    scattered.setZero(a->rows());
+    for (std::size_t i = 0; i < list->size(); ++i) scattered((*list)[i]) = s(static_cast<Index>(i));
+    g.noalias() = a->transpose() * scattered;
+  }
+  void gather(const std::vector<Index>& columns, Eigen::Ref<Eigen::MatrixXd> p) const {
+    for (std::size_t q = 0; q < columns.size(); ++q)
+      for (std::size_t i = 0; i < list->size(); ++i)
+        p(static_cast<Index>(i), static_cast<Index>(q)) = (*a)((*list)[i], columns[q]);
+  }
+};
+
 inline void check_l1_logistic(std::string_view where, Index rows, Index cols, const Eigen::VectorXd& x0,
                               const Eigen::VectorXd& c, const L1LogisticParameters& params) {
   params.validate(where);
@@ -252,24 +290,15 @@ inline void check_l1_logistic(std::string_view where, Index rows, Index cols, co
 
 }  // namespace detail
 
-/// Minimises sum_{i in rows} log(1 + exp(-(A x)_i)) + sum_j c_j |x_j| from x0 (c >= 0 per
-/// column), over the rows of A listed in `rows` (strictly increasing). Bad input (empty A, NaN
-/// entries, a row outside A, wrong sizes, negative c) throws std::invalid_argument.
-inline L1LogisticResult minimize_l1_logistic(const Eigen::MatrixXd& a, const std::vector<Index>& rows,
-                                             const Eigen::VectorXd& x0, const Eigen::VectorXd& c,
-                                             const L1LogisticParameters& params = {}) {
+/// Minimises sum_i log(1 + exp(-(A x)_i)) + sum_j c_j |x_j| from x0 (c >= 0 per column) for
+/// the examples of any LogisticRows model. Bad input (no rows, wrong sizes, NaN, negative c)
+/// throws std::invalid_argument; the model's own entries are its own to check.
+template <LogisticRows Rows>
+L1LogisticResult minimize_l1_logistic(const Rows& a, const Eigen::VectorXd& x0, const Eigen::VectorXd& c,
+                                      const L1LogisticParameters& params = {}) {
   constexpr std::string_view where = "motif::minimize_l1_logistic";
-  detail::check_l1_logistic(where, a.rows(), a.cols(), x0, c, params);
-  if (rows.empty()) detail::fail_argument(where, "rows", "is empty");
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (rows[k] < 0 || rows[k] >= a.rows())
-      detail::fail_argument(
-          where, "rows",
-          "holds " + detail::describe(rows[k]) + ", outside A's " + detail::describe(a.rows()) + " rows");
-    if (k > 0 && rows[k] <= rows[k - 1]) detail::fail_argument(where, "rows", "must be strictly increasing");
-  }
-  detail::require_finite(where, "a", a);
-  const Index n = a.cols(), m = static_cast<Index>(rows.size());
+  const Index n = a.cols(), m = a.rows();
+  detail::check_l1_logistic(where, m, n, x0, c, params);
   const double stop = params.tolerance * std::max(1.0, c.maxCoeff());
 
   L1LogisticResult r;
@@ -277,32 +306,35 @@ inline L1LogisticResult minimize_l1_logistic(const Eigen::MatrixXd& a, const std
   std::vector<Index> set;  // the working set: x0's support to start with
   for (Index j = 0; j < n; ++j)
     if (x0(j) != 0.0) set.push_back(j);
-  Eigen::MatrixXd p;  // A's rows and the working set's columns
-  Eigen::VectorXd xs, cs, margins = Eigen::VectorXd::Zero(m), s_all = Eigen::VectorXd::Zero(a.rows()), g(n), pg(n);
+  // The working set's columns, in a block that grows but is not reallocated every round.
+  Eigen::MatrixXd store;
+  Eigen::VectorXd xs, cs, margins = Eigen::VectorXd::Zero(m), s(m), g(n), pg(n);
   detail::L1NewtonScratch scratch;
   const auto gather = [&] {
     const Index k = static_cast<Index>(set.size());
-    p.resize(m, k);
+    if (store.cols() < k) store.resize(m, std::max(k, store.cols() * 3 / 2));
+    a.gather(set, store.leftCols(k));
     xs.resize(k);
     cs.resize(k);
-    for (Index q = 0; q < k; ++q) {
-      const Index j = set[static_cast<std::size_t>(q)];
-      for (Index i = 0; i < m; ++i) p(i, q) = a(rows[static_cast<std::size_t>(i)], j);
-      xs(q) = r.x(j);
-      cs(q) = c(j);
-    }
+    for (Index q = 0; q < k; ++q)
+      xs(q) = r.x(set[static_cast<std::size_t>(q)]), cs(q) = c(set[static_cast<std::size_t>(q)]);
   };
   gather();
-  if (!set.empty()) margins.noalias() = p * xs;
+  if (!set.empty()) margins.noalias() = store.leftCols(static_cast<Index>(set.size())) * xs;
   std::vector<std::pair<double, Index>> violators;
   bool last_at_floor = false, line_search_failed = false;
   for (;;) {
     // Every column's optimality from one pass over A.
-    for (Index i = 0; i < m; ++i) s_all(rows[static_cast<std::size_t>(i)]) = detail::logistic_of_minus(margins(i));
-    g.noalias() = -(a.transpose() * s_all);
+    for (Index i = 0; i < m; ++i) s(i) = detail::logistic_of_minus(margins(i));
+    a.transpose_product(s, g);
+    g = -g;
     detail::pseudo_gradient(r.x, g, c, nullptr, pg);
     r.largest_subgradient = pg.cwiseAbs().maxCoeff();
     r.value = detail::logistic_loss(margins) + detail::l1_norm(r.x, c);
+    if (!std::isfinite(r.value) || !std::isfinite(r.largest_subgradient)) {
+      r.status = Status::NonFinite;
+      break;
+    }
     if (r.largest_subgradient <= stop) {
       r.status = Status::Converged;
       break;
@@ -347,8 +379,9 @@ inline L1LogisticResult minimize_l1_logistic(const Eigen::MatrixXd& a, const std
     gather();
     int steps = 0;
     bool at_floor = false;
-    const Status st = detail::newton_l1_logistic(p, xs, cs, round_stop, params.max_iterations - r.iterations, params,
-                                                 scratch, steps, at_floor);
+    const Status st =
+        detail::newton_l1_logistic(store.leftCols(static_cast<Index>(set.size())), xs, cs, round_stop,
+                                   params.max_iterations - r.iterations, params, scratch, steps, at_floor);
     r.iterations += steps;
     ++r.rounds;
     for (Index q = 0; q < static_cast<Index>(set.size()); ++q) r.x(set[static_cast<std::size_t>(q)]) = xs(q);
@@ -358,6 +391,25 @@ inline L1LogisticResult minimize_l1_logistic(const Eigen::MatrixXd& a, const std
   }
   r.working_set = static_cast<Index>(set.size());
   return r;
+}
+
+/// The same for the rows of a dense matrix A listed in `rows` (strictly increasing). Bad input
+/// (empty A, NaN entries, a row outside A, wrong sizes, negative c) throws std::invalid_argument.
+inline L1LogisticResult minimize_l1_logistic(const Eigen::MatrixXd& a, const std::vector<Index>& rows,
+                                             const Eigen::VectorXd& x0, const Eigen::VectorXd& c,
+                                             const L1LogisticParameters& params = {}) {
+  constexpr std::string_view where = "motif::minimize_l1_logistic";
+  if (a.rows() < 1 || a.cols() < 1) detail::fail_argument(where, "a", "is empty");
+  detail::require_finite(where, "a", a);
+  if (rows.empty()) detail::fail_argument(where, "rows", "is empty");
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (rows[k] < 0 || rows[k] >= a.rows())
+      detail::fail_argument(
+          where, "rows",
+          "holds " + detail::describe(rows[k]) + ", outside A's " + detail::describe(a.rows()) + " rows");
+    if (k > 0 && rows[k] <= rows[k - 1]) detail::fail_argument(where, "rows", "must be strictly increasing");
+  }
+  return minimize_l1_logistic(detail::DenseLogisticRows{&a, &rows, {}}, x0, c, params);
 }
 
 /// The same over all rows of A.

@@ -212,6 +212,20 @@ TEST(FootholdRanking, QualityByHand) {
   EXPECT_DOUBLE_EQ(motif::ranking_quality(demos, Eigen::VectorXd::Ones(1)).pair_accuracy, 0.75);
 }
 
+// Single-candidate sets have no pair: J = lambda |w|_1, whose minimum is zero, from any start,
+// by either solver.
+TEST(FootholdRanking, NoPairsGiveZeroWeights) {
+  std::vector<motif::FootholdDemonstration> demos(3);
+  for (auto& d : demos) d.candidates = Eigen::MatrixXd::Constant(1, 4, 0.5);
+  motif::RankingSolver owlqn;
+  owlqn.method = motif::RankingSolver::Method::Owlqn;
+  for (const motif::RankingSolver& solver : {motif::RankingSolver{}, owlqn}) {
+    const motif::RankingFit fit = motif::fit_ranking(demos, 2.0, solver, Eigen::VectorXd::Constant(4, 0.7));
+    EXPECT_TRUE(fit.weights.isZero(1e-9));
+    EXPECT_NEAR(fit.loss, 0.0, 1e-8);
+  }
+}
+
 TEST(FootholdRanking, BadInputIsNamed) {
   const auto throws_naming = [](auto&& call, const std::string& name) {
     const std::string what = motif::test::message_of(call);

@@ -173,7 +173,10 @@ RankingFit fit_ranking_subset(const std::vector<FootholdDemonstration>& demos, d
     return {r.x, r.value, r.iterations, r.status};
   }
   const RankingRows rows(demos, use);
-  if (rows.rows() == 0) return {start, 0.0, 0, Status::Converged};  // single-candidate sets only: no pair
+  if (rows.rows() == 0) {  // single-candidate sets only: no pair, J = lambda |w|_1
+    const Eigen::VectorXd w = lambda > 0.0 ? Eigen::VectorXd::Zero(start.size()) : start;
+    return {w, lambda * w.lpNorm<1>(), 0, Status::Converged};
+  }
   const L1LogisticResult r =
       minimize_l1_logistic(rows, start, Eigen::VectorXd::Constant(start.size(), lambda), solver.newton);
   return {r.x, r.value, r.iterations, r.status};

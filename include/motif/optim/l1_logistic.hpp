@@ -5,7 +5,7 @@
 // each row of A one example with its label folded in (y_i a_i). Proximal Newton steps (Lee,
 // Sun & Saunders 2014, "Proximal Newton-type methods for minimizing composite functions"),
 // each step's L1-regularised quadratic model solved by coordinate descent as in newGLMNET
-// (Yuan, Ho & Lin 2012), polished by an exact solve on its non-zero set; the steps run on a
+// (Yuan, Ho & Lin 2012), then refined exactly by a feature-sign search; the steps run on a
 // working set of columns, grown by the columns that violate optimality most and pruned of
 // the zero ones, and the whole of A is read once per round to check every column's
 // optimality. Where OWL-QN (owlqn.hpp) needs hundreds of passes over A on strongly
@@ -73,7 +73,8 @@ struct L1LogisticResult {
   Index working_set = 0;
   double largest_subgradient = 0.0;  ///< max_j |minimum-norm subgradient_j| at x
   /// Converged (the subgradient tolerance met, or a predicted decrease below F's rounding),
-  /// MaxIterations, or LineSearchFailed (no step along a Newton direction decreased F).
+  /// MaxIterations, LineSearchFailed (no step along a Newton direction decreased F), or
+  /// NonFinite (F or its gradient not finite: a model's entries are its own to check).
   Status status = Status::NotRun;
 };
 

@@ -5,8 +5,17 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "motif_foothold_learning --quick exited with ${rc}")
 endif()
 file(READ ${OUT}/foothold_learning.json json)
+# The frozen expert for the walks, as the JSON records it.
+if(NOT EXISTS ${OUT}/foothold_expert.txt)
+  message(FATAL_ERROR "motif_foothold_learning did not write foothold_expert.txt")
+endif()
+file(STRINGS ${OUT}/foothold_expert.txt reach REGEX "^slip_reach ")
+if(NOT reach)
+  message(FATAL_ERROR "foothold_expert.txt lacks slip_reach")
+endif()
 foreach(path library,sizes library,h demonstrations,training demonstrations,training_pairs expert,hash
-        expert,linear_fit_r2 expert,probe,rank_correlation expert,parameters,slip_tilt table_5_1,templates_features,front
+        expert,linear_fit_r2 expert,probe,rank_correlation expert,probe,auc expert,probe,reach_m
+        expert,probe,log_likelihood_per_reach expert,probe,contact_tilt_only,auc expert,parameters,slip_tilt table_5_1,templates_features,front
         table_5_1,templates_only,hind kept_templates,small,patches reward_maps
         held_out_comparisons,templates_features-features_only,top1_ci95)
   string(REPLACE "," ";" keys "${path}")

@@ -3,10 +3,16 @@
 // downhill with P = p W, slides once tan(a) > (mu - p) / (1 + p mu) (0.40 for the probe's mu
 // 0.8 and p 0.3), and without a push once tan(a) > mu; pushed uphill it holds. On a box, a
 // foot placed beyond the edge slips off, whichever way it is pushed, and one on the top holds.
+// Then the expert's slip rule (foothold_expert.hpp) on the same scenes: its slide slope is
+// the plane's slope exactly and zero on a box's top, and its risk crosses one half where
+// the probe starts to slip, on planes and at the box's edge; its frozen parameters survive a file round trip.
 #include <cstdio>
 #include <motif/geometry/terrain.hpp>
+#include <sstream>
+#include <stdexcept>
 
 #include "foot_slip_probe.hpp"
+#include "foothold_expert.hpp"
 
 namespace {
 
@@ -55,5 +61,54 @@ int main() {
   // measured from where the foot was placed.
   const Eigen::Vector2d far(0.008, 0.0);
   expect(pushed.slip(box, far, M_PI) > slipped, "8 mm beyond the edge, pushed back", pushed.slip(box, far, M_PI));
+
+  // The expert's slide slope and slip risk on the same scenes (the defaults, as the
+  // calibration's start; the calibrated constants lie near them, docs/locomotion.md).
+  const foothold_expert::Parameters p;
+  for (double s : {0.0, 0.3, 0.5, 0.95}) {
+    const double got = foothold_expert::slide_slope(plane(s), o, p.slip_reach);
+    std::printf("%s plane tan %.2f: slide slope %.12f\n", std::abs(got - s) < 1e-12 ? "ok  " : "FAIL", s, got);
+    failures += !(std::abs(got - s) < 1e-12);
+  }
+  auto check = [&](bool ok, const char* what, double v) {
+    std::printf("%s %s: %.4f\n", ok ? "ok  " : "FAIL", what, v);
+    failures += !ok;
+  };
+  const double r03 = foothold_expert::slip_risk(foothold_expert::slide_slope(plane(0.3), o, p.slip_reach), p),
+               r05 = foothold_expert::slip_risk(foothold_expert::slide_slope(plane(0.5), o, p.slip_reach), p);
+  check(r03 < 0.5, "risk on tan 0.3 (the probe holds)", r03);
+  check(r05 > 0.5, "risk on tan 0.5 (the probe slips)", r05);
+  check(foothold_expert::slide_slope(box, top, p.slip_reach) == 0.0, "slide slope on the box's top",
+        foothold_expert::slide_slope(box, top, p.slip_reach));
+  // At the box's edge the rule and the probe agree: 2 mm inside it both hold (the sphere's
+  // centre sinks 0.45 mm by rolling 3 mm over the edge), 4 mm beyond it both slip.
+  const Eigen::Vector2d inside(-0.002, 0.0);
+  const double r_in = foothold_expert::slip_risk(foothold_expert::slide_slope(box, inside, p.slip_reach), p),
+               r_out = foothold_expert::slip_risk(foothold_expert::slide_slope(box, beyond, p.slip_reach), p);
+  check(r_in < 0.5 && pushed.slip(box, inside, 0.0) < hold, "risk 2 mm inside the box's edge (the probe holds)", r_in);
+  check(r_out > 0.5, "risk 4 mm beyond the box's edge (the probe slips)", r_out);
+
+  // The frozen expert's file: every digit back, unknown or missing names rejected.
+  foothold_expert::Parameters q;
+  q.slip_reach = 0.004, q.slip_tilt = 0.40897236421920019, q.slip_width = 0.0859125399771367;
+  std::stringstream file;
+  q.save(file);
+  const foothold_expert::Parameters back = foothold_expert::Parameters::load(file);
+  check(back.hash() == q.hash() && back.hash() != p.hash(), "parameters through a file (hash equal)", back.slip_tilt);
+  auto rejects = [&](const std::string& text, const char* what) {
+    std::stringstream in(text);
+    bool threw = false;
+    try {
+      (void)foothold_expert::Parameters::load(in);
+    } catch (const std::invalid_argument&) {
+      threw = true;
+    }
+    check(threw, what, 0.0);
+  };
+  std::stringstream full;
+  p.save(full);
+  rejects(full.str() + "slip_sideways 1\n", "load rejects an unknown name");
+  rejects(full.str().substr(full.str().find('\n') + 1), "load rejects a missing name");
+  rejects("slip_reach nan\n", "load rejects a non-finite value");
   return failures ? 1 : 0;
 }

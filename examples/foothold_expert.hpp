@@ -7,9 +7,10 @@
 // The rule follows the seed's criteria, each through a non-linear transform, so that it is
 // neither one of the learner's features nor linear in them (the example reports the R^2 of
 // its best linear fit):
-//  - slip on a tilted contact: a logistic of the tangent of the contact's tilt (where the
-//    foot sphere dropped onto the map comes to rest), its threshold and width calibrated
-//    on training terrains against a MuJoCo probe (examples/foot_slip_probe.hpp);
+//  - slip on a tilted contact: a logistic of the slope the loaded foot can slide down, how
+//    far the foot sphere's resting centre can sink within a few millimetres of where it was
+//    placed over that distance (on a plane, the plane's slope), its reach, threshold and width
+//    calibrated on training terrains against a MuJoCo probe (examples/foot_slip_probe.hpp);
 //  - a foot stuck in a tight pocket (the rim rising above the contact on most sides within
 //    12-20 mm), while a mild concavity (a rim 1-5 mm up on average) beats flat ground, as
 //    the seed's Fig 5.6 says;
@@ -23,13 +24,18 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iomanip>
+#include <istream>
 #include <limits>
 #include <motif/core/random.hpp>
 #include <motif/locomotion/foot_contact.hpp>
 #include <motif/locomotion/foothold_scorer.hpp>
 #include <motif/locomotion/pose_features.hpp>
 #include <numbers>
+#include <ostream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace foothold_expert {
@@ -37,9 +43,10 @@ namespace foothold_expert {
 using motif::Index;
 
 struct Parameters {
-  // Slip: risk = 1 / (1 + exp(-(tan(tilt) - slip_tilt) / slip_width)); the two constants are
-  // replaced by the probe's calibration (motif_foothold_learning does it on training terrains).
-  double slip_tilt = 0.35, slip_width = 0.06, slip_weight = 3.0;
+  // Slip: risk = 1 / (1 + exp(-(s - slip_tilt) / slip_width)) with s = sphere_descent(reach) /
+  // reach; the three constants are replaced by the probe's calibration (motif_foothold_learning
+  // does it on training terrains and writes them to foothold_expert.txt for the walks).
+  double slip_reach = 0.005, slip_tilt = 0.42, slip_width = 0.08, slip_weight = 3.0;
   // Pockets: stuck when the rim rises more than pocket_depth on more than pocket_fraction of
   // 16 directions; a mild concavity (mean rim in [mild_lo, mild_hi]) earns mild_bonus.
   double pocket_depth = 0.008, pocket_fraction = 0.6, pocket_weight = 2.0;
@@ -54,32 +61,71 @@ struct Parameters {
   double noise = 0.15;            ///< Gumbel scale on the utility
   double clearly_worse = 0.5;     ///< the scripted walker's choice is recorded below the expert's by this much
 
+  /// The parameters by name, in a fixed order (the JSON's, the hash's and the file's).
+  template <class Self>
+  static auto fields(Self& self) {
+    using Ref = decltype(&self.slip_reach);
+    return std::vector<std::pair<const char*, Ref>>{{"slip_reach", &self.slip_reach},
+                                                    {"slip_tilt", &self.slip_tilt},
+                                                    {"slip_width", &self.slip_width},
+                                                    {"slip_weight", &self.slip_weight},
+                                                    {"pocket_depth", &self.pocket_depth},
+                                                    {"pocket_fraction", &self.pocket_fraction},
+                                                    {"pocket_weight", &self.pocket_weight},
+                                                    {"mild_lo", &self.mild_lo},
+                                                    {"mild_hi", &self.mild_hi},
+                                                    {"mild_bonus", &self.mild_bonus},
+                                                    {"edge_drop", &self.edge_drop},
+                                                    {"edge_radius", &self.edge_radius},
+                                                    {"edge_scale", &self.edge_scale},
+                                                    {"edge_weight", &self.edge_weight},
+                                                    {"shin_margin", &self.shin_margin},
+                                                    {"shin_weight", &self.shin_weight},
+                                                    {"knee_margin", &self.knee_margin},
+                                                    {"knee_weight", &self.knee_weight},
+                                                    {"stability_cap", &self.stability_cap},
+                                                    {"stability_weight", &self.stability_weight},
+                                                    {"progress_cap", &self.progress_cap},
+                                                    {"progress_weight", &self.progress_weight},
+                                                    {"lateral_weight", &self.lateral_weight},
+                                                    {"noise", &self.noise},
+                                                    {"clearly_worse", &self.clearly_worse}};
+  }
+
   /// The parameters as (name, value), for the JSON and the hash.
   std::vector<std::pair<std::string, double>> named() const {
-    return {{"slip_tilt", slip_tilt},
-            {"slip_width", slip_width},
-            {"slip_weight", slip_weight},
-            {"pocket_depth", pocket_depth},
-            {"pocket_fraction", pocket_fraction},
-            {"pocket_weight", pocket_weight},
-            {"mild_lo", mild_lo},
-            {"mild_hi", mild_hi},
-            {"mild_bonus", mild_bonus},
-            {"edge_drop", edge_drop},
-            {"edge_radius", edge_radius},
-            {"edge_scale", edge_scale},
-            {"edge_weight", edge_weight},
-            {"shin_margin", shin_margin},
-            {"shin_weight", shin_weight},
-            {"knee_margin", knee_margin},
-            {"knee_weight", knee_weight},
-            {"stability_cap", stability_cap},
-            {"stability_weight", stability_weight},
-            {"progress_cap", progress_cap},
-            {"progress_weight", progress_weight},
-            {"lateral_weight", lateral_weight},
-            {"noise", noise},
-            {"clearly_worse", clearly_worse}};
+    std::vector<std::pair<std::string, double>> out;
+    for (const auto& [name, v] : fields(*this)) out.emplace_back(name, *v);
+    return out;
+  }
+
+  /// Writes "name value" lines, every digit kept: the frozen expert for later runs.
+  void save(std::ostream& out) const {
+    out << std::setprecision(17);
+    for (const auto& [name, v] : fields(*this)) out << name << ' ' << *v << '\n';
+  }
+
+  /// Reads what save wrote; every parameter must be there, and nothing else.
+  static Parameters load(std::istream& in) {
+    Parameters p;
+    auto f = fields(p);
+    std::vector<bool> seen(f.size(), false);
+    std::string name;
+    double v = 0.0;
+    while (in >> name >> v) {
+      std::size_t k = 0;
+      while (k < f.size() && name != f[k].first) ++k;
+      if (k == f.size()) throw std::invalid_argument("foothold_expert::Parameters::load: unknown parameter " + name);
+      if (!std::isfinite(v))
+        throw std::invalid_argument("foothold_expert::Parameters::load: " + name + " is not finite");
+      *f[k].second = v;
+      seen[k] = true;
+    }
+    if (!in.eof()) throw std::invalid_argument("foothold_expert::Parameters::load: unreadable line after " + name);
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (!seen[k])
+        throw std::invalid_argument(std::string("foothold_expert::Parameters::load: missing ") + f[k].first);
+    return p;
   }
 
   /// FNV-1a over the parameters' bytes: the frozen expert's fingerprint.
@@ -107,6 +153,46 @@ inline Eigen::Vector2d contact_normal_slope(const motif::HeightMap& map, const E
 /// Tangent of the contact's tilt (contact_normal_slope's length).
 inline double contact_tilt(const motif::HeightMap& map, const Eigen::Vector2d& f) {
   return contact_normal_slope(map, f).norm();
+}
+
+/// How far the foot sphere, resting on the map at `f`, can sink by sliding at most `reach`
+/// sideways: its centre's resting height at f minus the lowest within the disc of radius
+/// `reach` (on the map's grid). A loaded foot slides while the terrain lets it sink, so
+/// descent / reach is the slope it can slide down: on a plane, the plane's slope; on top of an
+/// edge, where the contact's own tilt is zero, the drop beside it.
+inline double sphere_descent(const motif::HeightMap& map, const Eigen::Vector2d& f, double reach) {
+  const double res = map.resolution(), r = motif::LittleDog::foot_radius;
+  const int m = static_cast<int>(std::floor(reach / res + 1e-9)), k = static_cast<int>(std::ceil(r / res));
+  const int n = m + k, w = 2 * n + 1;
+  // The heights once on a local grid, then the sphere's resting height at each offset.
+  std::vector<double> h(static_cast<std::size_t>(w * w));
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+      h[static_cast<std::size_t>((i + n) * w + j + n)] = map.height(f + res * Eigen::Vector2d(i, j));
+  std::vector<std::pair<int, int>> disc;  // the sphere's footprint, with its profile
+  std::vector<double> lift;
+  for (int i = -k; i <= k; ++i)
+    for (int j = -k; j <= k; ++j) {
+      const double d2 = res * res * (i * i + j * j);
+      if (d2 <= r * r) disc.emplace_back(i, j), lift.push_back(std::sqrt(r * r - d2));
+    }
+  auto rest = [&](int a, int b) {
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t q = 0; q < disc.size(); ++q)
+      top = std::max(top, h[static_cast<std::size_t>((a + disc[q].first + n) * w + b + disc[q].second + n)] + lift[q]);
+    return top;
+  };
+  const double z0 = rest(0, 0);
+  double low = z0;
+  for (int a = -m; a <= m; ++a)
+    for (int b = -m; b <= m; ++b)
+      if (a * a + b * b <= m * m) low = std::min(low, rest(a, b));
+  return z0 - low;
+}
+
+/// The slope a loaded foot at `f` can slide down within `reach` (sphere_descent / reach).
+inline double slide_slope(const motif::HeightMap& map, const Eigen::Vector2d& f, double reach) {
+  return sphere_descent(map, f, reach) / reach;
 }
 
 /// The rim around a foothold: per direction (16), the highest terrain relative to the
@@ -158,14 +244,19 @@ inline double segment_clearance(const motif::HeightMap& map, const Eigen::Vector
 
 struct Judgement {
   double utility = 0.0;
-  double slip_risk = 0.0, tilt = 0.0;  // for the probe's rank correlation and the JSON
+  double slip_risk = 0.0, slope = 0.0;  // the slide slope and its risk
 };
 
-/// The terrain terms (slip on the contact's tilt, pockets and mild concavity, drop-off
-/// edges) at foothold f; `j` gets the tilt and slip risk.
+/// The slip risk of a foot whose slide slope is `slope`.
+inline double slip_risk(double slope, const Parameters& p) {
+  return 1.0 / (1.0 + std::exp(-(slope - p.slip_tilt) / p.slip_width));
+}
+
+/// The terrain terms (slip down the slide slope, pockets and mild concavity, drop-off edges)
+/// at foothold f; `j` gets the slope and slip risk.
 inline double terrain_terms(const motif::HeightMap& map, const Eigen::Vector3d& f, const Parameters& p, Judgement& j) {
-  j.tilt = contact_tilt(map, f.head<2>());
-  j.slip_risk = 1.0 / (1.0 + std::exp(-(j.tilt - p.slip_tilt) / p.slip_width));
+  j.slope = slide_slope(map, f.head<2>(), p.slip_reach);
+  j.slip_risk = slip_risk(j.slope, p);
   double u = -p.slip_weight * j.slip_risk;
   const auto r = rim(map, f);
   int high = 0;

@@ -12,6 +12,7 @@
 //
 // Writes DIR/foothold_learning.json (plot with examples/plot_foothold_learning.py).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -203,10 +204,16 @@ Walk walk(const motif::LittleDog& dog, const motif::HeightMap& map, int course, 
 // ------------------------------------------------------------------------------------
 // Calibration of the expert's slip rule against the probe, on training terrains only.
 struct Calibration {
-  double slip_tilt = 0.0, slip_width = 0.0, rank_correlation = 0.0, threshold = 0.003;
+  // The candidate reaches of the slide slope (m); the calibration keeps the likeliest.
+  static constexpr std::array<double, 7> reaches = {0.002, 0.003, 0.004, 0.005, 0.006, 0.008, 0.010};
+  double slip_reach = 0.0, slip_tilt = 0.0, slip_width = 0.0, threshold = 0.003;
+  double rank_correlation = 0.0, auc = 0.0;             // of the calibrated risk against the probe's slip
+  std::array<double, reaches.size()> log_likelihood{};  // per reach, of the fit at that reach
+  // The contact's own tilt as the only predictor (the rule before 2026-12-24), for comparison.
+  double tilt_rank_correlation = 0.0, tilt_auc = 0.0, tilt_fit_a = 0.0, tilt_fit_b = 0.0;
   int probes = 0, slipped = 0;
-  bool calibrated = false;          // false: the fit was unusable and the defaults stand
-  double fit_a = 0.0, fit_b = 0.0;  // P(slip) = 1 / (1 + exp(-(a + b tan(tilt))))
+  bool calibrated = false;          // false: no fit was usable and the defaults stand
+  double fit_a = 0.0, fit_b = 0.0;  // P(slip) = 1 / (1 + exp(-(a + b slope)))
   double seconds = 0.0;
 };
 
@@ -237,15 +244,55 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return sab / std::sqrt(saa * sbb);
 }
 
+// The area under the ROC curve of `score` for the labels `y` (ties count half).
+double roc_auc(const std::vector<double>& score, const std::vector<bool>& y) {
+  double pairs = 0.0, won = 0.0;
+  for (std::size_t i = 0; i < score.size(); ++i)
+    for (std::size_t j = 0; j < score.size(); ++j)
+      if (y[i] && !y[j]) pairs += 1.0, won += score[i] > score[j] ? 1.0 : score[i] == score[j] ? 0.5 : 0.0;
+  return pairs > 0.0 ? won / pairs : 0.5;
+}
+
+// 1-D logistic regression of y on x (Newton's method): P(y) = 1 / (1 + exp(-(a + b x))).
+// A small ridge keeps the fit finite where the two classes separate perfectly (a few probes).
+struct LogisticFit {
+  double a = 0.0, b = 0.0, log_likelihood = 0.0;
+};
+LogisticFit fit_logistic(const std::vector<double>& x, const std::vector<bool>& y) {
+  constexpr double ridge = 1e-2;
+  LogisticFit f;
+  for (int it = 0; it < 100; ++it) {
+    Eigen::Matrix2d h = ridge * Eigen::Matrix2d::Identity();
+    Eigen::Vector2d g = ridge * Eigen::Vector2d(f.a, f.b);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double p = 1.0 / (1.0 + std::exp(-(f.a + f.b * x[i])));
+      const Eigen::Vector2d v(1.0, x[i]);
+      g += (p - (y[i] ? 1.0 : 0.0)) * v;
+      h += p * (1 - p) * v * v.transpose();
+    }
+    const Eigen::Vector2d d = h.ldlt().solve(g);
+    f.a -= d(0);
+    f.b -= d(1);
+    if (d.norm() < 1e-10) break;
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double z = f.a + f.b * x[i];  // log(1 + e^-z) and log(1 + e^z), without overflow
+    f.log_likelihood -= y[i] ? std::log1p(std::exp(-std::abs(z))) + std::max(-z, 0.0)
+                             : std::log1p(std::exp(-std::abs(z))) + std::max(z, 0.0);
+  }
+  return f;
+}
+
 Calibration calibrate(foothold_expert::Parameters& ex, std::uint64_t seed, int probes) {
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   foot_slip_probe::Probe probe;
   motif::Xoshiro256 rng = motif::rollout_stream(seed, 91, 0);
   std::vector<double> tilt, slip;
-  // Footholds on the rough training classes (their own seeds), stratified by tilt: random
-  // points of a module are mostly flat, so up to probes / 16 are kept per 0.1 of tan(tilt)
-  // in [0, 1.6). The side load points downhill: the worst case of a stance foot's push.
+  std::vector<std::vector<double>> slope(Calibration::reaches.size());
+  // Footholds on the rough training classes (their own seeds), stratified by the contact's
+  // tilt: random points of a module are mostly flat, so up to probes / 16 are kept per 0.1 of
+  // tan(tilt) in [0, 1.6). The side load points downhill: the worst case of a stance foot's push.
   constexpr int bins = 16;
   std::vector<int> per_bin(bins, 0);
   const int cap = std::max(1, probes / bins);
@@ -267,45 +314,51 @@ Calibration calibrate(foothold_expert::Parameters& ex, std::uint64_t seed, int p
       if (bin >= bins || per_bin[static_cast<std::size_t>(bin)] >= cap) continue;
       ++per_bin[static_cast<std::size_t>(bin)];
       tilt.push_back(g.norm());
+      for (std::size_t r = 0; r < Calibration::reaches.size(); ++r)
+        slope[r].push_back(foothold_expert::slide_slope(map, f, Calibration::reaches[r]));
       slip.push_back(probe.slip(map, f, g.norm() > 0.0 ? std::atan2(g.y(), g.x()) : heading));
     }
   }
   cal.probes = static_cast<int>(tilt.size());
-  // 1-D logistic regression of [slip > threshold] on the tilt (Newton's method). A small ridge
-  // keeps the fit finite where slipping and holding footholds separate perfectly (a few
-  // probes); it moves the full run's midpoint by under 1%.
-  constexpr double ridge = 1e-2;
-  double a = 0.0, b = 0.0;
-  for (int it = 0; it < 50; ++it) {
-    Eigen::Matrix2d h = ridge * Eigen::Matrix2d::Identity();
-    Eigen::Vector2d g = ridge * Eigen::Vector2d(a, b);
-    for (std::size_t i = 0; i < tilt.size(); ++i) {
-      const double y = slip[i] > cal.threshold ? 1.0 : 0.0;
-      const double p = 1.0 / (1.0 + std::exp(-(a + b * tilt[i])));
-      const Eigen::Vector2d x(1.0, tilt[i]);
-      g += (p - y) * x;
-      h += p * (1 - p) * x * x.transpose();
-    }
-    const Eigen::Vector2d d = h.ldlt().solve(g);
-    a -= d(0);
-    b -= d(1);
-    if (d.norm() < 1e-10) break;
+  std::vector<bool> slipped;
+  for (double s : slip) slipped.push_back(s > cal.threshold), cal.slipped += s > cal.threshold;
+  // A usable fit: slipping more likely on steeper slopes, its midpoint above zero (a midpoint
+  // past the probed range is an extrapolation, but the shallow slope it comes with is measured).
+  auto usable = [](const LogisticFit& f) { return f.b > 0.0 && -f.a / f.b > 0.0; };
+  int best = -1;
+  LogisticFit kept;
+  for (std::size_t r = 0; r < Calibration::reaches.size(); ++r) {
+    const LogisticFit f = fit_logistic(slope[r], slipped);
+    cal.log_likelihood[r] = f.log_likelihood;
+    if (usable(f) && (best < 0 || f.log_likelihood > kept.log_likelihood)) best = static_cast<int>(r), kept = f;
   }
-  for (double s : slip) cal.slipped += s > cal.threshold;
-  cal.fit_a = a;
-  cal.fit_b = b;
-  // A usable fit: slipping more likely with tilt, its midpoint above zero (a midpoint past
-  // the probed range is an extrapolation, but the shallow slope it comes with is measured).
-  cal.calibrated = b > 0.0 && -a / b > 0.0;
+  cal.calibrated = best >= 0;
   if (cal.calibrated) {
-    cal.slip_tilt = -a / b;
-    cal.slip_width = 1.0 / b;
+    cal.fit_a = kept.a;
+    cal.fit_b = kept.b;
+    cal.slip_reach = Calibration::reaches[static_cast<std::size_t>(best)];
+    cal.slip_tilt = -kept.a / kept.b;
+    cal.slip_width = 1.0 / kept.b;
+    ex.slip_reach = cal.slip_reach;
     ex.slip_tilt = cal.slip_tilt;
     ex.slip_width = cal.slip_width;
   }
+  // The rule's risk at each probe (uncalibrated: the default reach, one of the candidates).
+  const auto at =
+      static_cast<std::size_t>(std::find(Calibration::reaches.begin(), Calibration::reaches.end(), ex.slip_reach) -
+                               Calibration::reaches.begin());
+  if (at == Calibration::reaches.size()) throw std::logic_error("calibrate: the default slip reach is not a candidate");
   std::vector<double> risk;
-  for (double t : tilt) risk.push_back(1.0 / (1.0 + std::exp(-(t - ex.slip_tilt) / ex.slip_width)));
+  for (double v : slope[at]) risk.push_back(foothold_expert::slip_risk(v, ex));
   cal.rank_correlation = spearman(risk, slip);
+  cal.auc = roc_auc(risk, slipped);
+  const LogisticFit by_tilt = fit_logistic(tilt, slipped);
+  cal.tilt_fit_a = by_tilt.a;
+  cal.tilt_fit_b = by_tilt.b;
+  std::vector<double> tilt_risk;
+  for (double t : tilt) tilt_risk.push_back(1.0 / (1.0 + std::exp(-(by_tilt.a + by_tilt.b * t))));
+  cal.tilt_rank_correlation = spearman(tilt_risk, slip);
+  cal.tilt_auc = roc_auc(tilt_risk, slipped);
   cal.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return cal;
 }
@@ -587,9 +640,11 @@ int main(int argc, char** argv) {
   const Calibration cal = calibrate(expert, o.seed, o.quick ? 40 : 300);
   std::cout << (cal.calibrated ? "" : "(calibration unusable: default slip constants) ") << "slip probe: " << cal.probes
             << " training footholds, " << cal.slipped << " slipped > " << cal.threshold * 1000
-            << " mm; P(slip) = logistic(" << cal.fit_a << " + " << cal.fit_b << " tan(tilt)); slip_tilt "
-            << expert.slip_tilt << ", width " << expert.slip_width << ", rank correlation " << cal.rank_correlation
-            << " (" << cal.seconds << " s)\n";
+            << " mm; P(slip) = logistic(" << cal.fit_a << " + " << cal.fit_b << " slope over "
+            << expert.slip_reach * 1000 << " mm); slip_tilt " << expert.slip_tilt << ", width " << expert.slip_width
+            << ", rank correlation " << cal.rank_correlation << ", AUC " << cal.auc
+            << " (the contact's tilt alone: " << cal.tilt_rank_correlation << ", AUC " << cal.tilt_auc << "; "
+            << cal.seconds << " s)\n";
   const std::uint64_t expert_hash = expert.hash();
 
   // 2. Walks over training courses until enough demonstrations; then held-out courses.
@@ -788,9 +843,15 @@ int main(int argc, char** argv) {
        << ", \"threshold_m\": " << cal.threshold << ", \"friction\": " << foot_slip_probe::Settings{}.friction
        << ", \"load_n\": " << foot_slip_probe::Settings{}.load
        << ", \"side_fraction\": " << foot_slip_probe::Settings{}.side_fraction
-       << ", \"rank_correlation\": " << cal.rank_correlation
+       << ", \"rank_correlation\": " << cal.rank_correlation << ", \"auc\": " << cal.auc
        << ", \"calibrated\": " << (cal.calibrated ? "true" : "false") << ", \"fit_a\": " << cal.fit_a
-       << ", \"fit_b\": " << cal.fit_b
+       << ", \"fit_b\": " << cal.fit_b << ", \"predictor\": \"slide slope: sphere descent within the reach / reach\""
+       << ", \"reach_m\": " << expert.slip_reach << ", \"reaches_m\": [";
+  for (std::size_t r = 0; r < Calibration::reaches.size(); ++r) json << (r ? ", " : "") << Calibration::reaches[r];
+  json << "], \"log_likelihood_per_reach\": [";
+  for (std::size_t r = 0; r < Calibration::reaches.size(); ++r) json << (r ? ", " : "") << cal.log_likelihood[r];
+  json << "], \"contact_tilt_only\": {\"fit_a\": " << cal.tilt_fit_a << ", \"fit_b\": " << cal.tilt_fit_b
+       << ", \"rank_correlation\": " << cal.tilt_rank_correlation << ", \"auc\": " << cal.tilt_auc << "}"
        << ", \"tilt_bins\": 16, \"side_load\": \"downhill\", \"seconds\": " << cal.seconds << "}, \"parameters\": {";
   {
     const auto named = expert.named();
@@ -1077,6 +1138,8 @@ int main(int argc, char** argv) {
     std::ofstream model(o.out / "foothold_model.txt");
     motif::save_foothold_model(model, scales, lib, weights["templates_features"]["front"],
                                weights["templates_features"]["hind"]);
+    std::ofstream frozen(o.out / "foothold_expert.txt");  // the calibrated expert, for the walks
+    expert.save(frozen);
     for (const Model& m : models) {
       std::ofstream each(o.out / ("foothold_model_" + m.name + ".txt"));
       motif::save_foothold_model(each, scales, lib, weights[m.name]["front"], weights[m.name]["hind"]);
@@ -1158,20 +1221,7 @@ int main(int argc, char** argv) {
                            .dot(row.tail(layout.size() - motif::FootholdLayout::terrain));
       }
       // The expert's terrain terms alone (slip, pockets, edges): what a map can show without a pose.
-      const Eigen::Vector3d f(points[i].x(), points[i].y(), h[i]);
-      const double tilt = foothold_expert::contact_tilt(map, points[i]);
-      double u = -expert.slip_weight / (1.0 + std::exp(-(tilt - expert.slip_tilt) / expert.slip_width));
-      const auto rim = foothold_expert::rim(map, f);
-      int high = 0;
-      double mean = 0.0;
-      for (double v : rim) high += v > expert.pocket_depth, mean += v / 16.0;
-      const double frac = high / 16.0;
-      if (frac > expert.pocket_fraction)
-        u -= expert.pocket_weight * (frac - expert.pocket_fraction) / (1.0 - expert.pocket_fraction);
-      if (mean >= expert.mild_lo && mean <= expert.mild_hi && frac <= expert.pocket_fraction) u += expert.mild_bonus;
-      const double e = foothold_expert::edge_distance(map, f, expert);
-      if (std::isfinite(e)) u -= expert.edge_weight * std::exp(-e / expert.edge_scale);
-      ex[i] = u;
+      ex[i] = foothold_expert::terrain_utility(map, points[i], expert);
     }
     write_array(json, h);
     json << ", \"expert\": ";

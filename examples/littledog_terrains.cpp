@@ -483,7 +483,11 @@ int main(int argc, char** argv) {
   if (o.tune_swing) return tune_swing(o, models.at("templates_features"));
   const std::map<std::string, double> swing = load_swing_durations(o.swing_file);
   const auto swing_of = [&](const std::string& n) { return swing.count(n) ? swing.at(n) : default_swing; };
-  const foothold_expert::Parameters expert_params;
+  // The expert as frozen by its calibration (motif_foothold_learning's foothold_expert.txt).
+  const std::filesystem::path expert_file = o.models / "foothold_expert.txt";
+  std::ifstream expert_in(expert_file);
+  if (!expert_in) usage("cannot read the expert " + expert_file.string() + " (motif_foothold_learning writes it)");
+  const foothold_expert::Parameters expert_params = foothold_expert::Parameters::load(expert_in);
   const foothold_expert::Scorer expert(expert_params);
   const motif::LinearFootholdScorer hand = motif::LinearFootholdScorer::hand_tuned();
   const auto t_start = std::chrono::steady_clock::now();
@@ -586,6 +590,8 @@ int main(int argc, char** argv) {
        << ", \"fine_pose_yaw_weight\": " << planner.fine_pose.yaw_weight << ", \"max_tilt_rad\": " << walk.max_tilt
        << ", \"stall_s\": " << walk.stall_seconds << ", \"friction_range\": [0.7, 0.9]"
        << ", \"start_offset_m\": {\"x\": [0.21, 0.23], \"y\": [-0.02, 0.02]}},\n";
+  json << "  \"expert\": {\"file\": \"" << expert_file.string() << "\", \"hash\": \"" << std::hex
+       << expert_params.hash() << std::dec << "\"},\n";
   json << "  \"swing_durations\": {\"file\": \"" << o.swing_file.string() << "\", \"flat_s\": " << default_swing
        << ", \"table_5_2_s\": " << swing_of("rocks") << "},\n";
   json << "  \"flat_baseline\": ";

@@ -9,8 +9,8 @@
 // CLASS as Table 5.3 names it (rocks, sloped_rocks, gap, ...; default rocks); S below
 // 1,000,000 is a training terrain, from it a held-out one. Writes DIR/plan.json;
 // examples/plot_quadruped_plan.py DIR draws the top view and the stage timings. The learned
-// scorer reads the model motif_foothold_learning writes (DIR/foothold_model.txt; --model).
-// Not yet (issue 13): ARA* footsteps, the swing CHOMP and the fine IK.
+// scorer reads the model motif_foothold_learning writes (DIR/foothold_model.txt; --model);
+// the expert scorer its calibrated expert (DIR/foothold_expert.txt; --model, else the defaults).
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -349,7 +349,13 @@ int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   std::filesystem::create_directories(o.out);
   if (o.scorer == "expert") {
-    const foothold_expert::Parameters p;  // defaults (the foothold experiment calibrates the slip constants)
+    // --model: the calibrated expert (motif_foothold_learning's foothold_expert.txt); else the defaults.
+    foothold_expert::Parameters p;
+    if (!o.model.empty()) {
+      std::ifstream in(o.model);
+      if (!in) usage("cannot read the expert " + o.model);
+      p = foothold_expert::Parameters::load(in);
+    }
     return run(o, foothold_expert::Scorer(p), "{\"name\": \"expert\", \"hash\": " + std::to_string(p.hash()) + "}");
   }
   if (o.scorer == "learned") {

@@ -17,7 +17,9 @@ foreach(path library,sizes library,h demonstrations,training demonstrations,trai
         expert,linear_fit_r2 expert,probe,rank_correlation expert,probe,auc expert,probe,reach_m
         expert,probe,log_likelihood_per_reach expert,probe,contact_tilt_only,auc expert,parameters,slip_tilt table_5_1,templates_features,front
         table_5_1,templates_only,hind kept_templates,small,patches reward_maps
-        held_out_comparisons,templates_features-features_only,top1_ci95)
+        held_out_comparisons,templates_features-features_only,top1_ci95
+        heldout_ranking,features_only,top1 heldout_ranking,templates_only,pair_accuracy
+        heldout_ranking,templates_features,expert_regret)
   string(REPLACE "," ";" keys "${path}")
   string(JSON value ERROR_VARIABLE err GET "${json}" ${keys})
   if(err)

@@ -996,6 +996,7 @@ int main(int argc, char** argv) {
   };
   motif::Xoshiro256 boot_rng = motif::rollout_stream(o.seed, 93, 0);
   std::vector<Outcomes> model_outcomes;
+  std::vector<std::pair<Summary, Interval>> model_pooled;  // for the JSON's heldout_ranking
   for (std::size_t mi = 0; mi < models.size(); ++mi) {
     const Model& m = models[mi];
     json << "    \"" << m.name << "\": {";
@@ -1045,6 +1046,7 @@ int main(int argc, char** argv) {
     model_outcomes.push_back(out);
     const Summary pooled = summarise(out, {});
     const Interval ci = resample_courses(out, nullptr, test_names.size(), boot_rng);
+    model_pooled.emplace_back(pooled, ci);
     std::cout << m.name << " held-out (both pairs, " << pooled.demonstrations << " demonstrations on "
               << test_names.size() << " courses): top-1 " << pooled.top1 << " [" << ci.top1_low << ", " << ci.top1_high
               << "], against the noise-free expert " << pooled.top1_noise_free << " (the noisy expert itself "
@@ -1118,7 +1120,16 @@ int main(int argc, char** argv) {
     if (curve_orders.size() > 1) write_curve_orders(json, mi, sizes);
     json << "}}" << (mi + 1 < models.size() ? "," : "") << "\n";
   }
-  json << "  },\n  \"held_out_comparisons\": {\"interval\": \"paired course bootstrap, 2000 resamples\"";
+  // The held-out ranking quality per model in one place, as issue 12 names it (the same
+  // numbers as models.<name>.held_out).
+  json << "  },\n  \"heldout_ranking\": {";
+  for (std::size_t mi = 0; mi < models.size(); ++mi) {
+    const auto& [h, ci] = model_pooled[mi];
+    json << (mi ? ", " : "") << "\"" << models[mi].name << "\": {\"top1\": " << h.top1 << ", \"top1_ci95\": ["
+         << ci.top1_low << ", " << ci.top1_high << "], \"pair_accuracy\": " << h.pair_accuracy
+         << ", \"expert_regret\": " << h.regret << "}";
+  }
+  json << "},\n  \"held_out_comparisons\": {\"interval\": \"paired course bootstrap, 2000 resamples\"";
   for (const auto& [a, b] : std::vector<std::pair<std::size_t, std::size_t>>{{2, 0}, {1, 0}, {2, 1}}) {
     const Difference diff = paired_course_bootstrap(model_outcomes[a], model_outcomes[b], test_names.size(), boot_rng);
     std::cout << models[a].name << " - " << models[b].name << ": top-1 " << diff.top1 << " [" << diff.ci.top1_low

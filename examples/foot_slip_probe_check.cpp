@@ -110,5 +110,18 @@ int main() {
   rejects(full.str() + "slip_sideways 1\n", "load rejects an unknown name");
   rejects(full.str().substr(full.str().find('\n') + 1), "load rejects a missing name");
   rejects("slip_reach nan\n", "load rejects a non-finite value");
+  auto throws = [&](auto&& f, const char* what) {
+    bool threw = false;
+    try {
+      (void)f();
+    } catch (const std::invalid_argument&) {
+      threw = true;
+    }
+    check(threw, what, 0.0);
+  };
+  throws([&] { return foothold_expert::slide_slope(plane(0.3), o, 0.0); }, "slide_slope rejects a zero reach");
+  foothold_expert::Parameters flat_width;
+  flat_width.slip_width = 0.0;
+  throws([&] { return foothold_expert::slip_risk(0.3, flat_width); }, "slip_risk rejects a zero width");
   return failures ? 1 : 0;
 }

@@ -161,6 +161,8 @@ inline double contact_tilt(const motif::HeightMap& map, const Eigen::Vector2d& f
 /// descent / reach is the slope it can slide down: on a plane, the plane's slope; on top of an
 /// edge, where the contact's own tilt is zero, the drop beside it.
 inline double sphere_descent(const motif::HeightMap& map, const Eigen::Vector2d& f, double reach) {
+  if (!(reach >= map.resolution()))
+    throw std::invalid_argument("foothold_expert::sphere_descent: reach must be at least the map's resolution");
   const double res = map.resolution(), r = motif::LittleDog::foot_radius;
   const int m = static_cast<int>(std::floor(reach / res + 1e-9)), k = static_cast<int>(std::ceil(r / res));
   const int n = m + k, w = 2 * n + 1;
@@ -249,6 +251,7 @@ struct Judgement {
 
 /// The slip risk of a foot whose slide slope is `slope`.
 inline double slip_risk(double slope, const Parameters& p) {
+  if (!(p.slip_width > 0.0)) throw std::invalid_argument("foothold_expert::slip_risk: slip_width must be positive");
   return 1.0 / (1.0 + std::exp(-(slope - p.slip_tilt) / p.slip_width));
 }
 

@@ -21,6 +21,7 @@
 // Its choice is noisy (Gumbel noise on the utility: an imperfect demonstrator).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -171,24 +172,34 @@ inline double sphere_descent(const motif::HeightMap& map, const Eigen::Vector2d&
   for (int i = -n; i <= n; ++i)
     for (int j = -n; j <= n; ++j)
       h[static_cast<std::size_t>((i + n) * w + j + n)] = map.height(f + res * Eigen::Vector2d(i, j));
-  std::vector<std::pair<int, int>> disc;  // the sphere's footprint, with its profile
-  std::vector<double> lift;
+  // The sphere's footprint with its profile, highest lift first, so that a resting height's
+  // max can stop once no node left can beat it (exact: the same max, fewer nodes).
+  struct Node {
+    int di, dj;
+    double lift;
+  };
+  std::vector<Node> disc;
   for (int i = -k; i <= k; ++i)
     for (int j = -k; j <= k; ++j) {
       const double d2 = res * res * (i * i + j * j);
-      if (d2 <= r * r) disc.emplace_back(i, j), lift.push_back(std::sqrt(r * r - d2));
+      if (d2 <= r * r) disc.push_back({i, j, std::sqrt(r * r - d2)});
     }
-  auto rest = [&](int a, int b) {
+  std::stable_sort(disc.begin(), disc.end(), [](const Node& x, const Node& y) { return x.lift > y.lift; });
+  const double highest = *std::max_element(h.begin(), h.end());
+  // The resting height at offset (a, b), or any value >= `stop` once it is known to reach it.
+  auto rest = [&](int a, int b, double stop) {
     double top = -std::numeric_limits<double>::infinity();
-    for (std::size_t q = 0; q < disc.size(); ++q)
-      top = std::max(top, h[static_cast<std::size_t>((a + disc[q].first + n) * w + b + disc[q].second + n)] + lift[q]);
+    for (const Node& q : disc) {
+      if (q.lift + highest <= top || top >= stop) break;
+      top = std::max(top, h[static_cast<std::size_t>((a + q.di + n) * w + b + q.dj + n)] + q.lift);
+    }
     return top;
   };
-  const double z0 = rest(0, 0);
+  const double z0 = rest(0, 0, std::numeric_limits<double>::infinity());
   double low = z0;
   for (int a = -m; a <= m; ++a)
     for (int b = -m; b <= m; ++b)
-      if (a * a + b * b <= m * m) low = std::min(low, rest(a, b));
+      if (a * a + b * b <= m * m) low = std::min(low, rest(a, b, low));
   return z0 - low;
 }
 

@@ -151,11 +151,6 @@ inline Eigen::Vector2d contact_normal_slope(const motif::HeightMap& map, const E
   return motif::foot_contact_slope(map, f, motif::LittleDog::foot_radius);
 }
 
-/// Tangent of the contact's tilt (contact_normal_slope's length).
-inline double contact_tilt(const motif::HeightMap& map, const Eigen::Vector2d& f) {
-  return contact_normal_slope(map, f).norm();
-}
-
 /// How far the foot sphere, resting on the map at `f`, can sink by sliding at most `reach`
 /// sideways: its centre's resting height at f minus the lowest within the disc of radius
 /// `reach` (on the map's grid). A loaded foot slides while the terrain lets it sink, so
@@ -173,18 +168,24 @@ inline double sphere_descent(const motif::HeightMap& map, const Eigen::Vector2d&
     for (int j = -n; j <= n; ++j)
       h[static_cast<std::size_t>((i + n) * w + j + n)] = map.height(f + res * Eigen::Vector2d(i, j));
   // The sphere's footprint with its profile, highest lift first, so that a resting height's
-  // max can stop once no node left can beat it (exact: the same max, fewer nodes).
+  // max can stop once no node left can beat it (exact: the same max, fewer nodes). It depends
+  // on the resolution only, so each thread keeps the last one.
   struct Node {
     int di, dj;
     double lift;
   };
-  std::vector<Node> disc;
-  for (int i = -k; i <= k; ++i)
-    for (int j = -k; j <= k; ++j) {
-      const double d2 = res * res * (i * i + j * j);
-      if (d2 <= r * r) disc.push_back({i, j, std::sqrt(r * r - d2)});
-    }
-  std::stable_sort(disc.begin(), disc.end(), [](const Node& x, const Node& y) { return x.lift > y.lift; });
+  thread_local double disc_res = 0.0;
+  thread_local std::vector<Node> disc;
+  if (disc_res != res) {
+    disc.clear();
+    for (int i = -k; i <= k; ++i)
+      for (int j = -k; j <= k; ++j) {
+        const double d2 = res * res * (i * i + j * j);
+        if (d2 <= r * r) disc.push_back({i, j, std::sqrt(r * r - d2)});
+      }
+    std::stable_sort(disc.begin(), disc.end(), [](const Node& x, const Node& y) { return x.lift > y.lift; });
+    disc_res = res;
+  }
   const double highest = *std::max_element(h.begin(), h.end());
   // The resting height at offset (a, b), or any value >= `stop` once it is known to reach it.
   auto rest = [&](int a, int b, double stop) {
@@ -257,7 +258,6 @@ inline double segment_clearance(const motif::HeightMap& map, const Eigen::Vector
 
 struct Judgement {
   double utility = 0.0;
-  double slip_risk = 0.0, slope = 0.0;  // the slide slope and its risk
 };
 
 /// The slip risk of a foot whose slide slope is `slope`.
@@ -267,11 +267,9 @@ inline double slip_risk(double slope, const Parameters& p) {
 }
 
 /// The terrain terms (slip down the slide slope, pockets and mild concavity, drop-off edges)
-/// at foothold f; `j` gets the slope and slip risk.
-inline double terrain_terms(const motif::HeightMap& map, const Eigen::Vector3d& f, const Parameters& p, Judgement& j) {
-  j.slope = slide_slope(map, f.head<2>(), p.slip_reach);
-  j.slip_risk = slip_risk(j.slope, p);
-  double u = -p.slip_weight * j.slip_risk;
+/// at foothold f.
+inline double terrain_terms(const motif::HeightMap& map, const Eigen::Vector3d& f, const Parameters& p) {
+  double u = -p.slip_weight * slip_risk(slide_slope(map, f.head<2>(), p.slip_reach), p);
   const auto r = rim(map, f);
   int high = 0;
   double mean = 0.0;
@@ -292,7 +290,7 @@ inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map,
                        motif::Leg swing, const Eigen::Vector3d& f, const motif::BodyPose& pose, double heading,
                        const Parameters& p) {
   Judgement j;
-  double u = terrain_terms(map, f, p, j);
+  double u = terrain_terms(map, f, p);
   // Shin and knee of the swinging leg at the pose.
   const auto i = static_cast<Index>(swing);
   motif::ChainData<3> d;
@@ -323,8 +321,7 @@ inline Judgement judge(const motif::LittleDog& dog, const motif::HeightMap& map,
 /// The expert's terrain terms alone (slip, pockets, drop-off edges) at xy: its reward map.
 inline double terrain_utility(const motif::HeightMap& map, const Eigen::Vector2d& xy, const Parameters& p) {
   if (!map.contains(xy)) return -std::numeric_limits<double>::infinity();
-  Judgement j;
-  return terrain_terms(map, Eigen::Vector3d(xy.x(), xy.y(), map.height(xy)), p, j);
+  return terrain_terms(map, Eigen::Vector3d(xy.x(), xy.y(), map.height(xy)), p);
 }
 
 /// The expert as the planner's foothold scorer (motif::FootholdScorer), without its noise:

@@ -175,6 +175,33 @@ void NormalDrawsStd(benchmark::State& state) {
       benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// One sampling and one whitening solve of a 7 x 100 noise matrix (the STOMP iteration's
+// 2 K solves): with a compile-time row count the solves carry their last columns in
+// registers; `General` is the same solve on a dynamic-row matrix, which runs the general
+// loop (the one fixed rows ran too before 2026-12-24; its column operations are dynamic as
+// well, so this pair bounds the gain from above), with the same bits.
+template <class Noise>
+void BandedSolvesImpl(benchmark::State& state) {
+  const auto p = bench_problem<7>(7, 100);
+  const auto cc = p.control_cost();
+  motif::Xoshiro256 gen(5);
+  Noise eps(7, 100);
+  for (Index i = 0; i < eps.size(); ++i) eps.data()[i] = motif::standard_normal(gen);
+  const Noise start = eps;
+  for (auto _ : state) {
+    eps = start;
+    cc.cholesky().solve_upper_in_place(eps);
+    cc.cholesky().solve_lower_in_place(eps);
+    benchmark::DoNotOptimize(eps.data());
+  }
+}
+void BandedSolvesCarried(benchmark::State& state) {
+  BandedSolvesImpl<Eigen::Matrix<double, 7, Eigen::Dynamic>>(state);
+}
+void BandedSolvesGeneral(benchmark::State& state) {
+  BandedSolvesImpl<Eigen::MatrixXd>(state);
+}
+
 }  // namespace
 
 #define MOTIF_STOMP_ARGS ArgNames({"dof", "N", "K"})->ArgsProduct({{2, 7}, {100}, {5, 20, 50}})
@@ -194,6 +221,8 @@ BENCHMARK(StompMazeSolve)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)
     ->UseRealTime();
+BENCHMARK(BandedSolvesCarried)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BandedSolvesGeneral)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDraws)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDrawsStd)->Unit(benchmark::kMicrosecond);
 // The fixture a user times their own cost with (bench/cost_fixture.hpp), here on the seed's

@@ -45,6 +45,38 @@ TEST(BandedCholesky, MatchesDenseFactorAndSolves) {
   }
 }
 
+// Fixed-row right-hand sides take the register-carried solves (bandwidths 1-3), dynamic
+// ones the general loop: the two must agree bit for bit, or STOMP's results would depend
+// on whether Dof is known at compile time.
+template <int Rows>
+void expect_carried_solves_match_general(motif::Xoshiro256& g) {
+  for (Index p : {1, 2, 3, 5}) {
+    const Index n = 40;
+    Eigen::MatrixXd dense;
+    const motif::BandedCholesky chol(random_band(n, p, g, dense));
+    Eigen::Matrix<double, Rows, Eigen::Dynamic> fixed(Rows, n);
+    for (Index i = 0; i < fixed.size(); ++i) fixed.data()[i] = g.uniform() - 0.5;
+    const Eigen::MatrixXd b = fixed;
+    auto lower = fixed, upper = fixed, both = fixed;
+    Eigen::MatrixXd lower_d = b, upper_d = b, both_d = b;
+    chol.solve_lower_in_place(lower), chol.solve_lower_in_place(lower_d);
+    chol.solve_upper_in_place(upper), chol.solve_upper_in_place(upper_d);
+    chol.solve_in_place(both), chol.solve_in_place(both_d);
+    EXPECT_EQ(Eigen::MatrixXd(lower), lower_d) << "p " << p << ", rows " << Rows;
+    EXPECT_EQ(Eigen::MatrixXd(upper), upper_d) << "p " << p << ", rows " << Rows;
+    EXPECT_EQ(Eigen::MatrixXd(both), both_d) << "p " << p << ", rows " << Rows;
+    EXPECT_GT((Eigen::MatrixXd(lower) - b).norm(), 0.0);  // the solve did something
+  }
+}
+
+TEST(BandedCholesky, CarriedSolvesMatchTheGeneralLoopBitForBit) {
+  motif::Xoshiro256 g(17);
+  expect_carried_solves_match_general<1>(g);
+  expect_carried_solves_match_general<2>(g);
+  expect_carried_solves_match_general<7>(g);
+  expect_carried_solves_match_general<16>(g);
+}
+
 TEST(BandedCholesky, RejectsIndefinite) {
   Eigen::MatrixXd band(2, 3);
   band << 1, 1, 1, 0, 2, 0;  // R(1,0) = 2 > sqrt(R00 R11)

@@ -94,6 +94,7 @@ class BandedCholesky {
   /// X <- L^{-1} X, on columns (each row of X is a right-hand side).
   template <class Derived>
   void solve_lower_in_place(Eigen::MatrixBase<Derived>& x) const noexcept {
+    if (try_solve_carried<false>(x)) return;
     const Index p = bandwidth();
     for (Index i = 0; i < size(); ++i) {
       x.col(i) *= inv_diag_(i);
@@ -104,6 +105,7 @@ class BandedCholesky {
   /// X <- L^{-T} X, on columns.
   template <class Derived>
   void solve_upper_in_place(Eigen::MatrixBase<Derived>& x) const noexcept {
+    if (try_solve_carried<true>(x)) return;
     const Index p = bandwidth();
     const Index n = size();
     for (Index i = n - 1; i >= 0; --i) {
@@ -120,6 +122,52 @@ class BandedCholesky {
   }
 
  private:
+  // The solves below for X with a compile-time row count (a column is then a fixed vector)
+  // and bandwidth 1-3; false where the general loop must run.
+  template <bool Upper, class Derived>
+  bool try_solve_carried(Eigen::MatrixBase<Derived>& x) const noexcept {
+    constexpr int rows = Derived::RowsAtCompileTime;
+    if constexpr (rows == Eigen::Dynamic || rows > 16) {
+      return false;
+    } else {
+      const Index p = bandwidth();
+      if (p == 1) solve_carried<1, Upper>(x);
+      if (p == 2) solve_carried<2, Upper>(x);
+      if (p == 3) solve_carried<3, Upper>(x);
+      return p >= 1 && p <= 3;
+    }
+  }
+
+  // The solves with the last P solved columns carried in registers: each step then waits on
+  // a multiply and a subtract, not on a store and a reload of the column it just wrote
+  // (1.5x on 7 x 100, docs/performance.md). Every entry is computed by the same operations
+  // in the same order as the general loop above, so the bits are the same (tested); the
+  // first steps subtract 0 * 0 for the columns before the first, which changes no value.
+  // Plain arrays with compile-time bounds, not Eigen vectors: the compiler then keeps them
+  // in registers in every translation unit (an out-of-line copy of a 7-vector was measured).
+  template <int P, bool Upper, class Derived>
+  void solve_carried(Eigen::MatrixBase<Derived>& x) const noexcept {
+    constexpr int rows = Derived::RowsAtCompileTime;
+    const Index n = size();
+    const double* scaled = (Upper ? upper_scaled_ : lower_scaled_).data();  // (p + 1) x n
+    const Index stride = bandwidth() + 1;
+    double last[P][rows] = {};  // last[k - 1]: the column solved k steps ago
+    for (Index step = 0; step < n; ++step) {
+      const Index i = Upper ? n - 1 - step : step;
+      const double* band = scaled + i * stride;  // band[k]: the entry that multiplies last[k - 1]
+      double c[rows];
+      for (int r = 0; r < rows; ++r) c[r] = x(r, i) * inv_diag_(i);
+      for (int j = 1; j <= P; ++j) {
+        const int k = Upper ? P + 1 - j : j;  // upper: farthest first, lower: nearest first
+        const double a = step >= k ? band[k] : 0.0;
+        for (int r = 0; r < rows; ++r) c[r] -= a * last[k - 1][r];
+      }
+      for (int k = P - 1; k > 0; --k)
+        for (int r = 0; r < rows; ++r) last[k][r] = last[k - 1][r];
+      for (int r = 0; r < rows; ++r) last[0][r] = c[r], x(r, i) = c[r];
+    }
+  }
+
   Eigen::MatrixXd l_;                            // l_(k, i) = L(i, i - k)
   Eigen::VectorXd inv_diag_;                     // 1 / L(i, i)
   Eigen::MatrixXd lower_scaled_, upper_scaled_;  // L(i, i-k) / L(i, i) and L(i+k, i) / L(i, i)

@@ -176,10 +176,9 @@ void NormalDrawsStd(benchmark::State& state) {
 }
 
 // One sampling and one whitening solve of a 7 x 100 noise matrix (the STOMP iteration's
-// 2 K solves): with a compile-time row count the solves carry their last columns in
-// registers; `General` is the same solve on a dynamic-row matrix, which runs the general
-// loop (the one fixed rows ran too before 2026-12-24; its column operations are dynamic as
-// well, so this pair bounds the gain from above), with the same bits.
+// 2 K solves), on a fixed-row and on a dynamic-row matrix. Both take the register-carried
+// solves since 2026-12-24 (the general loop before: 1.8 us for the dynamic one against
+// 0.58 us carried; docs/performance.md), with the same bits.
 template <class Noise>
 void BandedSolvesImpl(benchmark::State& state) {
   const auto p = bench_problem<7>(7, 100);
@@ -195,10 +194,10 @@ void BandedSolvesImpl(benchmark::State& state) {
     benchmark::DoNotOptimize(eps.data());
   }
 }
-void BandedSolvesCarried(benchmark::State& state) {
+void BandedSolvesFixedRows(benchmark::State& state) {
   BandedSolvesImpl<Eigen::Matrix<double, 7, Eigen::Dynamic>>(state);
 }
-void BandedSolvesGeneral(benchmark::State& state) {
+void BandedSolvesDynamicRows(benchmark::State& state) {
   BandedSolvesImpl<Eigen::MatrixXd>(state);
 }
 
@@ -221,8 +220,8 @@ BENCHMARK(StompMazeSolve)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)
     ->UseRealTime();
-BENCHMARK(BandedSolvesCarried)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BandedSolvesGeneral)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BandedSolvesFixedRows)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BandedSolvesDynamicRows)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDraws)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDrawsStd)->Unit(benchmark::kMicrosecond);
 // The fixture a user times their own cost with (bench/cost_fixture.hpp), here on the seed's

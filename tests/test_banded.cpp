@@ -45,36 +45,56 @@ TEST(BandedCholesky, MatchesDenseFactorAndSolves) {
   }
 }
 
-// Fixed-row right-hand sides take the register-carried solves (bandwidths 1-3), dynamic
-// ones the general loop: the two must agree bit for bit, or STOMP's results would depend
-// on whether Dof is known at compile time.
-template <int Rows>
-void expect_carried_solves_match_general(motif::Xoshiro256& g) {
+// The recurrences as the general loop writes them, from the public factor: the carried
+// solves (fixed rows up to 16, dynamic rows 1-8, bandwidths 1-3) must give the same bits, or
+// STOMP's results would depend on how Dof is declared.
+Eigen::MatrixXd reference_solve(const motif::BandedCholesky& chol, Eigen::MatrixXd x, bool upper) {
+  const Index n = chol.size(), p = chol.bandwidth();
+  Eigen::VectorXd inv(n);
+  for (Index i = 0; i < n; ++i) inv(i) = 1.0 / chol.at(i, i);
+  if (!upper) {
+    for (Index i = 0; i < n; ++i) {
+      x.col(i) *= inv(i);
+      for (Index k = 1; k <= std::min(p, i); ++k) x.col(i) -= (chol.at(i, i - k) * inv(i)) * x.col(i - k);
+    }
+  } else {
+    for (Index i = n - 1; i >= 0; --i) {
+      x.col(i) *= inv(i);
+      for (Index k = std::min(p, n - 1 - i); k >= 1; --k) x.col(i) -= (chol.at(i + k, i) * inv(i)) * x.col(i + k);
+    }
+  }
+  return x;
+}
+
+template <class Rhs>
+void expect_solves_match_reference(motif::Xoshiro256& g, Index rows) {
   for (Index p : {1, 2, 3, 5}) {
     const Index n = 40;
     Eigen::MatrixXd dense;
     const motif::BandedCholesky chol(random_band(n, p, g, dense));
-    Eigen::Matrix<double, Rows, Eigen::Dynamic> fixed(Rows, n);
-    for (Index i = 0; i < fixed.size(); ++i) fixed.data()[i] = g.uniform() - 0.5;
-    const Eigen::MatrixXd b = fixed;
-    auto lower = fixed, upper = fixed, both = fixed;
-    Eigen::MatrixXd lower_d = b, upper_d = b, both_d = b;
-    chol.solve_lower_in_place(lower), chol.solve_lower_in_place(lower_d);
-    chol.solve_upper_in_place(upper), chol.solve_upper_in_place(upper_d);
-    chol.solve_in_place(both), chol.solve_in_place(both_d);
-    EXPECT_EQ(Eigen::MatrixXd(lower), lower_d) << "p " << p << ", rows " << Rows;
-    EXPECT_EQ(Eigen::MatrixXd(upper), upper_d) << "p " << p << ", rows " << Rows;
-    EXPECT_EQ(Eigen::MatrixXd(both), both_d) << "p " << p << ", rows " << Rows;
-    EXPECT_GT((Eigen::MatrixXd(lower) - b).norm(), 0.0);  // the solve did something
+    Rhs b(rows, n);
+    for (Index i = 0; i < b.size(); ++i) b.data()[i] = g.uniform() - 0.5;
+    const Eigen::MatrixXd lower_ref = reference_solve(chol, b, false), upper_ref = reference_solve(chol, b, true);
+    const Eigen::MatrixXd both_ref = reference_solve(chol, lower_ref, true);
+    Rhs lower = b, upper = b, both = b;
+    chol.solve_lower_in_place(lower);
+    chol.solve_upper_in_place(upper);
+    chol.solve_in_place(both);
+    EXPECT_EQ(Eigen::MatrixXd(lower), lower_ref) << "p " << p << ", rows " << rows;
+    EXPECT_EQ(Eigen::MatrixXd(upper), upper_ref) << "p " << p << ", rows " << rows;
+    EXPECT_EQ(Eigen::MatrixXd(both), both_ref) << "p " << p << ", rows " << rows;
+    EXPECT_GT((lower_ref - Eigen::MatrixXd(b)).norm(), 0.0);  // the solve did something
   }
 }
 
-TEST(BandedCholesky, CarriedSolvesMatchTheGeneralLoopBitForBit) {
+TEST(BandedCholesky, EverySolvePathMatchesTheRecurrenceBitForBit) {
   motif::Xoshiro256 g(17);
-  expect_carried_solves_match_general<1>(g);
-  expect_carried_solves_match_general<2>(g);
-  expect_carried_solves_match_general<7>(g);
-  expect_carried_solves_match_general<16>(g);
+  expect_solves_match_reference<Eigen::Matrix<double, 1, Eigen::Dynamic>>(g, 1);
+  expect_solves_match_reference<Eigen::Matrix<double, 2, Eigen::Dynamic>>(g, 2);
+  expect_solves_match_reference<Eigen::Matrix<double, 7, Eigen::Dynamic>>(g, 7);
+  expect_solves_match_reference<Eigen::Matrix<double, 16, Eigen::Dynamic>>(g, 16);
+  expect_solves_match_reference<Eigen::Matrix<double, 17, Eigen::Dynamic>>(g, 17);  // general loop
+  for (Index rows : {1, 2, 7, 8, 9, 12}) expect_solves_match_reference<Eigen::MatrixXd>(g, rows);
 }
 
 TEST(BandedCholesky, RejectsIndefinite) {

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "motif/core/check.hpp"
 #include "motif/core/types.hpp"
@@ -122,49 +123,64 @@ class BandedCholesky {
   }
 
  private:
-  // The solves below for X with a compile-time row count (a column is then a fixed vector)
-  // and bandwidth 1-3; false where the general loop must run.
+  // The register-carried solves below where they apply: a compile-time row count up to 16,
+  // or a run-time one from 1 to 8 (Eigen::Dynamic Dof, e.g. a URDF robot), and bandwidth
+  // 1-3. False where the general loop must run.
   template <bool Upper, class Derived>
   bool try_solve_carried(Eigen::MatrixBase<Derived>& x) const noexcept {
     constexpr int rows = Derived::RowsAtCompileTime;
-    if constexpr (rows == Eigen::Dynamic || rows > 16) {
-      return false;
+    if constexpr (rows == Eigen::Dynamic) {
+      return try_rows<Upper>(x, std::integer_sequence<int, 1, 2, 3, 4, 5, 6, 7, 8>{});
+    } else if constexpr (rows <= 16) {
+      return try_bandwidths<rows, Upper>(x);
     } else {
-      const Index p = bandwidth();
-      if (p == 1) solve_carried<1, Upper>(x);
-      if (p == 2) solve_carried<2, Upper>(x);
-      if (p == 3) solve_carried<3, Upper>(x);
-      return p >= 1 && p <= 3;
+      return false;
     }
+  }
+
+  template <bool Upper, class Derived, int... Rows>
+  bool try_rows(Eigen::MatrixBase<Derived>& x, std::integer_sequence<int, Rows...>) const noexcept {
+    bool done = false;
+    ((done = done || (x.rows() == Rows && try_bandwidths<Rows, Upper>(x))), ...);
+    return done;
+  }
+
+  template <int Rows, bool Upper, class Derived>
+  bool try_bandwidths(Eigen::MatrixBase<Derived>& x) const noexcept {
+    const Index p = bandwidth();
+    if (p == 1) solve_carried<1, Rows, Upper>(x);
+    if (p == 2) solve_carried<2, Rows, Upper>(x);
+    if (p == 3) solve_carried<3, Rows, Upper>(x);
+    return p >= 1 && p <= 3;
   }
 
   // The solves with the last P solved columns carried in registers: each step then waits on
   // a multiply and a subtract, not on a store and a reload of the column it just wrote
-  // (1.5x on 7 x 100, docs/performance.md). Every entry is computed by the same operations
+  // (2.5x on 7 x 100, docs/performance.md). Every entry is computed by the same operations
   // in the same order as the general loop above, so the bits are the same (tested); the
   // first steps subtract 0 * 0 for the columns before the first, which changes no value.
-  // Plain arrays with compile-time bounds, not Eigen vectors: the compiler then keeps them
-  // in registers in every translation unit (an out-of-line copy of a 7-vector was measured).
-  template <int P, bool Upper, class Derived>
+  // Plain arrays with compile-time bounds (Rows = x.rows()), not Eigen vectors: the
+  // compiler then keeps them in registers in every translation unit (an out-of-line copy of
+  // a 7-vector was measured).
+  template <int P, int Rows, bool Upper, class Derived>
   void solve_carried(Eigen::MatrixBase<Derived>& x) const noexcept {
-    constexpr int rows = Derived::RowsAtCompileTime;
     const Index n = size();
     const double* scaled = (Upper ? upper_scaled_ : lower_scaled_).data();  // (p + 1) x n
     const Index stride = bandwidth() + 1;
-    double last[P][rows] = {};  // last[k - 1]: the column solved k steps ago
+    double last[P][Rows] = {};  // last[k - 1]: the column solved k steps ago
     for (Index step = 0; step < n; ++step) {
       const Index i = Upper ? n - 1 - step : step;
       const double* band = scaled + i * stride;  // band[k]: the entry that multiplies last[k - 1]
-      double c[rows];
-      for (int r = 0; r < rows; ++r) c[r] = x(r, i) * inv_diag_(i);
+      double c[Rows];
+      for (int r = 0; r < Rows; ++r) c[r] = x(r, i) * inv_diag_(i);
       for (int j = 1; j <= P; ++j) {
         const int k = Upper ? P + 1 - j : j;  // upper: farthest first, lower: nearest first
         const double a = step >= k ? band[k] : 0.0;
-        for (int r = 0; r < rows; ++r) c[r] -= a * last[k - 1][r];
+        for (int r = 0; r < Rows; ++r) c[r] -= a * last[k - 1][r];
       }
       for (int k = P - 1; k > 0; --k)
-        for (int r = 0; r < rows; ++r) last[k][r] = last[k - 1][r];
-      for (int r = 0; r < rows; ++r) last[0][r] = c[r], x(r, i) = c[r];
+        for (int r = 0; r < Rows; ++r) last[k][r] = last[k - 1][r];
+      for (int r = 0; r < Rows; ++r) last[0][r] = c[r], x(r, i) = c[r];
     }
   }
 

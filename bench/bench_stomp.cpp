@@ -152,27 +152,40 @@ void StompMazeSolve(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(stomp.solve(p.straight_line(), seed++, pool).cost);
 }
 
-void NormalDraws(benchmark::State& state) {
-  motif::Xoshiro256 gen(3);
-  double acc = 0;
+// 1,000 normals into a buffer, as the sampler uses them (a running sum would time the add
+// chain instead: 1.8 ns a draw for any generator this fast). fill(out) draws them.
+template <class Fill>
+void time_normal_draws(benchmark::State& state, Fill&& fill) {
+  std::vector<double> out(1000);
   for (auto _ : state) {
-    for (int i = 0; i < 1000; ++i) acc += motif::standard_normal(gen);
+    fill(out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
   }
-  benchmark::DoNotOptimize(acc);
   state.counters["draws_per_s"] =
       benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void NormalDraws(benchmark::State& state) {
+  motif::Xoshiro256 gen(3);
+  time_normal_draws(state, [&](std::vector<double>& out) {
+    for (double& x : out) x = motif::standard_normal(gen);
+  });
+}
+
+// Two normals from each 64-bit word (what sample_smooth_noise draws).
+void NormalDrawsPaired(benchmark::State& state) {
+  motif::Xoshiro256 gen(3);
+  time_normal_draws(state,
+                    [&](std::vector<double>& out) { motif::fill_standard_normals(gen, out.data(), out.size()); });
 }
 
 void NormalDrawsStd(benchmark::State& state) {
   std::mt19937_64 gen(3);
   std::normal_distribution<double> normal;
-  double acc = 0;
-  for (auto _ : state) {
-    for (int i = 0; i < 1000; ++i) acc += normal(gen);
-  }
-  benchmark::DoNotOptimize(acc);
-  state.counters["draws_per_s"] =
-      benchmark::Counter(1000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  time_normal_draws(state, [&](std::vector<double>& out) {
+    for (double& x : out) x = normal(gen);
+  });
 }
 
 // One sampling and one whitening solve of a 7 x 100 noise matrix (the STOMP iteration's
@@ -223,6 +236,7 @@ BENCHMARK(StompMazeSolve)
 BENCHMARK(BandedSolvesFixedRows)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BandedSolvesDynamicRows)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDraws)->Unit(benchmark::kMicrosecond);
+BENCHMARK(NormalDrawsPaired)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDrawsStd)->Unit(benchmark::kMicrosecond);
 // The fixture a user times their own cost with (bench/cost_fixture.hpp), here on the seed's
 // SADDLE map along a 102-column path.

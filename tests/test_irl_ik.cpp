@@ -109,10 +109,12 @@ TEST(IrlIkDomain, CiocDerivativesFollowTheSelfMotion) {
     Eigen::MatrixXd fj(F, 7);
     d.features.features(demo.q, phi, fj);
     const Eigen::VectorXd analytic = fj * n;
-    for (motif::Index k = 0; k < F; ++k)
-      if (!kink[static_cast<std::size_t>(k)])
+    for (motif::Index k = 0; k < F; ++k) {
+      if (!kink[static_cast<std::size_t>(k)]) {
         EXPECT_NEAR(e->gradients(0, k), analytic(k), 1e-2 * std::max(1.0, std::abs(analytic(k))))
             << d.instances[i].name << " feature " << k;
+      }
+    }
     EXPECT_EQ(demo.status, motif::Status::Converged) << d.instances[i].name;
     if (on_kink) {
       ++at_kink;

@@ -40,3 +40,19 @@ TEST(Sampler, FixedAndDynamicDofDrawTheSameNoise) {
   motif::sample_smooth_noise(dynamic.cholesky(), Eigen::VectorXd::Constant(3, 0.7), gb, b);
   EXPECT_EQ(Eigen::MatrixXd(a), b);
 }
+
+// A strided block (rows of a larger matrix) gets the same numbers in the same order as a
+// plain matrix: the pairing of draws follows the column-major index, not the storage.
+TEST(Sampler, StridedBlockDrawsTheSameNoiseAsAPlainMatrix) {
+  Eigen::Vector3d s(0, 0, 0), g(1, 1, 1);
+  motif::ControlCost<3> cc(s, g, 21, 0.05, {});
+  Eigen::Matrix<double, 3, Eigen::Dynamic> plain(3, 21);
+  Eigen::MatrixXd big = Eigen::MatrixXd::Constant(5, 21, -7.0);
+  auto block = big.middleRows(1, 3);
+  motif::Xoshiro256 ga(8), gb(8);
+  motif::sample_smooth_noise(cc.cholesky(), Eigen::Vector3d(0.5, 1.0, 2.0), ga, plain);
+  motif::sample_smooth_noise(cc.cholesky(), Eigen::Vector3d(0.5, 1.0, 2.0), gb, block);
+  EXPECT_EQ(Eigen::MatrixXd(plain), Eigen::MatrixXd(block));
+  EXPECT_TRUE((big.row(0).array() == -7.0).all() && (big.row(4).array() == -7.0).all());
+  EXPECT_EQ(ga(), gb());
+}

@@ -178,17 +178,21 @@ TEST(Stomp, BitIdenticalForOneAndTwoThreads) {
     }
 }
 
-// The update splits the timesteps into one range per worker: three workers split 50
-// timesteps unevenly, and per-timestep scaling takes its min and max inside each range.
-TEST(Stomp, BitIdenticalForUnevenTimestepRanges) {
-  for (bool per_timestep : {false, true}) {
-    const auto a = run_with(motif::SequentialExecutor{}, 5, false, per_timestep);
-    motif::ThreadPool three(3);
-    const auto b = run_with(three, 5, false, per_timestep);
-    EXPECT_EQ(a.trajectory, b.trajectory);
-    EXPECT_EQ(a.cost_history, b.cost_history);
-    EXPECT_EQ(a.sigma_history, b.sigma_history);
-  }
+// The slots are cut into fixed blocks of rollouts and each worker takes a run of blocks:
+// three or four workers split them unevenly, per-timestep scaling takes its min and max
+// inside each run, and the blocks are summed in block order whatever the split.
+TEST(Stomp, BitIdenticalForUnevenBlockRanges) {
+  for (bool per_timestep : {false, true})
+    for (bool original : {false, true}) {
+      const auto a = run_with(motif::SequentialExecutor{}, 5, original, per_timestep);
+      for (std::size_t threads : {3, 4}) {
+        motif::ThreadPool pool(threads);
+        const auto b = run_with(pool, 5, original, per_timestep);
+        EXPECT_EQ(a.trajectory, b.trajectory) << threads;
+        EXPECT_EQ(a.cost_history, b.cost_history) << threads;
+        EXPECT_EQ(a.sigma_history, b.sigma_history) << threads;
+      }
+    }
 }
 
 // With rollouts evaluated at theta + M eps the update is a combination of evaluated

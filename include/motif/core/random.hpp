@@ -4,12 +4,15 @@
 //
 // Generator: xoshiro256++ (Blackman & Vigna 2019), seeded through SplitMix64.
 // Normal variates: the ziggurat method of Marsaglia & Tsang (2000) with 256 layers; about
-// 99% of draws cost one 64-bit word, one multiply and one compare.
+// 99% of draws cost one 64-bit word, one multiply and one compare; fill_standard_normals
+// takes two draws from each word (24 bits each) for bulk noise.
 #pragma once
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 
 #include "motif/core/config.hpp"
@@ -76,6 +79,10 @@ struct ZigguratTables {
   std::array<double, layers + 1> x{};              // layer edges, x[0] = v / f(r) (base strip width)
   std::array<double, layers> ratio{};              // x[i+1] / x[i]: the always-accept fraction
   std::array<double, layers + 1> f{};              // exp(-x^2 / 2) at the edges
+  // For 24-bit abscissas v in [-2^23, 2^23): accept |v| < half_limit (= ratio 2^23, rounded
+  // up: the same test for integers), return v half_scale (= x 2^-23, exact).
+  std::array<std::int32_t, layers> half_limit{};
+  std::array<double, layers> half_scale{};
 
   ZigguratTables() noexcept {
     const auto pdf = [](double t) { return std::exp(-0.5 * t * t); };
@@ -85,6 +92,10 @@ struct ZigguratTables {
     x[layers] = 0.0;
     for (int i = 0; i < layers; ++i) ratio[i] = x[i + 1] / x[i];
     for (int i = 0; i <= layers; ++i) f[i] = pdf(x[i]);
+    for (int i = 0; i < layers; ++i) {
+      half_limit[i] = static_cast<std::int32_t>(std::ceil(std::ldexp(ratio[i], 23)));
+      half_scale[i] = std::ldexp(x[i], -23);
+    }
   }
 };
 
@@ -133,6 +144,37 @@ MOTIF_ALWAYS_INLINE double standard_normal(Generator& gen) noexcept {
   if (std::abs(u) < zt.ratio[layer]) [[likely]]
     return u * zt.x[layer];
   return detail::standard_normal_slow(gen, layer, u);
+}
+
+namespace detail {
+
+// One normal from 32 random bits: the low 8 pick the layer, the high 24 are a signed
+// abscissa. The rare cases go to the same slow path as standard_normal.
+template <class Generator>
+MOTIF_ALWAYS_INLINE double standard_normal_from_half(Generator& gen, std::uint32_t half) noexcept {
+  const auto& zt = ziggurat_tables;
+  const int layer = static_cast<int>(half & 0xffu);
+  const std::int32_t v = static_cast<std::int32_t>(half) >> 8;  // in [-2^23, 2^23)
+  if (std::abs(v) < zt.half_limit[layer]) [[likely]]
+    return static_cast<double>(v) * zt.half_scale[layer];
+  return standard_normal_slow(gen, layer, static_cast<double>(v) * 0x1.0p-23);
+}
+
+}  // namespace detail
+
+/// count standard normal variates into out, two from each 64-bit word (its low half first),
+/// the last one from a word of its own when count is odd. Each variate has 24 random bits
+/// where standard_normal has 54: a step of x 2^-23 (at most 4.4e-7) between neighbouring
+/// values, far below what exploration noise needs, for about half the instructions a draw.
+template <class Generator>
+void fill_standard_normals(Generator& gen, double* out, std::size_t count) noexcept {
+  std::size_t i = 0;
+  for (; i + 2 <= count; i += 2) {
+    const std::uint64_t bits = gen();
+    out[i] = detail::standard_normal_from_half(gen, static_cast<std::uint32_t>(bits));
+    out[i + 1] = detail::standard_normal_from_half(gen, static_cast<std::uint32_t>(bits >> 32));
+  }
+  if (i < count) out[i] = detail::standard_normal_from_half(gen, static_cast<std::uint32_t>(gen()));
 }
 
 }  // namespace motif

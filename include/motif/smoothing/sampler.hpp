@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cstddef>
 
 #include "motif/core/random.hpp"
 #include "motif/smoothing/banded.hpp"
@@ -11,12 +13,25 @@
 namespace motif {
 
 /// Fills eps (Dof x N) with smooth noise; row d has standard deviation scale sigma(d).
-/// Draws in column-major order, so fixed and dynamic Dof see the same numbers.
+/// The normals come from fill_standard_normals in column-major order, so fixed and dynamic
+/// Dof see the same numbers. eps needs direct access (a matrix, a Map or a Block).
 template <class Derived, class SigmaDerived, class Generator>
 void sample_smooth_noise(const BandedCholesky& chol, const Eigen::MatrixBase<SigmaDerived>& sigma, Generator& gen,
                          Eigen::MatrixBase<Derived>& eps) noexcept {
-  for (Index t = 0; t < eps.cols(); ++t)
-    for (Index d = 0; d < eps.rows(); ++d) eps(d, t) = standard_normal(gen);
+  const auto size = static_cast<std::size_t>(eps.size());
+  if (eps.innerStride() == 1 && (eps.cols() <= 1 || eps.outerStride() == eps.rows())) {
+    fill_standard_normals(gen, eps.derived().data(), size);
+  } else {  // a strided block: the same numbers in the same order, one at a time
+    const Index rows = eps.rows();
+    for (std::size_t i = 0; i < size; i += 2) {
+      double pair[2];
+      fill_standard_normals(gen, pair, std::min<std::size_t>(2, size - i));
+      for (std::size_t j = 0; j < 2 && i + j < size; ++j) {
+        const auto flat = static_cast<Index>(i + j);
+        eps(flat % rows, flat / rows) = pair[j];
+      }
+    }
+  }
   chol.solve_upper_in_place(eps);
   for (Index t = 0; t < eps.cols(); ++t) eps.col(t).array() *= sigma.array();
 }

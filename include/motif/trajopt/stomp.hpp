@@ -10,7 +10,8 @@
 //   3. per-timestep probabilities P(k, t) = exp(-h (S - min S) / (max S - min S)), normalised
 //      over k (eq 3.23); min/max per timestep (the seed's text) or over all timesteps;
 //   4. theta += M sum_k P(k, t) eps_k(t), with M the column-scaled R^{-1}, each timestep's
-//      term scaled by the spread of costs there (as the original code does);
+//      term scaled by the spread of costs there (as the original code does); the sums run
+//      over fixed blocks of rollouts, then over the blocks in order;
 //   5. noise: sigma_new = sqrt(<Sigma~, R^{-1}>_F / ||R^{-1}||_F^2) with Sigma~ the
 //      probability-weighted covariance of the eps_k, sigma = max(gamma sigma_new +
 //      (1 - gamma) sigma, sigma_min) (Table 3.2 steps 5-8); or geometric decay;
@@ -167,11 +168,16 @@ class Stomp {
     totals_.setZero(static_cast<Index>(slots));
     whitened_.setZero(dims, static_cast<Index>(slots));
     slot_.assign(slots, SlotResult{0.0, 0.0, 0.0, JointVector<Dof>::Zero(dims)});
-    prob_scratch_.assign(1, Eigen::MatrixXd::Zero(n, static_cast<Index>(slots)));
     whiten_scratch_.assign(1, Matrix::Zero(dims, static_cast<Index>(slots)));
-    lo_scratch_.assign(1, Eigen::VectorXd::Zero(n));
-    range_scratch_ = lo_scratch_;
-    sum_scratch_ = lo_scratch_;
+    range_lo_.assign(1, Eigen::VectorXd::Zero(n));
+    range_hi_ = range_lo_;
+    range_start_.assign(2, 0);
+    const std::size_t blocks = (slots + reduction_block - 1) / reduction_block;
+    block_update_.assign(blocks, Matrix::Zero(dims, n));
+    block_weight_.setZero(n, static_cast<Index>(blocks));
+    lo_.setZero(n);
+    scale_.setZero(n);
+    weight_.setZero(n);
     traj_prob_.setZero(static_cast<Index>(slots));
     update_.setZero(dims, n);
     order_.resize(slots);
@@ -209,9 +215,35 @@ class Stomp {
     const double cw = problem_.control_weight;
     const bool projected = params_.evaluate_projected;
 
-    // 1. Rollouts: sample (fresh) or recall (reused), then evaluate. Independent per k.
+    // 1. Rollouts: sample (fresh) or recall (reused), then evaluate. Independent per k. Each
+    // worker takes one contiguous range of slots with about as many cost evaluations as the
+    // others, and in step 3 the blocks of reduction_block slots that start in its range, so
+    // that a rollout's noise is written and read by the same core (handed out one at a time,
+    // half of every rollout's noise crossed between the cores and two threads were slower
+    // than one). The blocks, not the ranges, fix the order of the sums in step 4: the bits
+    // do not depend on the thread count.
     for (std::size_t j = 0; j < pool_count_; ++j) rollouts_[fresh + j] = pool_[j];
-    executor.parallel_for(active, [&](std::size_t k, std::size_t worker) {
+    const std::size_t blocks = (active + reduction_block - 1) / reduction_block;
+    const std::size_t ranges = std::min(executor.workers(), active);
+    {
+      const std::size_t reevaluated = params_.reevaluate_reused ? pool_count_ : 0;
+      auto evaluations_before = [&](std::size_t k) {  // cost evaluations in slots [0, k)
+        return std::min(k, fresh) + std::min(k > fresh ? k - fresh : 0, reevaluated);
+      };
+      const std::size_t total = evaluations_before(active);
+      range_start_[0] = 0;
+      for (std::size_t r = 1; r < ranges; ++r) {
+        std::size_t k = range_start_[r - 1] + 1;  // every range gets at least one slot
+        while (k < active - (ranges - r) && evaluations_before(k) * ranges < total * r) ++k;
+        range_start_[r] = k;
+      }
+      range_start_[ranges] = active;
+    }
+    auto block_end = [&](std::size_t b) { return std::min(active, b * reduction_block); };
+    // The first block that starts at or after slot k.
+    auto block_from = [&](std::size_t k) { return (k + reduction_block - 1) / reduction_block; };
+    const bool per_timestep = params_.scaling == ProbabilityScaling::PerTimestep;
+    auto rollout = [&](std::size_t k, std::size_t worker) {
       Trajectory<Dof>& x = rollouts_[k];
       Matrix& eps = noise_[k];
       Matrix& tmp = scratch_[worker];
@@ -277,6 +309,25 @@ class Stomp {
       Matrix& w = whiten_scratch_[worker];
       w.col(kk) = tmp.rowwise().squaredNorm();
       slot_[k].whitened = w.col(kk);
+    };
+    executor.parallel_for(ranges, [&](std::size_t r, std::size_t worker) {
+      const std::size_t k0 = range_start_[r], k1 = range_start_[r + 1];
+      for (std::size_t k = k0; k < k1; ++k) rollout(k, worker);
+      if (!per_timestep) return;
+      // This range's min and max cost per timestep (exact in any order: min and max round
+      // nothing), over its rollouts whose total is finite.
+      auto lo = range_lo_[r].head(n), hi = range_hi_[r].head(n);
+      lo.setConstant(std::numeric_limits<double>::infinity());
+      hi.setConstant(-std::numeric_limits<double>::infinity());
+      for (std::size_t k = k0; k < k1; ++k) {
+        if (!std::isfinite(slot_[k].total)) continue;
+        const auto kk = static_cast<Index>(k);
+        for (Index t = 0; t < n; ++t) {
+          const double c = timestep_cost(t, kk);
+          lo(t) = std::min(lo(t), c);
+          hi(t) = std::max(hi(t), c);
+        }
+      }
     });
     // Gathered here rather than written by the workers: neighbouring slots share cache lines.
     for (std::size_t k = 0; k < active; ++k) {
@@ -304,55 +355,56 @@ class Stomp {
         }
       grange = gmax - gmin;
     }
-    // Timesteps are independent: one contiguous range per worker. Each column sums its
-    // rollouts in index order, so the bits depend on neither the ranges nor the thread
-    // count. Loops run over rollouts outside and timesteps inside, reading every rollout's
-    // costs and noise as one stream (on two cores half of them sit in the other core's
-    // cache, and short strided reads of them cost more than the arithmetic).
-    const std::size_t ranges = std::min<std::size_t>(executor.workers(), static_cast<std::size_t>(n));
-    executor.parallel_for(ranges, [&](std::size_t r, std::size_t worker) {
-      const Index t0 = n * static_cast<Index>(r) / static_cast<Index>(ranges);
-      const Index len = n * static_cast<Index>(r + 1) / static_cast<Index>(ranges) - t0;
-      Eigen::MatrixXd& prob = prob_scratch_[worker];  // N x slots; rows 0..len used
-      auto lo = lo_scratch_[worker].head(len), range = range_scratch_[worker].head(len);
-      auto sum = sum_scratch_[worker].head(len);
-      if (params_.scaling == ProbabilityScaling::PerTimestep) {
-        lo.setConstant(std::numeric_limits<double>::infinity());
-        range.setConstant(-std::numeric_limits<double>::infinity());  // the maximum, first
-        for (Index k = 0; k < act; ++k) {
-          if (!usable(k)) continue;
-          for (Index j = 0; j < len; ++j) {
-            const double c = timestep_cost(t0 + j, k);
-            lo(j) = std::min(lo(j), c);
-            range(j) = std::max(range(j), c);
+    Eigen::VectorXd& lo = lo_;
+    Eigen::VectorXd& range = spread_;
+    if (per_timestep) {
+      lo = range_lo_[0].head(n);
+      range = range_hi_[0].head(n);
+      for (std::size_t r = 1; r < ranges; ++r) {
+        lo = lo.cwiseMin(range_lo_[r].head(n));
+        range = range.cwiseMax(range_hi_[r].head(n));
+      }
+      range -= lo;
+    } else {
+      lo.setConstant(gmin);
+      range.setConstant(grange);
+    }
+    // -h / range, or 0 where every rollout costs the same (exp(0) = 1: equal weights).
+    for (Index t = 0; t < n; ++t) scale_(t) = range(t) > 0.0 ? -params_.h / range(t) : 0.0;
+
+    // 3-4. Per block: the weights exp(-h (S - min) / range) of its rollouts and their
+    // weighted noise, summed in rollout order (each worker its own blocks); then the blocks
+    // in block order, normalised per timestep (smoothed by M below).
+    executor.parallel_for(ranges, [&](std::size_t r, std::size_t) {
+      for (std::size_t b = block_from(range_start_[r]); b < block_from(range_start_[r + 1]); ++b) {
+        Matrix& u = block_update_[b];
+        auto w = block_weight_.col(static_cast<Index>(b));
+        u.setZero();
+        w.setZero();
+        for (std::size_t k = b * reduction_block; k < block_end(b + 1); ++k) {
+          const auto kk = static_cast<Index>(k);
+          if (!usable(kk)) continue;
+          const Matrix& eps = noise_[k];
+          for (Index t = 0; t < n; ++t) {
+            const double p = std::exp((timestep_cost(t, kk) - lo(t)) * scale_(t));
+            w(t) += p;
+            u.col(t) += p * eps.col(t);
           }
         }
-        range -= lo;
-      } else {
-        lo.setConstant(gmin);
-        range.setConstant(grange);
-      }
-      spread_.segment(t0, len) = range;
-      sum.setZero();
-      for (Index k = 0; k < act; ++k) {
-        const bool use = usable(k);
-        for (Index j = 0; j < len; ++j) {
-          const double p = !use             ? 0.0
-                           : range(j) > 0.0 ? std::exp(-params_.h * (timestep_cost(t0 + j, k) - lo(j)) / range(j))
-                                            : 1.0;
-          prob(j, k) = p;
-          sum(j) += p;
-        }
-      }
-      // 4. The probability-weighted noise of these timesteps (smoothed by M below).
-      auto upd = update_.middleCols(t0, len);
-      upd.setZero();
-      for (Index k = 0; k < act; ++k) {
-        const auto& eps = noise_[static_cast<std::size_t>(k)];
-        for (Index j = 0; j < len; ++j)
-          if (sum(j) > 0.0) upd.col(j) += (prob(j, k) / sum(j)) * eps.col(t0 + j);
       }
     });
+    update_ = block_update_[0];
+    weight_ = block_weight_.col(0);
+    for (std::size_t b = 1; b < blocks; ++b) {
+      update_ += block_update_[b];
+      weight_ += block_weight_.col(static_cast<Index>(b));
+    }
+    for (Index t = 0; t < n; ++t) {
+      if (weight_(t) > 0.0)
+        update_.col(t) *= 1.0 / weight_(t);
+      else
+        update_.col(t).setZero();  // every weight underflowed, or no rollout is usable
+    }
     if (params_.weight_by_cost_spread) {
       const double top = std::max(spread_.maxCoeff(), spread_.mean());
       if (top > 0.0)
@@ -468,11 +520,9 @@ class Stomp {
     if (scratch_.size() < workers) scratch_.resize(workers, Matrix::Zero(problem_.start.size(), problem_.waypoints));
     if (whiten_scratch_.size() < workers)
       whiten_scratch_.resize(workers, Matrix::Zero(problem_.start.size(), costs_.cols()));
-    if (prob_scratch_.size() < workers) {
-      prob_scratch_.resize(workers, Eigen::MatrixXd::Zero(problem_.waypoints, costs_.cols()));
-      for (auto* v : {&lo_scratch_, &range_scratch_, &sum_scratch_})
-        v->resize(workers, Eigen::VectorXd::Zero(problem_.waypoints));
-    }
+    for (auto* v : {&range_lo_, &range_hi_})
+      if (v->size() < workers) v->resize(workers, Eigen::VectorXd::Zero(problem_.waypoints));
+    if (range_start_.size() < workers + 1) range_start_.resize(workers + 1, 0);
     while (workspaces_.size() < workers) workspaces_.push_back(make_workspace_for(*state_cost_));
   }
 
@@ -500,9 +550,14 @@ class Stomp {
     JointVector<Dof> whitened;
   };
   std::vector<SlotResult> slot_;
-  // Per worker: the probabilities of its timesteps (N x slots), their scaling and sums.
-  std::vector<Eigen::MatrixXd> prob_scratch_;
-  std::vector<Eigen::VectorXd> lo_scratch_, range_scratch_, sum_scratch_;
+  // The update is summed per block of this many slots, then over blocks in order. 5 splits
+  // K = 20 or 50 rollouts, with or without the mean, evenly or within one over two workers.
+  static constexpr std::size_t reduction_block = 5;
+  std::vector<Eigen::VectorXd> range_lo_, range_hi_;  // per range: min and max cost per timestep
+  std::vector<std::size_t> range_start_;              // ranges + 1 slot boundaries
+  std::vector<Matrix> block_update_;                  // per block: sum_k p(k, t) eps_k(t)
+  Eigen::MatrixXd block_weight_;                      // N x blocks: sum_k p(k, t)
+  Eigen::VectorXd lo_, scale_, weight_;               // per timestep: min cost, -h / range, total weight
   Matrix update_;
   std::vector<std::size_t> order_;
   std::vector<unsigned char> finite_;          // per slot: its cost was finite this iteration

@@ -109,30 +109,35 @@ TYPED_TEST(RobotModelSeam, PlansAroundABallTheStraightLineHits) {
       robot, C::spheres(), field, motif::UprightViolation<Robot>(robot, 1, motif::RigidTransform{}), params);
   const auto straight = planner.problem(C::start(), C::goal()).minimum_control();
   ASSERT_FALSE(planner.valid(straight)) << "the straight line must hit the ball";
+  // Constant noise of 1 rad: on the planar arm it found a valid plan for 40 of 40 seeds
+  // (0-39), with the noise draws before and after 2026-12-24 alike; 0.5, used before, found
+  // one for only 8-9 of 40, and the test passed because seed 3 was one of them.
   motif::StompParameters stomp;
   stomp.rollouts = 10;
   stomp.reused_rollouts = 5;
   stomp.reevaluate_reused = false;
   stomp.noise_update = motif::NoiseUpdate::GeometricDecay;
   stomp.decay = 1.0;
-  stomp.sigma0 = 0.5;
-  const motif::ArmPlan<Dof> plan = planner.plan_stomp(C::start(), C::goal(), stomp, 3);
-  ASSERT_TRUE(plan.valid) << "iterations " << plan.iterations;
-  EXPECT_EQ(plan.status, motif::Status::Converged);
-  // Independent check: every sphere outside the ball, at 10 points along every segment.
-  double worst = std::numeric_limits<double>::infinity();
-  const std::vector<motif::BodySphere> spheres = C::spheres();
-  for (Index t = 1; t < plan.trajectory.cols(); ++t)
-    for (int k = 0; k <= 10; ++k) {
-      const double a = k / 10.0;
-      const Eigen::Matrix<double, Dof, 1> q = (1 - a) * plan.trajectory.col(t - 1) + a * plan.trajectory.col(t);
-      const auto centers = own_centers(robot, q);
-      for (std::size_t s = 0; s < centers.size(); ++s)
-        worst = std::min(worst, (centers[s] - field.center).norm() - field.radius - spheres[s].radius);
-    }
-  EXPECT_GT(worst, 0.0);
-  EXPECT_TRUE(plan.trajectory.col(0).isApprox(C::start()));
-  EXPECT_TRUE(plan.trajectory.col(plan.trajectory.cols() - 1).isApprox(C::goal()));
+  stomp.sigma0 = 1.0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const motif::ArmPlan<Dof> plan = planner.plan_stomp(C::start(), C::goal(), stomp, seed);
+    ASSERT_TRUE(plan.valid) << "seed " << seed << ", iterations " << plan.iterations;
+    EXPECT_EQ(plan.status, motif::Status::Converged);
+    // Independent check: every sphere outside the ball, at 10 points along every segment.
+    double worst = std::numeric_limits<double>::infinity();
+    const std::vector<motif::BodySphere> spheres = C::spheres();
+    for (Index t = 1; t < plan.trajectory.cols(); ++t)
+      for (int k = 0; k <= 10; ++k) {
+        const double a = k / 10.0;
+        const Eigen::Matrix<double, Dof, 1> q = (1 - a) * plan.trajectory.col(t - 1) + a * plan.trajectory.col(t);
+        const auto centers = own_centers(robot, q);
+        for (std::size_t s = 0; s < centers.size(); ++s)
+          worst = std::min(worst, (centers[s] - field.center).norm() - field.radius - spheres[s].radius);
+      }
+    EXPECT_GT(worst, 0.0) << "seed " << seed;
+    EXPECT_TRUE(plan.trajectory.col(0).isApprox(C::start()));
+    EXPECT_TRUE(plan.trajectory.col(plan.trajectory.cols() - 1).isApprox(C::goal()));
+  }
 }
 
 }  // namespace

@@ -55,4 +55,12 @@ TEST(Sampler, StridedBlockDrawsTheSameNoiseAsAPlainMatrix) {
   EXPECT_EQ(Eigen::MatrixXd(plain), Eigen::MatrixXd(block));
   EXPECT_TRUE((big.row(0).array() == -7.0).all() && (big.row(4).array() == -7.0).all());
   EXPECT_EQ(ga(), gb());
+  // Row-major storage (3 x 3 here, so its outer stride equals the row count) too.
+  motif::ControlCost<3> square(s, g, 3, 0.25, {});
+  Eigen::Matrix3d col_major;
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> row_major;
+  motif::Xoshiro256 gc(9), gd(9);
+  motif::sample_smooth_noise(square.cholesky(), Eigen::Vector3d::Ones(), gc, col_major);
+  motif::sample_smooth_noise(square.cholesky(), Eigen::Vector3d::Ones(), gd, row_major);
+  EXPECT_EQ(col_major, Eigen::Matrix3d(row_major));
 }

@@ -19,9 +19,12 @@ template <class Derived, class SigmaDerived, class Generator>
 void sample_smooth_noise(const BandedCholesky& chol, const Eigen::MatrixBase<SigmaDerived>& sigma, Generator& gen,
                          Eigen::MatrixBase<Derived>& eps) noexcept {
   const auto size = static_cast<std::size_t>(eps.size());
-  if (eps.innerStride() == 1 && (eps.cols() <= 1 || eps.outerStride() == eps.rows())) {
+  // Storage in column-major order without gaps: fill it directly.
+  const bool contiguous = eps.innerStride() == 1 &&
+                          (Derived::IsRowMajor ? eps.rows() <= 1 : eps.cols() <= 1 || eps.outerStride() == eps.rows());
+  if (contiguous) {
     fill_standard_normals(gen, eps.derived().data(), size);
-  } else {  // a strided block: the same numbers in the same order, one at a time
+  } else {  // strided or row-major: the same numbers in the same order, a pair at a time
     const Index rows = eps.rows();
     for (std::size_t i = 0; i < size; i += 2) {
       double pair[2];

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Cholesky>
+#include <cmath>
 #include <motif/motif.hpp>
 #include <random>
 #include <vector>
@@ -188,6 +189,32 @@ void NormalDrawsStd(benchmark::State& state) {
   });
 }
 
+// The 2,100 weights exp(-h (S - min) / range) of one K 20 iteration (N 100, h 10), from
+// arguments spread over [-10, 0]: the lane table exp STOMP uses against libm's.
+template <class Exp>
+void time_weights(benchmark::State& state, Exp&& exp) {
+  std::vector<double> x(2100), y(2100);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = -10.0 * static_cast<double>((i * 797) % 2100) / 2100.0;
+  for (auto _ : state) {
+    exp(x, y);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["exp_per_s"] =
+      benchmark::Counter(2100.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+void WeightsTableExp(benchmark::State& state) {
+  time_weights(state, [](const std::vector<double>& x, std::vector<double>& y) {
+    y = x;
+    motif::table_exp_in_place(y.data(), y.size());
+  });
+}
+void WeightsLibmExp(benchmark::State& state) {
+  time_weights(state, [](const std::vector<double>& x, std::vector<double>& y) {
+    for (std::size_t i = 0; i < x.size(); ++i) y[i] = std::exp(x[i]);
+  });
+}
+
 // One sampling and one whitening solve of a 7 x 100 noise matrix (the STOMP iteration's
 // 2 K solves), on a fixed-row and on a dynamic-row matrix. Both take the register-carried
 // solves since 2026-12-24 (the general loop before: 1.8 us for the dynamic one against
@@ -238,6 +265,8 @@ BENCHMARK(BandedSolvesDynamicRows)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDraws)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDrawsPaired)->Unit(benchmark::kMicrosecond);
 BENCHMARK(NormalDrawsStd)->Unit(benchmark::kMicrosecond);
+BENCHMARK(WeightsTableExp)->Unit(benchmark::kMicrosecond);
+BENCHMARK(WeightsLibmExp)->Unit(benchmark::kMicrosecond);
 // The fixture a user times their own cost with (bench/cost_fixture.hpp), here on the seed's
 // SADDLE map along a 102-column path.
 const bool path_cost_registered = [] {

@@ -40,10 +40,26 @@ function(require_per_feature file json)
 endfunction()
 require_per_feature(fig4_3_ik.json "${json}" setup,sample_true_cost_change_by_feature
                     methods,pi_loc,5,cost_difference_by_feature_mean methods,cioc,1,cost_difference_by_feature_mean)
+if(NOT json MATCHES "\"lambda_path\": \"first-rise\"")
+  message(FATAL_ERROR "fig4_3_ik.json does not record the seed's stopping rule of the lambda path")
+endif()
 if(NOT json MATCHES "\"pi_loc_lambda\": \"cross-validated\"")
   message(FATAL_ERROR "fig4_3_ik.json does not say that PI LOC's lambda was cross-validated")
 endif()
 # The fixed-lambda ablation: recorded in the setup, and the lambda every PI LOC fit used.
+# The stopping rule of the lambda path: each value runs and is recorded in the setup.
+foreach(rule first-rise whole)
+  execute_process(COMMAND ${EXE} ik --runs 1 --samples 5 --methods pi_loc --lambda-path ${rule}
+                          --out ${OUT}/path_${rule} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "motif_irl_fig4_3 ik --lambda-path ${rule} exited with ${rc}")
+  endif()
+  file(READ ${OUT}/path_${rule}/fig4_3_ik.json path_json)
+  string(JSON recorded GET "${path_json}" setup lambda_path)
+  if(NOT recorded STREQUAL rule)
+    message(FATAL_ERROR "--lambda-path ${rule}: the setup says ${recorded}")
+  endif()
+endforeach()
 execute_process(COMMAND ${EXE} ik --runs 1 --samples 1,5 --methods pi_loc --pi-loc-lambda 0.0009765625
                         --out ${OUT}/fixed RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

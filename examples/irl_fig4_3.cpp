@@ -18,7 +18,9 @@
 // spread before learning and the squared rates held non-negative (pi_loc), or not
 // (pi_loc_unsigned, the ablation); in IK, pi_loc_scaled is the ablation that scales, and
 // --pi-loc-lambda L fits PI LOC at a fixed lambda instead of cross-validating (an ablation of
-// the lambda choice). Writes DIR/fig4_3_ik.json and
+// the lambda choice); --lambda-path whole walks every cross-validation's lambda grid to its
+// end instead of stopping at the first rise of the held-out loss, as the seed's code did
+// (an ablation of the stopping rule). Writes DIR/fig4_3_ik.json and
 // DIR/fig4_3_trajectory.json (plot with examples/plot_irl_fig4_3.py).
 #include <algorithm>
 #include <chrono>
@@ -55,13 +57,18 @@ struct Options {
   int opt_runs = 0;    // trajectories: PI OPT's runs (0: all; each costs 100 x 6 STOMP solves)
   int cost_to_go = 1;  // trajectories: examples per demonstration, features from evenly spaced columns on (eq 4.5)
   double pi_loc_lambda = 0.0;  // IK ablation: PI LOC fitted at this lambda instead of cross-validating (0: off)
+  motif::LambdaPath lambda_path = motif::LambdaPath::StopAtFirstRise;  // every cross-validation's stopping rule
 };
+
+const char* lambda_path_name(motif::LambdaPath p) {
+  return p == motif::LambdaPath::WholePath ? "whole" : "first-rise";
+}
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "motif_irl_fig4_3: " << why
             << "\nusage: motif_irl_fig4_3 ik|trajectory|all [--runs N] [--samples K1,K2,...]"
                " [--methods pi_loc,pi_loc_unsigned,pi_loc_scaled,pi_opt,relent,cioc] [--opt-runs N] [--sample-sigma S] "
-               "[--cost-to-go N] [--pi-loc-lambda L]"
+               "[--cost-to-go N] [--pi-loc-lambda L] [--lambda-path first-rise|whole]"
                " [--seed S] [--threads T] [--out DIR]"
                " [--quick]\n";
   std::exit(2);
@@ -125,6 +132,14 @@ Options parse(int argc, char** argv) {
       o.opt_runs = positive_int(a, value());
     } else if (a == "--cost-to-go") {
       o.cost_to_go = positive_int(a, value());
+    } else if (a == "--lambda-path") {
+      const std::string v = value();
+      if (v == "first-rise")
+        o.lambda_path = motif::LambdaPath::StopAtFirstRise;
+      else if (v == "whole")
+        o.lambda_path = motif::LambdaPath::WholePath;
+      else
+        usage("--lambda-path takes first-rise or whole, not " + v);
     } else if (a == "--pi-loc-lambda") {
       o.pi_loc_lambda = positive_double(a, value());
     } else if (a == "--quick") {
@@ -425,7 +440,9 @@ int run_ik(Options o) {
         for (std::size_t i = 0; i < instances.size(); ++i)
           if (auto e = irl_ik::cioc_example(wam, f, instances[i], demo[i])) examples.push_back(std::move(*e));
         cioc_skipped = static_cast<int>(instances.size() - examples.size());
-        const motif::CiocCrossValidation cv = motif::cross_validate_cioc(examples, 5);
+        motif::CiocParameters cp;
+        cp.lambda_path = o.lambda_path;
+        const motif::CiocCrossValidation cv = motif::cross_validate_cioc(examples, 5, cp);
         RunResult rr;
         rr.weights = cv.fit.weights;
         rr.lambda = cv.lambda;
@@ -444,6 +461,7 @@ int run_ik(Options o) {
         motif::PiOptParameters pp;
         pp.iterations = k_max;
         pp.folds = 5;
+        pp.irl.lambda_path = o.lambda_path;
         pp.initial_weights = Eigen::VectorXd::Ones(F);
         pp.cross_validate_at = o.samples;
         auto optimum = [&](int k, std::size_t i, const Eigen::VectorXd& w) {
@@ -502,7 +520,9 @@ int run_ik(Options o) {
             rr.weights = motif::fit_irl(examples, o.pi_loc_lambda).weights.cwiseQuotient(scale);
             rr.lambda = o.pi_loc_lambda;
           } else {
-            const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 5);
+            motif::IrlParameters params;
+            params.lambda_path = o.lambda_path;
+            const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, 5, params);
             rr.weights = cv.fit.weights.cwiseQuotient(scale);
             rr.lambda = cv.lambda;
           }
@@ -548,6 +568,7 @@ int run_ik(Options o) {
        << ", \"sigmoid_centres\": [" << irl_ik::sigmoid_lo << ", " << irl_ik::sigmoid_hi
        << ", 10], \"gaussian_sigma\": " << irl_ik::gaussian_sigma << ", \"sample_sigma\": " << irl_ik::sample_sigma
        << ", \"projection_iterations\": " << irl_ik::projection_iterations << ", \"folds\": 5"
+       << ", \"lambda_path\": \"" << lambda_path_name(o.lambda_path) << "\""
        << ", \"pi_loc_lambda\": ";
   if (o.pi_loc_lambda > 0.0)
     json << o.pi_loc_lambda;
@@ -717,6 +738,7 @@ int run_trajectory(Options o) {
         }
         motif::CiocParameters cp;
         cp.non_negative = sign_mask;
+        cp.lambda_path = o.lambda_path;
         // The seed's lambda grid per free coordinate: CIOC's data term grows with the 700
         // coordinates of a demonstration as PI LOC's does not.
         const double per = static_cast<double>(examples.front().gradients.rows());
@@ -751,6 +773,7 @@ int run_trajectory(Options o) {
         pp.iterations = k_max;
         pp.folds = static_cast<int>(P);
         pp.irl.non_negative = sign_mask;
+        pp.irl.lambda_path = o.lambda_path;
         pp.initial_weights = scale;  // ones, in scaled units
         pp.cross_validate_at = o.samples;
         int optima_colliding = 0;  // over the iterations so far and the problems
@@ -812,6 +835,7 @@ int run_trajectory(Options o) {
                    sample_ctg[i][static_cast<std::size_t>(b)].topRows(k) * scale.cwiseInverse().asDiagonal()});
           motif::IrlParameters params;
           if (method == "pi_loc") params.non_negative = sign_mask;
+          params.lambda_path = o.lambda_path;
           const motif::IrlCrossValidation cv = motif::cross_validate_irl(examples, static_cast<int>(P), params);
           rr.weights = cv.fit.weights.cwiseQuotient(scale);  // back to the planner's units
           rr.lambda = cv.lambda;
@@ -882,7 +906,8 @@ int run_trajectory(Options o) {
        << ", \"sample_sigma\": " << o.sample_sigma << ", \"potential_epsilon\": " << fp.potential_epsilon
        << ", \"sigmoid_slope\": " << fp.sigmoid_slope << ", \"sigmoid_centres\": ";
   write_array(json, fp.sigmoid_centres);
-  json << ", \"folds\": " << P << ", \"feature_scaling\": \"sd over demonstrations and samples\""
+  json << ", \"folds\": " << P << ", \"lambda_path\": \"" << lambda_path_name(o.lambda_path) << "\""
+       << ", \"feature_scaling\": \"sd over demonstrations and samples\""
        << ", \"expert_collision_columns\": " << expert_collision_columns
        << ", \"samples_cheaper_than_demonstration\": " << better_fraction << ", \"cioc_step\": " << irl_traj::cioc_step
        << ", \"cioc_feature_scaling\": \"rms gradient over the demonstrations\", \"cioc_final_shift\": " << cioc_shift

@@ -7,7 +7,7 @@ function(motif_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-motif_test(test_core test_random.cpp test_executor.cpp test_checks.cpp)
+motif_test(test_core test_random.cpp test_exp.cpp test_executor.cpp test_checks.cpp)
 motif_test(test_smoothing test_finite_difference.cpp test_banded.cpp test_sampler.cpp)
 motif_test(test_stomp test_stomp.cpp)
 motif_test(test_chomp test_chomp.cpp)

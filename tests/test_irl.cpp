@@ -218,6 +218,36 @@ TEST(Irl, CrossValidationWalksDownAndStopsWhenHeldOutLossRises) {
   EXPECT_LT(cv.lambda, 256.0);
 }
 
+// A held-out loss that rises one step down the path and then falls far below its start: the
+// seed's rule stops after the rise and keeps the top; the whole path finds the valley.
+TEST(Irl, LambdaPathStopsAtTheFirstRiseOrWalksTheWholeGrid) {
+  auto held_out = [](double lambda) {
+    const double l = std::log2(lambda);                    // 8 at the top, -8 at the bottom
+    return l == 7.0 ? 11.0 : 10.0 - (l < 0.0 ? -l : 0.0);  // lowest at the bottom
+  };
+  for (const motif::LambdaPath path : {motif::LambdaPath::StopAtFirstRise, motif::LambdaPath::WholePath}) {
+    std::vector<double> lambdas, losses;
+    double best = 0.0;
+    int fits = 0;
+    motif::detail::search_lambda<double>(
+        3, 256.0, 1.0 / 256.0, 2,
+        [&](double lambda, const Eigen::VectorXd& warm, auto&&, auto&&) {
+          ++fits;
+          return std::pair{warm, held_out(lambda) / 3.0};
+        },
+        lambdas, losses, best, nullptr, {}, path);
+    if (path == motif::LambdaPath::StopAtFirstRise) {
+      EXPECT_EQ(lambdas.size(), 2u);
+      EXPECT_EQ(best, 256.0);
+    } else {
+      EXPECT_EQ(lambdas.size(), 17u);
+      EXPECT_EQ(fits, 17 * 3);
+      EXPECT_EQ(best, 1.0 / 256.0);
+      EXPECT_NEAR(losses.back(), 2.0, 1e-12);
+    }
+  }
+}
+
 TEST(Irl, BadInput) {
   const motif::IrlExample good{Eigen::VectorXd::Zero(3), Eigen::MatrixXd::Ones(4, 3)};
   EXPECT_THROW(motif::fit_irl({}, 1.0), std::invalid_argument);

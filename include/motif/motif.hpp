@@ -9,6 +9,7 @@
 #include "motif/core/check.hpp"
 #include "motif/core/config.hpp"
 #include "motif/core/executor.hpp"
+#include "motif/core/exp.hpp"
 #include "motif/core/lanes.hpp"
 #include "motif/core/random.hpp"
 #include "motif/core/status.hpp"

@@ -54,6 +54,8 @@ struct CiocParameters {
   double shift_start = 1.0;
   double shift_end = 1e-6;
   double shift_factor = 0.1;
+  /// cross_validate_cioc's stopping rule (as IrlParameters::lambda_path).
+  LambdaPath lambda_path = LambdaPath::StopAtFirstRise;
 
   void validate(std::string_view where, Index features) const {
     if (non_negative.size() != 0) detail::require_size(where, "params.non_negative", non_negative.size(), features);
@@ -271,7 +273,7 @@ inline CiocCrossValidation cross_validate_cioc(const std::vector<CiocExample>& e
         const CiocFit fit = detail::fit_cioc_subset(examples, lambda, params, warm, train);
         return std::pair{fit.weights, cioc_held_out(examples, fit.weights, fit.shift, test)};
       },
-      cv.lambdas, cv.held_out_loss, cv.lambda);
+      cv.lambdas, cv.held_out_loss, cv.lambda, nullptr, {}, params.lambda_path);
   const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
   cv.fit = detail::fit_cioc_subset(examples, refit, params, Eigen::VectorXd::Zero(f), [](std::size_t) { return true; });
   return cv;

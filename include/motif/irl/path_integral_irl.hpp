@@ -47,6 +47,8 @@ struct IrlParameters {
   /// Empty, or one entry per feature: true holds that weight at w_f >= 0 (a feature whose
   /// negative weight would make the planner's objective unbounded, such as a squared rate).
   Eigen::Array<bool, Eigen::Dynamic, 1> non_negative;
+  /// cross_validate_irl's stopping rule (the seed's by default).
+  LambdaPath lambda_path = LambdaPath::StopAtFirstRise;
 };
 
 struct IrlFit {
@@ -275,7 +277,8 @@ struct IrlCrossValidation {
 /// Chooses lambda by `folds`-fold cross-validation as the seed's implementation did: lambda
 /// from 2^8 down to 2^-8 (halving), each fit warm-started from the previous one, fold of
 /// example i = i mod folds, stopping once the held-out loss rises (the largest lambda of
-/// the lowest loss wins ties); then refits on all
+/// the lowest loss wins ties; params.lambda_path WholePath walks the whole grid instead);
+/// then refits on all
 /// examples with lambda_best * folds / (folds - 1) (the training folds held that fraction
 /// of the data term).
 template <class Executor = SequentialExecutor>
@@ -296,7 +299,7 @@ IrlCrossValidation cross_validate_irl(const std::vector<IrlExample>& examples, i
         return std::pair{fit.weights,
                          irl_loss(examples, fit.weights, nullptr, params.include_demonstration, test, executor)};
       },
-      cv.lambdas, cv.held_out_loss, cv.lambda);
+      cv.lambdas, cv.held_out_loss, cv.lambda, nullptr, {}, params.lambda_path);
   const double refit = cv.lambda * static_cast<double>(folds) / static_cast<double>(folds - 1);
   cv.fit = detail::fit_irl_subset(
       examples, refit, params, Eigen::VectorXd::Zero(f), [](std::size_t) { return true; }, executor);

@@ -15,6 +15,16 @@
 #include "motif/core/check.hpp"
 #include "motif/core/types.hpp"
 
+namespace motif {
+
+/// Where a cross-validated lambda path stops. The seed's code stopped at the first rise of
+/// the held-out loss; that rule ends a path at its top (w = 0) whenever the first step down
+/// overfits, even when a smaller lambda would have been far better. `WholePath` walks the
+/// whole grid and keeps its minimum: ordinary cross-validation, at the cost of every fit.
+enum class LambdaPath { StopAtFirstRise, WholePath };
+
+}  // namespace motif
+
 namespace motif::detail {
 
 // A fit's lambda (finite, >= 0) and its start: w0, or zero if w0 is empty, with f entries.
@@ -60,11 +70,13 @@ inline void check_folds(std::string_view where, const std::vector<int>& fold_of,
 // lexicographic pair). `best_mean`, if given, gets the mean of the folds' weights at the best
 // lambda: a warm start for the refit on all examples. `fold_of`, if not empty, gives each
 // example's fold instead of i mod folds (grouped folds: examples that share a source, such
-// as demonstrations on one terrain, kept together; check_folds validates it).
+// as demonstrations on one terrain, kept together; check_folds validates it). `path`
+// WholePath walks on past a rise to the end of the grid.
 template <class Loss, class FitFold>
 void search_lambda(int folds, double largest, double smallest, Index features, FitFold&& fit_fold,
                    std::vector<double>& lambdas, std::vector<Loss>& held_out_loss, double& best_lambda,
-                   Eigen::VectorXd* best_mean = nullptr, const std::vector<int>& fold_of = {}) {
+                   Eigen::VectorXd* best_mean = nullptr, const std::vector<int>& fold_of = {},
+                   LambdaPath path = LambdaPath::StopAtFirstRise) {
   std::vector<Eigen::VectorXd> warm(static_cast<std::size_t>(folds), Eigen::VectorXd::Zero(features));
   std::size_t best = 0;
   best_lambda = largest;
@@ -88,7 +100,7 @@ void search_lambda(int folds, double largest, double smallest, Index features, F
         best_mean->setZero(features);
         for (const auto& w : warm) *best_mean += w / static_cast<double>(folds);
       }
-    } else if (held_out_loss[best] < held_out) {
+    } else if (held_out_loss[best] < held_out && path == LambdaPath::StopAtFirstRise) {
       break;  // the held-out loss rose (a plateau, e.g. w = 0 at large lambda, is walked on)
     }
   }

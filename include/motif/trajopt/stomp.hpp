@@ -36,6 +36,7 @@
 #include "motif/concepts/trajectory_cost.hpp"
 #include "motif/core/check.hpp"
 #include "motif/core/executor.hpp"
+#include "motif/core/exp.hpp"
 #include "motif/core/random.hpp"
 #include "motif/core/status.hpp"
 #include "motif/smoothing/control_cost.hpp"
@@ -171,6 +172,7 @@ class Stomp {
     whiten_scratch_.assign(1, Matrix::Zero(dims, static_cast<Index>(slots)));
     range_lo_.assign(1, Eigen::VectorXd::Zero(n));
     range_hi_ = range_lo_;
+    range_prob_ = range_lo_;
     range_start_.assign(2, 0);
     const std::size_t blocks = (slots + reduction_block - 1) / reduction_block;
     block_update_.assign(blocks, Matrix::Zero(dims, n));
@@ -381,14 +383,16 @@ class Stomp {
         auto w = block_weight_.col(static_cast<Index>(b));
         u.setZero();
         w.setZero();
+        double* p = range_prob_[r].data();
         for (std::size_t k = b * reduction_block; k < block_end(b + 1); ++k) {
           const auto kk = static_cast<Index>(k);
           if (!usable(kk)) continue;
           const Matrix& eps = noise_[k];
+          for (Index t = 0; t < n; ++t) p[t] = (timestep_cost(t, kk) - lo(t)) * scale_(t);
+          table_exp_in_place(p, static_cast<std::size_t>(n));  // the row's weights, on lanes
           for (Index t = 0; t < n; ++t) {
-            const double p = std::exp((timestep_cost(t, kk) - lo(t)) * scale_(t));
-            w(t) += p;
-            u.col(t) += p * eps.col(t);
+            w(t) += p[t];
+            u.col(t) += p[t] * eps.col(t);
           }
         }
       }
@@ -520,7 +524,7 @@ class Stomp {
     if (scratch_.size() < workers) scratch_.resize(workers, Matrix::Zero(problem_.start.size(), problem_.waypoints));
     if (whiten_scratch_.size() < workers)
       whiten_scratch_.resize(workers, Matrix::Zero(problem_.start.size(), costs_.cols()));
-    for (auto* v : {&range_lo_, &range_hi_})
+    for (auto* v : {&range_lo_, &range_hi_, &range_prob_})
       if (v->size() < workers) v->resize(workers, Eigen::VectorXd::Zero(problem_.waypoints));
     if (range_start_.size() < workers + 1) range_start_.resize(workers + 1, 0);
     while (workspaces_.size() < workers) workspaces_.push_back(make_workspace_for(*state_cost_));
@@ -554,6 +558,7 @@ class Stomp {
   // K = 20 or 50 rollouts, with or without the mean, evenly or within one over two workers.
   static constexpr std::size_t reduction_block = 5;
   std::vector<Eigen::VectorXd> range_lo_, range_hi_;  // per range: min and max cost per timestep
+  std::vector<Eigen::VectorXd> range_prob_;           // per range: one rollout's weights
   std::vector<std::size_t> range_start_;              // ranges + 1 slot boundaries
   std::vector<Matrix> block_update_;                  // per block: sum_k p(k, t) eps_k(t)
   Eigen::MatrixXd block_weight_;                      // N x blocks: sum_k p(k, t)

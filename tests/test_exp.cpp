@@ -27,6 +27,28 @@ std::vector<double> arguments() {
   return x;
 }
 
+// The range's edges and beyond, for the lanes' selects (0 below, +inf above, NaN through).
+std::vector<double> edge_arguments() {
+  const double inf = std::numeric_limits<double>::infinity();
+  return {-inf,
+          -1e300,
+          -745.0,
+          -708.5,
+          -708.0,
+          -707.9,
+          708.9,
+          709.0,
+          709.5,
+          1e300,
+          inf,
+          0.0,
+          -0.0,
+          1.0,
+          -1.0,
+          2.5,
+          std::numeric_limits<double>::quiet_NaN()};
+}
+
 }  // namespace
 
 TEST(TableExp, WithinOneUlpOfALongDoubleReference) {
@@ -57,6 +79,17 @@ TEST(TableExp, LanesGiveTheScalarBits) {
     for (std::size_t i = 0; i < n; ++i)
       ASSERT_EQ(std::bit_cast<std::uint64_t>(y[i]), std::bit_cast<std::uint64_t>(motif::table_exp(x[i]))) << n;
   }
+  const std::vector<double> edges = edge_arguments();
+  std::vector<double> ye = edges;
+  motif::table_exp_in_place(ye.data(), ye.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (std::isnan(edges[i])) {
+      EXPECT_TRUE(std::isnan(ye[i]));
+      continue;
+    }
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(ye[i]), std::bit_cast<std::uint64_t>(motif::table_exp(edges[i])))
+        << edges[i];
+  }
   std::vector<double> y = x;
   motif::table_exp_in_place(y.data(), y.size());
 #if MOTIF_HAS_LANES
@@ -66,8 +99,9 @@ TEST(TableExp, LanesGiveTheScalarBits) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     ASSERT_EQ(std::bit_cast<std::uint64_t>(y[i]), std::bit_cast<std::uint64_t>(motif::table_exp(x[i]))) << x[i];
 #if MOTIF_HAS_LANES
-    if (i + 1 < x.size() || x.size() % 2 == 0)
+    if (i + 1 < x.size() || x.size() % 2 == 0) {
       ASSERT_EQ(std::bit_cast<std::uint64_t>(two[i]), std::bit_cast<std::uint64_t>(motif::table_exp(x[i]))) << x[i];
+    }
 #endif
   }
 }

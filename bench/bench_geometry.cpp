@@ -9,6 +9,8 @@
 #include <motif/geometry/distance_field.hpp>
 #include <vector>
 
+#include "core_round_trip.hpp"
+
 namespace {
 
 motif::VoxelGrid boxes_grid(int n) {
@@ -88,6 +90,7 @@ void SignedDistanceTransform(benchmark::State& state) {
     motif::SignedDistanceField sdf(g, pool);
     benchmark::DoNotOptimize(sdf.at(1, 1, 1));
   }
+  motif::bench::record_round_trip(state);
 }
 
 void SignedDistanceQuery(benchmark::State& state) {

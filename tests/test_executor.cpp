@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <motif/core/executor.hpp>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 TEST(Executor, ThreadPoolVisitsEveryIndexOnce) {
@@ -45,4 +47,26 @@ TEST(Executor, Sequential) {
     order.push_back(static_cast<int>(i));
   });
   EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
+// Workers that spin pick a job up without the mutex; workers that do not spin (0 us) sleep
+// between every two jobs and must still be woken for each, with every index run once and
+// by a worker that exists. A lost wake-up hangs here (ctest's timeout reports it).
+TEST(Executor, ThreadPoolRunsBackToBackJobsSpinningOrAsleep) {
+  for (double spin_us : {0.0, 200.0}) {
+    motif::ThreadPool pool(3, spin_us);
+    std::vector<std::atomic<int>> hits(3);
+    std::atomic<int> workers_seen{0};
+    for (int job = 0; job < 3000; ++job) {
+      std::atomic<int> mask{0};
+      pool.parallel_for(3, [&](std::size_t i, std::size_t w) {
+        hits[i].fetch_add(1);
+        mask.fetch_or(1 << w);
+      });
+      workers_seen.fetch_or(mask.load());
+      if (job % 500 == 0) std::this_thread::sleep_for(std::chrono::microseconds(500));  // let them sleep
+    }
+    for (auto& h : hits) EXPECT_EQ(h.load(), 3000) << "spin " << spin_us;
+    EXPECT_EQ(workers_seen.load() & ~0b111, 0) << "a worker index out of range";
+  }
 }

@@ -82,12 +82,25 @@ class ThreadPool {
     }
     wake_.notify_all();
     run_indices(0);
-    // The workers finish within the job's own time: spin for them.
-    while (busy_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
+    // The workers finish within the job's own time: spin for them, pausing rather than
+    // yielding (a system call, which can outlast the wait it was meant to fill).
+    for (int spins = 0; busy_.load(std::memory_order_acquire) != 0; ++spins) {
+      if (spins < 4096)
+        cpu_relax();
+      else
+        std::this_thread::yield();
+    }
     if (error_) std::rethrow_exception(error_);
   }
 
  private:
+  static void cpu_relax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    asm volatile("yield");
+#endif
+  }
   void run_indices(std::size_t worker) {
     for (;;) {
       const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
@@ -107,15 +120,21 @@ class ThreadPool {
     for (;;) {
       // Spin a little for the next job, then sleep.
       const auto until = std::chrono::steady_clock::now() + spin_;
-      while (generation_.load(std::memory_order_acquire) == seen && !stopping_.load() &&
+      std::size_t g = seen;
+      while ((g = generation_.load(std::memory_order_acquire)) == seen && !stopping_.load() &&
              std::chrono::steady_clock::now() < until) {
+        cpu_relax();
       }
-      {
+      if (stopping_.load()) return;
+      // A job seen while spinning needs no lock: its fields were written before its
+      // generation was released. Only a worker that is about to sleep takes the mutex.
+      if (g == seen) {
         std::unique_lock lock(mutex_);
         wake_.wait(lock, [&] { return stopping_.load() || generation_.load() != seen; });
         if (stopping_.load()) return;
-        seen = generation_.load();
+        g = generation_.load();
       }
+      seen = g;
       run_indices(worker);
       busy_.fetch_sub(1, std::memory_order_acq_rel);
     }

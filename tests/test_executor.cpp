@@ -70,3 +70,30 @@ TEST(Executor, ThreadPoolRunsBackToBackJobsSpinningOrAsleep) {
     EXPECT_EQ(workers_seen.load() & ~0b111, 0) << "a worker index out of range";
   }
 }
+
+// Worker 0 (the caller, which claims its own range first) owns indices 0-3 of 8 on two
+// workers. It stays in index 0 until 1-3 have run, which only the other worker can do once
+// its own 4-7 are done: without taking from another's range this would wait out the 10 s.
+TEST(Executor, ThreadPoolTakesWhatAStuckWorkerHasLeft) {
+  motif::ThreadPool pool(2);
+  std::vector<std::atomic<int>> by(8);
+  std::atomic<int> others_done{0};
+  pool.parallel_for(8, [&](std::size_t i, std::size_t w) {
+    by[i] = static_cast<int>(w) + 1;
+    if (i >= 1 && i <= 3) ++others_done;
+    if (i == 0) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (others_done.load() < 3 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    }
+  });
+  EXPECT_EQ(by[0].load(), 1);
+  for (std::size_t i = 1; i < 8; ++i) EXPECT_EQ(by[i].load(), 2) << i;
+}
+
+TEST(Executor, ThreadPoolRefusesMoreIndicesThanItCounts) {
+  motif::ThreadPool pool(2);
+  std::atomic<int> ran{0};
+  EXPECT_THROW(pool.parallel_for(std::size_t{1} << 33, [&](std::size_t, std::size_t) { ++ran; }),
+               std::invalid_argument);
+  EXPECT_EQ(ran.load(), 0);
+}

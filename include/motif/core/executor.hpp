@@ -8,6 +8,7 @@
 #include <concepts>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -35,7 +36,8 @@ class SequentialExecutor {
 };
 
 /// A fixed pool of threads; the calling thread works too (it is worker 0).
-/// Indices are handed out dynamically, so uneven work balances itself. Exceptions thrown
+/// Each worker starts on its own contiguous share of the indices and then helps with what is
+/// left of the others', so uneven work balances itself. Exceptions thrown
 /// by f are rethrown in the caller (the first one wins).
 ///
 /// Workers spin for a short while (about spin_microseconds) after each job before they
@@ -47,6 +49,7 @@ class ThreadPool {
             std::chrono::duration<double, std::micro>(spin_microseconds))) {
     detail::require_at_least("motif::ThreadPool", "threads", static_cast<long long>(threads), 1);
     detail::require_non_negative("motif::ThreadPool", "spin_microseconds", spin_microseconds);
+    cursors_ = std::vector<Cursor>(threads);
     for (std::size_t w = 1; w < threads; ++w) threads_.emplace_back([this, w] { work_loop(w); });
   }
   ThreadPool(const ThreadPool&) = delete;
@@ -69,19 +72,21 @@ class ThreadPool {
       for (std::size_t i = 0; i < count; ++i) f(i, std::size_t{0});
       return;
     }
+    detail::require_in_range("motif::ThreadPool::parallel_for", "count", static_cast<double>(count), 0.0,
+                             static_cast<double>(taken_mask));
     using Fn = std::remove_reference_t<F>;
+    std::size_t generation = 0;
     {
       std::lock_guard lock(mutex_);
       job_context_ = const_cast<void*>(static_cast<const void*>(&f));
       job_invoke_ = [](void* ctx, std::size_t i, std::size_t w) { (*static_cast<Fn*>(ctx))(i, w); };
       job_count_ = count;
-      next_.store(0, std::memory_order_relaxed);
       busy_.store(threads_.size(), std::memory_order_relaxed);
       error_ = nullptr;
-      generation_.fetch_add(1, std::memory_order_release);
+      generation = generation_.fetch_add(1, std::memory_order_release) + 1;
     }
     wake_.notify_all();
-    run_indices(0);
+    run_indices(0, generation);
     // The workers finish within the job's own time: spin for them, pausing rather than
     // yielding (a system call, which can outlast the wait it was meant to fill).
     for (int spins = 0; busy_.load(std::memory_order_acquire) != 0; ++spins) {
@@ -101,18 +106,58 @@ class ThreadPool {
     asm volatile("yield");
 #endif
   }
-  void run_indices(std::size_t worker) {
+
+  // Worker w owns the contiguous range w of the indices (w count / workers to the next) and
+  // takes its indices in order; one that has finished its own takes what is left of the
+  // others'. So a slab or a range of rollouts stays on the core that had it in the previous
+  // job. A cursor holds the job's stamp and how many of its range's indices are taken, so
+  // that nobody resets it per job: the caller writes no line of the workers' to start a job,
+  // and a job of one index per worker (a STOMP iteration) shares no counter at all.
+  static constexpr std::uint64_t taken_mask = 0xffffffffu;
+  struct alignas(64) Cursor {
+    std::atomic<std::uint64_t> state{0};  // stamp << 32 | indices taken
+  };
+
+  // The next index of `cursor`'s range in the job stamped `stamp`, if one is left.
+  static bool claim(Cursor& cursor, std::uint64_t stamp, std::size_t length, std::size_t& taken) {
+    std::uint64_t s = cursor.state.load(std::memory_order_relaxed);
     for (;;) {
-      const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
-      if (i >= job_count_) return;
-      try {
-        job_invoke_(job_context_, i, worker);
-      } catch (...) {
-        std::lock_guard lock(mutex_);
-        if (!error_) error_ = std::current_exception();
-        next_.store(job_count_, std::memory_order_relaxed);
+      const bool current = (s & ~taken_mask) == stamp;
+      const std::uint64_t done = current ? (s & taken_mask) : 0;
+      if (done >= length) {
+        // An owner with nothing to run still stamps its cursor, so that a stamp from 2^32
+        // jobs ago cannot pass for the current one.
+        if (!current) cursor.state.compare_exchange_strong(s, stamp, std::memory_order_relaxed);
+        return false;
+      }
+      if (cursor.state.compare_exchange_weak(s, stamp | (done + 1), std::memory_order_relaxed)) {
+        taken = static_cast<std::size_t>(done);
+        return true;
       }
     }
+  }
+
+  void run_indices(std::size_t worker, std::size_t generation) {
+    const std::uint64_t stamp = static_cast<std::uint64_t>(static_cast<std::uint32_t>(generation)) << 32;
+    const std::size_t workers = cursors_.size(), count = job_count_;
+    auto drain = [&](std::size_t r) {
+      const std::size_t begin = r * count / workers, length = (r + 1) * count / workers - begin;
+      std::size_t taken = 0;
+      while (claim(cursors_[r], stamp, length, taken)) {
+        try {
+          job_invoke_(job_context_, begin + taken, worker);
+        } catch (...) {
+          std::lock_guard lock(mutex_);
+          if (!error_) error_ = std::current_exception();
+          for (Cursor& c : cursors_) c.state.store(stamp | taken_mask, std::memory_order_relaxed);  // no more
+        }
+      }
+    };
+    drain(worker);
+    // With at most one index per worker there is nothing worth taking from another (and
+    // looking would cost a cache line from its core).
+    if (count <= workers) return;
+    for (std::size_t v = 1; v < workers; ++v) drain((worker + v) % workers);
   }
 
   void work_loop(std::size_t worker) {
@@ -135,21 +180,26 @@ class ThreadPool {
         g = generation_.load();
       }
       seen = g;
-      run_indices(worker);
+      run_indices(worker, g);
       busy_.fetch_sub(1, std::memory_order_acq_rel);
     }
   }
 
+  // Laid out by who writes what: a worker starting a job reads one line the caller wrote
+  // (the job's), and the caller waiting reads one line the workers wrote (busy_).
   std::chrono::steady_clock::duration spin_;
   std::vector<std::thread> threads_;
+  std::vector<Cursor> cursors_;  // one per worker
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::exception_ptr error_;
+  alignas(64) std::atomic<std::size_t> generation_{0};
   std::atomic<bool> stopping_{false};
-  std::atomic<std::size_t> generation_{0}, busy_{0}, next_{0};
   std::size_t job_count_ = 0;
   void* job_context_ = nullptr;
   void (*job_invoke_)(void*, std::size_t, std::size_t) = nullptr;
-  std::exception_ptr error_;
+  alignas(64) std::atomic<std::size_t> busy_{0};
+  char busy_line_[64 - sizeof(std::atomic<std::size_t>)] = {};  // nothing else on busy_'s line
 };
 
 }  // namespace motif

@@ -1,5 +1,5 @@
 # One benchmark binary; the robot benchmarks join it when Orocos KDL (their baseline) exists.
-set(motif_bench_sources bench_stomp.cpp bench_geometry.cpp bench_pi2.cpp bench_owlqn.cpp bench_irl.cpp bench_locomotion.cpp bench_planning.cpp)
+set(motif_bench_sources bench_stomp.cpp bench_executor.cpp bench_geometry.cpp bench_pi2.cpp bench_owlqn.cpp bench_irl.cpp bench_locomotion.cpp bench_planning.cpp)
 find_package(orocos_kdl QUIET)
 if(orocos_kdl_FOUND)
   list(APPEND motif_bench_sources bench_robot.cpp)

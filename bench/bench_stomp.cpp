@@ -5,11 +5,9 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Cholesky>
-#include <atomic>
 #include <cmath>
 #include <motif/motif.hpp>
 #include <random>
-#include <thread>
 #include <vector>
 
 #include "core_round_trip.hpp"
@@ -87,44 +85,6 @@ void StompIterationThreads(benchmark::State& state) {
     benchmark::DoNotOptimize(stomp.step(pool));
   }
   motif::bench::record_round_trip(state);
-}
-
-// What one parallel_for costs when the job is empty: the executor's own overhead, paid
-// twice per STOMP iteration. Its floor is CoreRoundTrip below: the job's generation must
-// reach the worker and the worker's "done" come back, one cache line each way.
-void ThreadPoolForkJoin(benchmark::State& state) {
-  motif::ThreadPool pool(static_cast<std::size_t>(state.range(0)));
-  std::vector<double> sink(pool.workers() * 8, 0.0);  // a cache line per worker
-  for (auto _ : state) {
-    pool.parallel_for(pool.workers(), [&](std::size_t i, std::size_t) { sink[i * 8] += 1.0; });
-  }
-  motif::bench::record_round_trip(state);
-  benchmark::DoNotOptimize(sink.data());
-}
-
-// The physical floor of a fork/join on this machine: one iteration passes a counter to a
-// partner thread and waits for its answer, one cache line to the other core and one back.
-void CoreRoundTrip(benchmark::State& state) {
-  struct alignas(64) Line {
-    std::atomic<long> value{0};
-  };
-  Line ping, pong;
-  std::atomic<bool> stop{false};
-  std::thread partner([&] {
-    long seen = 0;
-    while (!stop.load(std::memory_order_relaxed)) {
-      const long v = ping.value.load(std::memory_order_acquire);
-      if (v != seen) pong.value.store(seen = v, std::memory_order_release);
-    }
-  });
-  long i = 0;
-  for (auto _ : state) {
-    ping.value.store(++i, std::memory_order_release);
-    while (pong.value.load(std::memory_order_acquire) != i) {
-    }
-  }
-  stop.store(true);
-  partner.join();
 }
 
 // The textbook dense iteration: what a straightforward implementation does.
@@ -294,8 +254,6 @@ BENCHMARK(StompIterationThreads)
     ->ArgsProduct({{7}, {100}, {20, 50}, {1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
-BENCHMARK(ThreadPoolForkJoin)->ArgName("threads")->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK(CoreRoundTrip)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(ChompIteration)->ArgNames({"dof", "N"})->Args({7, 100})->Unit(benchmark::kMicrosecond);
 BENCHMARK(StompMazeSolve)
     ->ArgName("threads")

@@ -198,8 +198,7 @@ class ThreadPool {
   std::size_t job_count_ = 0;
   void* job_context_ = nullptr;
   void (*job_invoke_)(void*, std::size_t, std::size_t) = nullptr;
-  alignas(64) std::atomic<std::size_t> busy_{0};
-  char busy_line_[64 - sizeof(std::atomic<std::size_t>)] = {};  // nothing else on busy_'s line
+  alignas(64) std::atomic<std::size_t> busy_{0};  // last: the object's size rounds its line up
 };
 
 }  // namespace motif

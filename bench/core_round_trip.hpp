@@ -1,7 +1,7 @@
 // The time for one cache line to go to another core and come back, measured with two
 // threads passing a counter. On a virtual machine it depends on where the host places the
-// vCPUs, and it can change within a session (120 ns and 580 ns were both seen on one
-// 2-vCPU VM, twenty minutes apart); every two-thread row reports it next to its time.
+// vCPUs, and it can change within a session (50-80, 120-150 and 520-690 ns were all seen on
+// one 2-vCPU VM in an hour); every two-thread row reports it next to its time.
 #pragma once
 
 #include <benchmark/benchmark.h>
@@ -37,7 +37,8 @@ inline double core_round_trip_ns(long trips = 20000) {
 }
 
 /// Records the round trip, measured now, as the counter "round_trip_ns": call it after a
-/// row's timing loop (measured before the loop, it slowed the rows that followed by 4%).
+/// row's timing loop (a version that also measured it before, with the loop in a lambda,
+/// timed those rows 4-5% slower).
 inline void record_round_trip(benchmark::State& state) {
   state.counters["round_trip_ns"] = core_round_trip_ns();
 }

@@ -97,3 +97,25 @@ TEST(Executor, ThreadPoolRefusesMoreIndicesThanItCounts) {
                std::invalid_argument);
   EXPECT_EQ(ran.load(), 0);
 }
+
+// Each worker starts on its own contiguous share: of 8 indices on two workers the caller's
+// first is 0 and the other worker's first is 4. Every worker's first index waits (up to 10 s)
+// until both have started one, so neither can take the other's range first; a pool handing
+// out indices one at a time from a shared counter gives the second worker index 1.
+TEST(Executor, ThreadPoolStartsEachWorkerOnItsOwnRange) {
+  motif::ThreadPool pool(2);
+  for (int job = 0; job < 20; ++job) {
+    std::vector<std::atomic<int>> first(2);
+    for (auto& f : first) f = -1;
+    std::atomic<int> started{0};
+    pool.parallel_for(8, [&](std::size_t i, std::size_t w) {
+      int none = -1;
+      if (!first[w].compare_exchange_strong(none, static_cast<int>(i))) return;
+      ++started;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (started.load() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    });
+    EXPECT_EQ(first[0].load(), 0);
+    EXPECT_EQ(first[1].load(), 4);
+  }
+}

@@ -2,13 +2,16 @@
 // cost maps), Figs 3.4-3.5 (noise adaptation on MAZE) and Fig 3.6 (number of rollouts).
 //
 //   motif_stomp_2d [--out DIR] [--runs R] [--threads T] [--smoothness velocity|acceleration]
-//                  [--variant original|plain]
+//                  [--variant original|plain] [--weights timestep|trajectory]
 //
 // The seed's text puts the control cost on squared velocities (the default); an acceleration
 // R, which the original code used later, is --smoothness acceleration. --variant original (the
 // default) runs STOMP as the authors' code of the seed's 2-D experiments did (usc-clmc stomp,
 // June 2012): rollouts evaluated at theta + M eps, the noiseless mean among the rollouts,
 // sigma_min 0.01. --variant plain evaluates theta + eps, without the mean (docs/stomp.md).
+// --weights trajectory gives each rollout one weight from its total cost wherever the runs
+// scale globally (ProbabilityScaling::Trajectory, the authors' "total cumulation"): not the
+// seed's STOMP, an ablation.
 //
 // Writes DIR/stomp_2d.json (the summary the issue asks for) and DIR/stomp_2d_curves.json
 // (full curves, trajectories and map rasters for examples/plot_stomp_2d.py).
@@ -32,6 +35,7 @@ using Traj = motif::Trajectory<2>;
 
 bool g_acceleration = false;  // set once from the command line, before any run
 bool g_original = true;       // --variant original (default) or plain
+bool g_trajectory = false;    // --weights trajectory: ProbabilityScaling::Trajectory
 
 motif::Problem<2> seed_problem() {
   motif::Problem<2> p;
@@ -52,6 +56,7 @@ motif::StompParameters seed_stomp(double sigma0, bool adapt, int rollouts, bool 
   sp.max_iterations = 500;
   sp.noise_update = adapt ? motif::NoiseUpdate::Adaptive : motif::NoiseUpdate::GeometricDecay;
   sp.decay = 1.0;  // without adaptation the seed keeps sigma fixed (Fig 3.4a)
+  if (g_trajectory) sp.scaling = motif::ProbabilityScaling::Trajectory;
   if (original) {  // stomp/src/policy_improvement.cpp of the seed's 2-D experiments
     sp.evaluate_projected = true;
     sp.include_mean = true;
@@ -225,9 +230,13 @@ int main(int argc, char** argv) {
     else if (a == "--smoothness" && i + 1 < argc &&
              (std::string(argv[i + 1]) == "velocity" || std::string(argv[i + 1]) == "acceleration"))
       g_acceleration = std::string(argv[++i]) == "acceleration";
+    else if (a == "--weights" && i + 1 < argc &&
+             (std::string(argv[i + 1]) == "timestep" || std::string(argv[i + 1]) == "trajectory"))
+      g_trajectory = std::string(argv[++i]) == "trajectory";
     else {
       std::cerr << "usage: motif_stomp_2d [--out DIR] [--runs R] [--threads T] "
-                   "[--smoothness velocity|acceleration] [--variant original|plain]\n";
+                   "[--smoothness velocity|acceleration] [--variant original|plain] "
+                   "[--weights timestep|trajectory]\n";
       return 2;
     }
   }
@@ -243,7 +252,8 @@ int main(int argc, char** argv) {
   std::ostringstream summary, curves;
   summary << std::setprecision(6) << "{\n  \"runs\": " << runs << ",\n  \"smoothness\": \""
           << (g_acceleration ? "acceleration" : "velocity") << "\",\n  \"variant\": \""
-          << (g_original ? "original" : "plain") << "\",\n  \"fig3_3\": [\n";
+          << (g_original ? "original" : "plain") << "\",\n  \"weights\": \""
+          << (g_trajectory ? "trajectory" : "timestep") << "\",\n  \"fig3_3\": [\n";
   curves << std::setprecision(6) << "{\n  \"maps\": {\n";
 
   // Fig 3.3: one run (seed 0) of each method on each map, as drawn in the seed; plus STOMP's
@@ -270,7 +280,7 @@ int main(int argc, char** argv) {
     const int ablation_runs = std::min(runs, 20);
     for (int v = 0; v < 5; ++v) {
       auto sp = seed_stomp(1.0, true, 50, v >= 3);  // v >= 3: as the authors' code
-      sp.scaling = v == 0 ? motif::ProbabilityScaling::PerTimestep : motif::ProbabilityScaling::Global;
+      if (v == 0) sp.scaling = motif::ProbabilityScaling::PerTimestep;
       sp.reused_rollouts = v == 2 || v == 4 ? 10 : 0;
       const Curves c = run_many(pool, motif::CostMap2D::named(name), sp, ablation_runs);
       const char* label = v == 0   ? "plain per-timestep+spread"

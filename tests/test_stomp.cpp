@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <motif/motif.hpp>
+#include <vector>
 
 #include "test_helpers.hpp"
 
@@ -147,17 +150,15 @@ TEST(Stomp, MinimumSigmaAndInertia) {
 }
 
 template <class Executor>
-motif::Result<3> run_with(Executor&& exec, int reuse, bool original = false, bool per_timestep = false) {
+motif::Result<3> run_with(Executor&& exec, int reuse, bool original = false,
+                          motif::ProbabilityScaling scaling = motif::ProbabilityScaling::Global) {
   auto p = motif::test::line_problem<3>(3, 50);
   const auto q = motif::test::bent_target(p);
   auto sp = convex_params<3>();
   sp.max_iterations = 40;
   sp.reused_rollouts = reuse;
   sp.evaluate_projected = sp.include_mean = original;
-  if (per_timestep) {
-    sp.scaling = motif::ProbabilityScaling::PerTimestep;
-    sp.weight_by_cost_spread = true;
-  }
+  sp.scaling = scaling;  // spread weighting stays on: it acts only per timestep
   motif::Stomp<3, QuadraticCost<3>> stomp(p, q, sp);
   return stomp.solve(p.straight_line(), 77, exec);
 }
@@ -182,12 +183,13 @@ TEST(Stomp, BitIdenticalForOneAndTwoThreads) {
 // three or four workers split them unevenly, per-timestep scaling takes its min and max
 // inside each run, and the blocks are summed in block order whatever the split.
 TEST(Stomp, BitIdenticalForUnevenBlockRanges) {
-  for (bool per_timestep : {false, true})
+  using S = motif::ProbabilityScaling;
+  for (S scaling : {S::Global, S::PerTimestep, S::Trajectory})
     for (bool original : {false, true}) {
-      const auto a = run_with(motif::SequentialExecutor{}, 5, original, per_timestep);
+      const auto a = run_with(motif::SequentialExecutor{}, 5, original, scaling);
       for (std::size_t threads : {3, 4}) {
         motif::ThreadPool pool(threads);
-        const auto b = run_with(pool, 5, original, per_timestep);
+        const auto b = run_with(pool, 5, original, scaling);
         EXPECT_EQ(a.trajectory, b.trajectory) << threads;
         EXPECT_EQ(a.cost_history, b.cost_history) << threads;
         EXPECT_EQ(a.sigma_history, b.sigma_history) << threads;
@@ -215,6 +217,48 @@ TEST(Stomp, ProjectedEvaluationMovesTheMeanOntoAnEvaluatedRollout) {
   plain.reset(p.straight_line(), 5);
   ASSERT_TRUE(plain.step());
   EXPECT_GT((plain.trajectory() - plain.rollouts()[0]).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// Trajectory weights: one weight per rollout, exp(-h (J_k - min J) / (max J - min J)) of its
+// total cost, at every timestep. Evaluated at theta + M eps, the new mean is then exactly the
+// weighted mean of the evaluated rollouts (computed here from their costs); with Global
+// scaling, whose weights differ between timesteps, it is not.
+TEST(Stomp, TrajectoryWeightsMoveTheMeanOntoTheWeightedRollouts) {
+  auto p = motif::test::line_problem<2>(2, 30);
+  const auto q = motif::test::bent_target(p);
+  motif::StompParameters sp;
+  sp.rollouts = 6;
+  sp.evaluate_projected = true;
+  for (auto scaling : {motif::ProbabilityScaling::Trajectory, motif::ProbabilityScaling::Global}) {
+    sp.scaling = scaling;
+    motif::Stomp<2, QuadraticCost<2>> stomp(p, q, sp);
+    stomp.reset(p.straight_line(), 11);
+    ASSERT_TRUE(stomp.step());
+    const auto& xs = stomp.rollouts();
+    ASSERT_EQ(xs.size(), 6u);
+    std::vector<double> total;
+    for (const auto& x : xs) {
+      Eigen::VectorXd c(x.cols());
+      q.evaluate(x, p.dt(), c);
+      total.push_back(c.sum() + p.control_weight * p.control_cost().value(x));
+    }
+    const double lo = *std::min_element(total.begin(), total.end());
+    const double hi = *std::max_element(total.begin(), total.end());
+    ASSERT_GT(hi - lo, 0.0);
+    motif::Trajectory<2> mean = motif::Trajectory<2>::Zero(2, xs[0].cols());
+    double norm = 0.0;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const double w = std::exp(-sp.h * (total[k] - lo) / (hi - lo));
+      mean += w * xs[k];
+      norm += w;
+    }
+    mean /= norm;
+    const double gap = (stomp.trajectory() - mean).cwiseAbs().maxCoeff();
+    if (scaling == motif::ProbabilityScaling::Trajectory)
+      EXPECT_LT(gap, 1e-10);
+    else
+      EXPECT_GT(gap, 1e-4);
+  }
 }
 
 // The noiseless mean as one more rollout (eps = 0): it is the last slot, and where it beats

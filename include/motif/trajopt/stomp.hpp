@@ -54,6 +54,10 @@ enum class NoiseUpdate {
 enum class ProbabilityScaling {
   PerTimestep,  ///< min/max over rollouts at each timestep (eq 3.23 as the seed writes it)
   Global,       ///< min/max over rollouts and timesteps (the original code)
+  /// One weight per rollout from its total cost, min/max over rollouts, the same at every
+  /// timestep: the update weighs whole trajectories (the original code's "total cumulation"
+  /// switch; not the seed's per-timestep STOMP, docs/stomp.md).
+  Trajectory,
 };
 
 struct StompParameters {
@@ -347,13 +351,15 @@ class Stomp {
     const bool all_finite = finite_count == active;  // the common case: no test per rollout
     auto usable = [&](Index k) { return all_finite || finite_[static_cast<std::size_t>(k)] != 0; };
     double gmin = 0.0, grange = 0.0;
-    if (params_.scaling == ProbabilityScaling::Global) {
+    const bool whole = params_.scaling == ProbabilityScaling::Trajectory;
+    if (!per_timestep) {
       gmin = std::numeric_limits<double>::infinity();
       double gmax = -gmin;
       for (Index k = 0; k < act; ++k)
         if (usable(k)) {
-          gmin = std::min(gmin, slot_[static_cast<std::size_t>(k)].lo);
-          gmax = std::max(gmax, slot_[static_cast<std::size_t>(k)].hi);
+          const SlotResult& s = slot_[static_cast<std::size_t>(k)];
+          gmin = std::min(gmin, whole ? s.total : s.lo);
+          gmax = std::max(gmax, whole ? s.total : s.hi);
         }
       grange = gmax - gmin;
     }
@@ -388,7 +394,10 @@ class Stomp {
           const auto kk = static_cast<Index>(k);
           if (!usable(kk)) continue;
           const Matrix& eps = noise_[k];
-          for (Index t = 0; t < n; ++t) p[t] = (timestep_cost(t, kk) - lo(t)) * scale_(t);
+          if (whole)
+            std::fill(p, p + n, (totals_(kk) - lo(0)) * scale_(0));
+          else
+            for (Index t = 0; t < n; ++t) p[t] = (timestep_cost(t, kk) - lo(t)) * scale_(t);
           table_exp_in_place(p, static_cast<std::size_t>(n));  // the row's weights, on lanes
           for (Index t = 0; t < n; ++t) {
             w(t) += p[t];

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <motif/optim/qp.hpp>
 #include <motif/robots/littledog.hpp>
 #include <mutex>
 #include <stdexcept>
@@ -39,6 +40,22 @@ struct LittleDogControl {
   /// 0 (the walk's): at 10 the training tables moved by no more than rounding does
   /// (docs/robots.md, "Walking").
   double tangential_weight = 0.0;
+  /// Floating-base inverse dynamics in place of the static force distribution, the seed's
+  /// controller (Buchli et al. 2009; Kalakrishnan et al. 2011): the body's desired acceleration
+  /// (its reference's, plus body_kp times the pose error and body_kd times the velocity error,
+  /// per kg: 1/s^2 and 1/s) and the stance feet held still give the generalised acceleration;
+  /// the contact forces that best produce it on the six unactuated rows are found within a
+  /// friction pyramid of coefficient `friction` with at least `min_normal` N per stance foot
+  /// (regularised by the least norm, tangential_weight applying); the joint torques are the
+  /// remaining rows of M qdd + h - Jc' f. The joint PD then corrects only what the model
+  /// misses, at stance_kp / stance_kd on the stance legs. Off: the walks of earlier runs.
+  bool inverse_dynamics = false;
+  double body_kp = 100.0, body_kd = 20.0;          ///< position: 1/s^2, 1/s
+  double rotation_kp = 100.0, rotation_kd = 20.0;  ///< orientation: 1/s^2, 1/s
+  double friction = 0.5;                           ///< the pyramid's coefficient (below the terrain's)
+  double min_normal = 1.0;                         ///< N per stance foot
+  double stance_kp = 8.0, stance_kd = 0.2;         ///< the stance legs' joint PD under inverse dynamics
+  double force_regularisation = 1e-3;              ///< weight of |f|^2 against the wrench residual
   void validate() const {
     for (const auto& [name, v] :
          {std::pair{"kp", kp}, {"kd", kd}, {"pd_rate", pd_rate}, {"ff_rate", ff_rate}, {"gravity", gravity}})
@@ -47,7 +64,29 @@ struct LittleDogControl {
                                     "' must be finite and positive");
     if (!(tangential_weight >= 0.0) || !std::isfinite(tangential_weight))
       throw std::invalid_argument("LittleDogSim: argument 'control.tangential_weight' must be finite and non-negative");
+    for (const auto& [name, v] : {std::pair{"body_kp", body_kp},
+                                  {"body_kd", body_kd},
+                                  {"rotation_kp", rotation_kp},
+                                  {"rotation_kd", rotation_kd},
+                                  {"friction", friction},
+                                  {"min_normal", min_normal},
+                                  {"stance_kp", stance_kp},
+                                  {"stance_kd", stance_kd}})
+      if (!(v >= 0.0) || !std::isfinite(v))
+        throw std::invalid_argument(std::string("LittleDogSim: argument 'control.") + name +
+                                    "' must be finite and non-negative");
+    if (!(force_regularisation > 0.0) || !std::isfinite(force_regularisation))
+      throw std::invalid_argument("LittleDogSim: argument 'control.force_regularisation' must be finite and positive");
   }
+};
+
+/// Where the body should be (inverse dynamics' feedback): world position, velocity and
+/// acceleration of the body frame's origin, and its rotation (held: no angular velocity).
+struct BodyReference {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
 };
 
 class LittleDogSim {
@@ -119,6 +158,9 @@ class LittleDogSim {
     for (int i = 0; i < 12; ++i) data_->qpos[7 + i] = q(i);
     target_ = q;
     steps_ = 0;
+    reference_ = BodyReference{};
+    reference_.position = body_position;
+    reference_.rotation = r.toRotationMatrix();
     mj_forward(model_.get(), data_.get());
   }
 
@@ -126,6 +168,11 @@ class LittleDogSim {
   void command(const Joints12& target, const std::array<bool, 4>& stance) {
     target_ = target;
     stance_ = stance;
+  }
+  /// The same, with where the body should be (read by inverse dynamics; kept until the next).
+  void command(const Joints12& target, const std::array<bool, 4>& stance, const BodyReference& body) {
+    command(target, stance);
+    reference_ = body;
   }
 
   /// Advances by whole simulation steps, running the controller at its rates.
@@ -135,8 +182,9 @@ class LittleDogSim {
       if (steps_ % ff_every_ == 0) update_feed_forward();
       if (steps_ % pd_every_ == 0)
         for (int i = 0; i < 12; ++i) {
-          const double tau =
-              control_.kp * (target_(i) - data_->qpos[7 + i]) - control_.kd * data_->qvel[6 + i] + feed_forward_(i);
+          const bool soft = control_.inverse_dynamics && stance_[static_cast<std::size_t>(i / 3)];
+          const double kp = soft ? control_.stance_kp : control_.kp, kd = soft ? control_.stance_kd : control_.kd;
+          const double tau = kp * (target_(i) - data_->qpos[7 + i]) - kd * data_->qvel[6 + i] + feed_forward_(i);
           data_->ctrl[i] = tau;
           peak_torque_ = std::max(peak_torque_, std::abs(tau));
         }
@@ -206,6 +254,7 @@ class LittleDogSim {
   // sum f' W f, W = n n' + (1 + tangential_weight)(I - n n') per foot (n its contact normal),
   // then tau = -J' f per stance leg (the foot pushes the ground with -f).
   void update_feed_forward() {
+    if (control_.inverse_dynamics) return inverse_dynamics();
     feed_forward_.setZero();
     int n = 0;
     for (bool s : stance_) n += s;
@@ -246,7 +295,76 @@ class LittleDogSim {
     }
   }
 
+  // Floating-base inverse dynamics (control.inverse_dynamics): M qdd + h = S' tau + Jc' f.
+  // qdd: the body's desired acceleration, the stance feet's joints such that those feet do not
+  // accelerate (Jc qdd = 0, the small Jc' qd term left out), the swing leg's joints 0 (its PD
+  // tracks). f: the forces on the stance feet that best give the six body rows, within friction
+  // pyramids about the measured contact normals. tau: the joint rows.
+  void inverse_dynamics() {
+    feed_forward_.setZero();
+    const int nv = model_->nv;
+    std::array<int, 4> legs{};
+    int n = 0;
+    for (robots::Leg l : robots::all_legs)
+      if (stance_[static_cast<std::size_t>(l)]) legs[static_cast<std::size_t>(n++)] = static_cast<int>(l);
+    // The body's desired acceleration in qvel's coordinates: the free joint's linear part in
+    // the world, its angular part in the body's frame.
+    const Eigen::Matrix3d R = body_rotation().toRotationMatrix();
+    const Eigen::Vector3d v = body_velocity();
+    const Eigen::Vector3d w_body = vec_at(data_->qvel + 3);
+    const Eigen::AngleAxisd error(reference_.rotation * R.transpose());
+    const Eigen::Vector3d a = reference_.acceleration + control_.body_kp * (reference_.position - body_position()) +
+                              control_.body_kd * (reference_.velocity - v);
+    const Eigen::Vector3d alpha_world =
+        control_.rotation_kp * (error.angle() * error.axis()) - control_.rotation_kd * (R * w_body);
+    Eigen::VectorXd qdd = Eigen::VectorXd::Zero(nv);
+    qdd.head<3>() = a;
+    qdd.segment<3>(3) = R.transpose() * alpha_world;
+    std::array<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>, 4> jac;
+    for (int k = 0; k < n; ++k) {
+      const int l = legs[static_cast<std::size_t>(k)];
+      auto& j = jac[static_cast<std::size_t>(k)];
+      j.resize(3, nv);
+      mj_jacSite(model_.get(), data_.get(), j.data(), nullptr, foot_site_[static_cast<std::size_t>(l)]);
+      const Eigen::Matrix3d jl = j.middleCols<3>(6 + 3 * l);
+      const Eigen::Vector3d rhs = -(j.leftCols<6>() * qdd.head<6>());
+      qdd.segment<3>(6 + 3 * l) =
+          (jl.transpose() * jl + 1e-8 * Eigen::Matrix3d::Identity()).ldlt().solve(jl.transpose() * rhs);
+    }
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M(nv, nv);
+    mj_fullM(model_.get(), M.data(), data_->qM);
+    const Eigen::VectorXd need = M * qdd + Eigen::Map<const Eigen::VectorXd>(data_->qfrc_bias, nv);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * n);
+    if (n > 0) {
+      // min |B f - need_base|^2 + r f' W f subject to the pyramids and the least normal force.
+      Eigen::MatrixXd B(6, 3 * n), C = Eigen::MatrixXd::Zero(5 * n, 3 * n), W = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(5 * n);
+      for (int k = 0; k < n; ++k) {
+        const auto l = static_cast<robots::Leg>(legs[static_cast<std::size_t>(k)]);
+        B.middleCols<3>(3 * k) = jac[static_cast<std::size_t>(k)].leftCols<6>().transpose();
+        const Eigen::Vector3d u = foot_contact_normal(l);
+        const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+        const Eigen::Matrix3d nn = u * u.transpose();
+        W.block<3, 3>(3 * k, 3 * k) = nn + (1.0 + control_.tangential_weight) * (Eigen::Matrix3d::Identity() - nn);
+        int row = 5 * k;
+        for (const Eigen::Vector3d& t : {t1, Eigen::Vector3d(-t1), t2, Eigen::Vector3d(-t2)})
+          C.block<1, 3>(row++, 3 * k) = (t - control_.friction * u).transpose();
+        C.block<1, 3>(row, 3 * k) = -u.transpose();
+        d(row) = -control_.min_normal;
+      }
+      const Eigen::MatrixXd H = B.transpose() * B + control_.force_regularisation * W;
+      const Eigen::VectorXd g = -(B.transpose() * need.head<6>());
+      const QpResult qp = solve_qp(H, g, Eigen::MatrixXd(0, 3 * n), Eigen::VectorXd(0), C, d);
+      if (qp.status == Status::Converged) f = qp.x;
+    }
+    Eigen::VectorXd tau = need.tail(nv - 6);
+    for (int k = 0; k < n; ++k)
+      tau -= jac[static_cast<std::size_t>(k)].rightCols(nv - 6).transpose() * f.segment<3>(3 * k);
+    feed_forward_ = tau.head<12>();
+  }
+
   LittleDogControl control_;
+  BodyReference reference_;
   ModelPtr model_;
   DataPtr data_;
   int pd_every_ = 1, ff_every_ = 1, body_ = 0;

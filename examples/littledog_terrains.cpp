@@ -54,6 +54,10 @@ struct Options {
   /// held_out_seed_base), for changing the walker without looking at held-out terrain.
   terrains::Split split = terrains::Split::HeldOut;
   int runs = 21, threads = 2, flat_runs = 3, terrains = 3, trials = 3;
+  /// The low-level controller and the walk's loops: --controller and --control name=value.
+  sim::LittleDogControl control;
+  sim::WalkParameters walk;
+  motif::QuadrupedPlannerParameters planner = sim::walk_planner_parameters();  ///< swing_duration set per run
   std::vector<terrains::TerrainClass> classes{terrains::rough_classes.begin(), terrains::rough_classes.end()};
 };
 
@@ -61,7 +65,8 @@ struct Options {
   std::cerr << "motif_littledog_terrains: " << why
             << "\nusage: motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR] "
                "[--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3] "
-               "[--swing-durations FILE] [--tune-swing] [--development] [--traces]\n";
+               "[--swing-durations FILE] [--tune-swing] [--development] [--traces] "
+               "[--controller pd|inverse-dynamics] [--control name=value ...]\n";
   std::exit(2);
 }
 
@@ -75,6 +80,54 @@ int positive_int(const std::string& flag, const std::string& v) {
   }
   if (used != v.size() || n < 1) usage(flag + " must be a whole number of at least 1, got '" + v + "'");
   return n;
+}
+
+// --control name=value: one number of the controller (sim::LittleDogControl) or the walk's
+// loops (body_kp, body_ki, swing_ki), for development sweeps; recorded in the JSON.
+void set_control(Options& o, const std::string& pair) {
+  const std::size_t eq = pair.find('=');
+  if (eq == std::string::npos) usage("--control needs name=value, got '" + pair + "'");
+  const std::string name = pair.substr(0, eq), text = pair.substr(eq + 1);
+  double v = 0.0;
+  std::size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    usage("--control " + name + " needs a number, got '" + text + "'");
+  const std::map<std::string, double*> fields = {{"kp", &o.control.kp},
+                                                 {"kd", &o.control.kd},
+                                                 {"ff_rate", &o.control.ff_rate},
+                                                 {"tangential_weight", &o.control.tangential_weight},
+                                                 {"id_body_kp", &o.control.body_kp},
+                                                 {"id_body_kd", &o.control.body_kd},
+                                                 {"id_rotation_kp", &o.control.rotation_kp},
+                                                 {"id_rotation_kd", &o.control.rotation_kd},
+                                                 {"id_friction", &o.control.friction},
+                                                 {"id_min_normal", &o.control.min_normal},
+                                                 {"stance_kp", &o.control.stance_kp},
+                                                 {"stance_kd", &o.control.stance_kd},
+                                                 {"walk_body_kp", &o.walk.body_kp},
+                                                 {"walk_body_ki", &o.walk.body_ki},
+                                                 {"walk_swing_ki", &o.walk.swing_ki},
+                                                 {"path_weight", &o.planner.footsteps.path_weight},
+                                                 {"previous_weight", &o.planner.footsteps.previous_weight},
+                                                 {"stance_weight", &o.planner.footsteps.stance_weight},
+                                                 {"stance_free_along", &o.planner.footsteps.stance_free_along}};
+  if (name == "footsteps_ara") {  // 1: ARA* footsteps, bounded by expansions (deterministic)
+    o.planner.footstep_method = v != 0.0 ? motif::FootstepMethod::AraStar : motif::FootstepMethod::Greedy;
+    return;
+  }
+  if (name == "ara_max_expansions") {
+    o.planner.footstep_search.search.max_expansions = static_cast<motif::Index>(v);
+    o.planner.footstep_search.search.time_budget = 0.0;
+    return;
+  }
+  const auto f = fields.find(name);
+  if (f == fields.end()) usage("--control: unknown name '" + name + "'");
+  *f->second = v;
 }
 
 Options parse(int argc, char** argv) {
@@ -99,6 +152,16 @@ Options parse(int argc, char** argv) {
       o.traces = true;
     } else if (a == "--tune-swing") {
       o.tune_swing = true;
+    } else if (a == "--controller") {
+      const std::string c = value();
+      if (c == "pd")
+        o.control.inverse_dynamics = false;
+      else if (c == "inverse-dynamics")
+        o.control.inverse_dynamics = true;
+      else
+        usage("--controller must be pd or inverse-dynamics, got '" + c + "'");
+    } else if (a == "--control") {
+      set_control(o, value());
     } else if (a == "--runs") {
       o.runs = positive_int(a, value());
     } else if (a == "--threads") {
@@ -123,6 +186,13 @@ Options parse(int argc, char** argv) {
     }
   }
   if (!std::ifstream(o.model_file)) usage("cannot read the robot model " + o.model_file);
+  try {
+    o.control.validate();
+    o.walk.validate();
+    o.planner.validate("motif_littledog_terrains");
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
+  }
   return o;
 }
 
@@ -156,13 +226,13 @@ Run run_course(const Options& o, const terrains::Course& course, const Scorer& s
   const motif::HeightMap map = motif::rasterise(course.scene, course.area, 0.001);
   sim::TerrainMjcfParameters tp;
   tp.friction = setup.friction;
-  sim::LittleDogSim s(o.model_file, course.scene, course.area, {}, tp);
-  motif::QuadrupedPlannerParameters pp = sim::walk_planner_parameters();
+  sim::LittleDogSim s(o.model_file, course.scene, course.area, o.control, tp);
+  motif::QuadrupedPlannerParameters pp = o.planner;
   pp.swing_duration = swing;
   motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, pp);
   Run r;
   r.setup = setup;
-  r.walk = sim::walk(s, planner, map, course.area, setup.start, {course.area.max().x() - 0.25, 0.0});
+  r.walk = sim::walk(s, planner, map, course.area, setup.start, {course.area.max().x() - 0.25, 0.0}, o.walk);
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -578,9 +648,9 @@ int main(int argc, char** argv) {
 
   std::ofstream json(o.out / "locomotion.json");
   json.precision(6);
-  const sim::LittleDogControl control;
-  const sim::WalkParameters walk;
-  const motif::QuadrupedPlannerParameters planner = sim::walk_planner_parameters();
+  const sim::LittleDogControl& control = o.control;
+  const sim::WalkParameters& walk = o.walk;
+  const motif::QuadrupedPlannerParameters& planner = o.planner;
   const sim::ModelPtr robot = sim::load_model(o.model_file);  // its facts, read rather than restated
   json << "{\n  \"model\": {\"file\": \"" << o.model_file << "\", \"mass_kg\": " << mj_getTotalmass(robot.get())
        << ", \"timestep_s\": " << robot->opt.timestep << ", \"kp\": " << control.kp << ", \"kd\": " << control.kd
@@ -589,7 +659,24 @@ int main(int argc, char** argv) {
        << ", \"swing_duration_s\": " << planner.swing_duration
        << ", \"fine_pose_yaw_weight\": " << planner.fine_pose.yaw_weight << ", \"max_tilt_rad\": " << walk.max_tilt
        << ", \"stall_s\": " << walk.stall_seconds << ", \"friction_range\": [0.7, 0.9]"
-       << ", \"start_offset_m\": {\"x\": [0.21, 0.23], \"y\": [-0.02, 0.02]}},\n";
+       << ", \"controller\": \"" << (control.inverse_dynamics ? "inverse-dynamics" : "pd") << "\""
+       << ", \"tangential_weight\": " << control.tangential_weight << ", \"walk_body_kp\": " << walk.body_kp
+       << ", \"walk_body_ki\": " << walk.body_ki << ", \"walk_swing_ki\": " << walk.swing_ki
+       << ", \"footsteps\": {\"method\": \""
+       << (planner.footstep_method == motif::FootstepMethod::AraStar ? "ara_star" : "greedy")
+       << "\", \"path_weight\": " << planner.footsteps.path_weight
+       << ", \"previous_weight\": " << planner.footsteps.previous_weight
+       << ", \"stance_weight\": " << planner.footsteps.stance_weight
+       << ", \"stance_free_along\": " << planner.footsteps.stance_free_along
+       << ", \"ara_max_expansions\": " << planner.footstep_search.search.max_expansions
+       << ", \"ara_time_budget_s\": " << planner.footstep_search.search.time_budget << "}";
+  if (control.inverse_dynamics)
+    json << ", \"inverse_dynamics\": {\"body_kp\": " << control.body_kp << ", \"body_kd\": " << control.body_kd
+         << ", \"rotation_kp\": " << control.rotation_kp << ", \"rotation_kd\": " << control.rotation_kd
+         << ", \"friction\": " << control.friction << ", \"min_normal_n\": " << control.min_normal
+         << ", \"stance_kp\": " << control.stance_kp << ", \"stance_kd\": " << control.stance_kd
+         << ", \"force_regularisation\": " << control.force_regularisation << "}";
+  json << ", \"start_offset_m\": {\"x\": [0.21, 0.23], \"y\": [-0.02, 0.02]}},\n";
   json << "  \"expert\": {\"file\": \"" << expert_file.string() << "\", \"hash\": \"" << std::hex
        << expert_params.hash() << std::dec << "\"},\n";
   json << "  \"swing_durations\": {\"file\": \"" << o.swing_file.string() << "\", \"flat_s\": " << default_swing
@@ -635,7 +722,11 @@ int main(int argc, char** argv) {
          << ", \"mean_distance_m\": ";
     std::vector<double> d;
     for (const Run& r : runs) d.push_back(r.walk.distance);
-    json << mean(d) << "}";
+    json << mean(d) << ", \"outcomes\": [";  // terrain-major, trial-minor
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      json << (k ? ", " : "") << "{\"outcome\": \"" << runs[k].walk.outcome
+           << "\", \"distance_m\": " << runs[k].walk.distance << "}";
+    json << "]}";
     first = false;
   }
   json << "\n  },\n  \"realtime\": {\"simulated_s\": " << sim_s << ", \"run_wall_s\": " << run_wall

@@ -290,7 +290,12 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       Eigen::Matrix3d Rc = R0;
       looped(pc, Rc);
       stance_ik(state.feet, pc, Rc, state.next, true);
-      sim.command(target, stance);
+      BodyReference ref;
+      ref.position = p;
+      ref.rotation = R0;
+      ref.velocity.head<2>() = 6.0 * s * (1.0 - s) / seconds * (to - p0.head<2>());
+      ref.acceleration.head<2>() = 6.0 * (1.0 - 2.0 * s) / (seconds * seconds) * (to - p0.head<2>());
+      sim.command(target, stance, ref);
       sim.run(tick);
       record(p, R0);
       fall = fallen();
@@ -437,7 +442,13 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
           swing_q = q;
       }
       if (have_swing_q) target.segment<3>(3 * static_cast<int>(leg)) = swing_q;
-      sim.command(target, stance);
+      BodyReference ref;
+      ref.position = p;
+      ref.rotation = R;
+      const PlanarState planar = plan.body.trajectory.at(t);
+      ref.velocity.head<2>() = planar.velocity;
+      ref.acceleration.head<2>() = planar.acceleration;
+      sim.command(target, stance, ref);
       sim.run(tick);
       record(p, R);
       fall = fallen();

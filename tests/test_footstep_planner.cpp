@@ -8,6 +8,7 @@
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/footstep_planner.hpp>
 
+#include "footprint_check.hpp"
 #include "message_of.hpp"
 
 namespace {
@@ -155,32 +156,18 @@ TEST(FootstepPlanner, LegClearanceFilterKeepsTheLegOutOfAWall) {
   EXPECT_LT(clear.steps[0].foothold.x(), face);
 }
 
-// A scorer that wants every foot under the body's centre line (y = 0) and far ahead: the
-// reward that narrows and stretches a stance step by step.
-struct Inward {
-  motif::LinearFootholdScorer base = motif::LinearFootholdScorer::hand_tuned();
-  double terrain_reward(const motif::HeightMap&, Leg, const Eigen::Vector2d& xy, double) const {
-    return -std::abs(xy.y());
-  }
-  double reward(const motif::FootholdContext& c) const { return -std::abs(c.foothold.y()) + c.foothold.x(); }
-  const motif::TemplateLibrary& library() const { return base.library(); }
-  const motif::FootholdScales& scales() const { return base.scales(); }
-};
-
 TEST(FootstepPlanner, StanceWeightHoldsTheFootprint) {
   const motif::LittleDog dog = motif::robots::littledog();
   motif::TerrainScene s;
   motif::add_board(s, area);
   const motif::HeightMap map = motif::rasterise(s, area, 0.001);
   const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
-  const Inward scorer;
+  const motif::test::Inward scorer;
   motif::FootstepParameters free;
   free.steps = 8;  // two gait cycles
   motif::FootstepParameters held = free;
   held.stance_weight = 1e5;
-  const auto width = [](const motif::FootSet& f) {  // left feet's mean y less the right feet's
-    return 0.5 * (f[0].y() + f[2].y() - f[1].y() - f[3].y());
-  };
+  const auto width = motif::test::stance_width;
   const auto length = [](const motif::FootSet& f) {  // front feet's mean x less the hind feet's
     return 0.5 * (f[0].x() + f[1].x() - f[2].x() - f[3].x());
   };
@@ -195,14 +182,9 @@ TEST(FootstepPlanner, StanceWeightHoldsTheFootprint) {
   EXPECT_LT(std::abs(length(b.feet_after) - length(feet)), 2 * held.stance_free_along + 0.02);
   // Every step's score is the reward less the term, recomputed here.
   motif::FootSet now = feet;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (Leg l : motif::robots::all_legs) mean += 0.25 * dog.foot_position(l, dog.stance(l)).head<2>();
   for (const auto& st : b.steps) {
     now[static_cast<std::size_t>(st.leg)] = st.foothold;
-    const Eigen::Vector2d off = st.foothold.head<2>() - motif::feet_centroid(now) -
-                                (dog.foot_position(st.leg, dog.stance(st.leg)).head<2>() - mean);
-    const double along = std::max(0.0, std::abs(off.x()) - held.stance_free_along);
-    EXPECT_NEAR(st.score, st.reward - held.stance_weight * (off.y() * off.y() + along * along), 1e-9);
+    EXPECT_NEAR(st.score, st.reward - motif::test::footprint_term(dog, held, now, st.leg), 1e-9);
   }
 }
 

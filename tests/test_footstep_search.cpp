@@ -8,6 +8,7 @@
 #include <motif/geometry/terrain.hpp>
 #include <motif/locomotion/footstep_search.hpp>
 
+#include "footprint_check.hpp"
 #include "message_of.hpp"
 
 namespace {
@@ -67,6 +68,41 @@ TEST(FootstepSearch, MatchesBranchAndBoundOverTheSameGraph) {
   EXPECT_EQ(r.plan.steps[0].leg, Leg::LeftHind);
   EXPECT_EQ(r.plan.steps[1].leg, Leg::LeftFront);
   EXPECT_GE(motif::feet_centroid(r.plan.feet_after).x() - motif::feet_centroid(feet).x(), 0.0);
+}
+
+// FootstepParameters::stance_weight in the search: each step's score is its reward less the
+// greedy planner's term, recomputed here, and the footprint holds where without it the
+// stance narrows.
+TEST(FootstepSearch, StanceWeightHoldsTheFootprint) {
+  const motif::LittleDog dog = motif::robots::littledog();
+  motif::TerrainScene scene;
+  motif::add_board(scene, area);
+  const motif::HeightMap map = motif::rasterise(scene, area, 0.002);
+  const motif::FootSet feet = motif::stance_footholds(dog, map, {0.3, 0.0});
+  const motif::test::Inward scorer;
+  motif::FootstepParameters free;
+  free.steps = 8;
+  motif::FootstepParameters held = free;
+  held.stance_weight = 1e5;
+  motif::FootstepSearchParameters p;
+  p.lookahead = 0.2;
+  p.search.time_budget = 0.0;
+  p.search.max_expansions = 20000;
+  const auto width = motif::test::stance_width;
+  const auto a = motif::search_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, free, p);
+  const auto b = motif::search_footsteps(dog, map, scorer, feet, Leg::LeftHind, 0.0, held, p);
+  ASSERT_FALSE(a.plan.steps.empty());
+  ASSERT_FALSE(b.plan.steps.empty());
+  EXPECT_LT(width(a.plan.feet_after), width(feet) - 0.04);
+  EXPECT_NEAR(width(b.plan.feet_after), width(feet), 0.01);
+  motif::FootSet now = feet;
+  for (const auto& st : b.plan.steps) {
+    now[static_cast<std::size_t>(st.leg)] = st.foothold;
+    EXPECT_NEAR(st.score, st.reward - motif::test::footprint_term(dog, held, now, st.leg), 1e-9);
+  }
+  for (const auto& st : a.plan.steps) EXPECT_EQ(st.score, st.reward);
+  std::printf("width after %zu searched steps: %.3f m free, %.3f m held (start %.3f m)\n", b.plan.steps.size(),
+              width(a.plan.feet_after), width(b.plan.feet_after), width(feet));
 }
 
 TEST(FootstepSearch, BadInputIsNamed) {

@@ -72,7 +72,7 @@ TEST(LittleDogSim, StandsStillForTenSecondsWithinTwoMillimetres) {
 // the tilted contact (sin 20 = 0.34); weighting the forces along each contact
 // (control.tangential_weight) leans them towards their contact normals, which here can
 // carry the weight together (the horizontal parts cancel).
-double tangential_share_in_a_valley(double tangential_weight) {
+double tangential_share_in_a_valley(const sim::LittleDogControl& c) {
   constexpr double tilt = 20.0 * 3.14159265358979 / 180.0;
   motif::TerrainScene scene;
   for (double side : {1.0, -1.0}) {
@@ -83,8 +83,6 @@ double tangential_share_in_a_valley(double tangential_weight) {
     b.centre = b.rotation * Eigen::Vector3d(0.0, side * 0.25, -0.05);
     scene.boxes.push_back(b);
   }
-  sim::LittleDogControl c;
-  c.tangential_weight = tangential_weight;
   sim::LittleDogSim s(model_file, scene, area, c);
   const LittleDog dog = motif::robots::littledog();
   Eigen::Vector3d body(0.0, 0.0, 0.0);
@@ -117,12 +115,65 @@ double tangential_share_in_a_valley(double tangential_weight) {
   EXPECT_LT((s.body_position() - body).norm(), 0.01);  // still standing
   return tangential / total;
 }
+double tangential_share_in_a_valley(double tangential_weight) {
+  sim::LittleDogControl c;
+  c.tangential_weight = tangential_weight;
+  return tangential_share_in_a_valley(c);
+}
+// Inverse dynamics with the stance legs' joint PD off: only the model-based torques hold the body.
+sim::LittleDogControl inverse_dynamics_alone() {
+  sim::LittleDogControl c;
+  c.inverse_dynamics = true;
+  c.ff_rate = 400.0;
+  c.stance_kp = 0.0;
+  c.stance_kd = 0.0;
+  return c;
+}
 
 TEST(LittleDogSim, WeightingTangentialForcesLeansTheFeetOnTheirNormals) {
   const double plain = tangential_share_in_a_valley(0.0), weighted = tangential_share_in_a_valley(10.0);
   std::printf("tangential share of the foot forces in a 20 degree valley: %.3f plain, %.3f weighted\n", plain,
               weighted);
   EXPECT_LT(weighted, 0.5 * plain);
+}
+
+// With no joint PD on the stance legs, the floating-base inverse dynamics alone must carry the
+// body (a wrong frame or sign in M qdd + h - Jc' f drops it), hold it still and move it to a
+// new reference.
+TEST(LittleDogSim, InverseDynamicsAloneHoldsTheBodyAndMovesItToItsReference) {
+  sim::LittleDogSim s(model_file, flat(), area, inverse_dynamics_alone());
+  s.reset(Eigen::Vector3d(0, 0, LittleDog::nominal_height + 0.002), Eigen::Quaterniond::Identity(), stance());
+  s.command(stance(), {true, true, true, true});
+  s.run(1.0);
+  const Eigen::Vector3d p0 = s.body_position();
+  double drift = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    s.run(0.1);
+    drift = std::max(drift, (s.body_position() - p0).norm());
+  }
+  EXPECT_LT(drift, 0.002);
+  EXPECT_NEAR(s.body_position().z(), LittleDog::nominal_height + 0.002, 0.003);
+  sim::BodyReference to;
+  to.position = p0 + Eigen::Vector3d(0.01, -0.005, -0.01);
+  s.command(stance(), {true, true, true, true}, to);
+  s.run(2.0);
+  const Eigen::Vector3d miss = s.body_position() - to.position;
+  EXPECT_LT(miss.norm(), 0.002);
+  EXPECT_LT(s.peak_torque(), 3.0);
+  std::printf("inverse dynamics alone: drift %.3f mm standing, %.2f mm from a reference moved by 1.5 cm\n", 1e3 * drift,
+              1e3 * miss.norm());
+}
+
+// In the 20 degree valley a vertical force leans 0.34 along each contact (tan 20 = 0.36): with
+// pyramids of 0.2 the forces must lean onto the normals, with 1.0 they need not.
+TEST(LittleDogSim, InverseDynamicsKeepsTheFeetInsideTheirFrictionPyramids) {
+  sim::LittleDogControl tight = inverse_dynamics_alone(), loose = inverse_dynamics_alone();
+  tight.friction = 0.2;
+  loose.friction = 1.0;
+  const double a = tangential_share_in_a_valley(tight), b = tangential_share_in_a_valley(loose);
+  std::printf("tangential share in the valley under inverse dynamics: %.3f (pyramid 0.2), %.3f (1.0)\n", a, b);
+  EXPECT_LT(a, 0.2);
+  EXPECT_GT(b, 0.3);
 }
 
 TEST(LittleDogSim, TheSameRunIsBitIdentical) {
@@ -149,6 +200,14 @@ TEST(LittleDogSim, BadInputIsNamed) {
   c = {};
   c.tangential_weight = -1.0;
   EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.tangential_weight"),
+            std::string::npos);
+  c = {};
+  c.friction = -0.1;
+  EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.friction"),
+            std::string::npos);
+  c = {};
+  c.force_regularisation = 0.0;
+  EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.force_regularisation"),
             std::string::npos);
   c = {};
   c.pd_rate = 300.0;  // 2000 Hz steps do not divide into 300 Hz

@@ -59,8 +59,8 @@ struct FootstepParameters {
   /// the centroid). 0: none, the seed's planner. Candidates lie around each foot's own
   /// position, so nothing else holds the footprint: a reward that prefers footholds inward
   /// narrows the stance a little every step, and hind feet that keep stepping while the
-  /// front ones cannot shorten it. Greedy planner only (search_footsteps, like it ignores
-  /// path_weight and previous_weight, ignores this).
+  /// front ones cannot shorten it. search_footsteps takes it off each candidate's reward too
+  /// (it ignores path_weight and previous_weight).
   double stance_weight = 0.0;
   double stance_free_along = 0.06;  ///< m
   /// A candidate is dropped when the support triangle of the next swing (its foot down) has
@@ -114,6 +114,19 @@ Eigen::Vector2d mean_stance_xy(const Robot& dog) {
   return m;
 }
 
+// FootstepParameters::stance_weight's term for `leg` with the feet at `after` (its step
+// taken), the heading along `forward`; `mean_stance` is mean_stance_xy(dog).
+template <QuadrupedModel Robot>
+double stance_cost(const Robot& dog, const FootstepParameters& params, const FootSet& after, Leg leg,
+                   const Eigen::Vector2d& forward, const Eigen::Vector2d& mean_stance) {
+  const Eigen::Vector2d left(-forward.y(), forward.x());
+  const Eigen::Vector2d nominal = dog.foot_position(leg, dog.stance(leg)).template head<2>() - mean_stance;
+  const Eigen::Vector2d offset = after[static_cast<std::size_t>(leg)].template head<2>() - feet_centroid(after);
+  const double across = left.dot(offset) - nominal.y();
+  const double along = std::max(0.0, std::abs(forward.dot(offset) - nominal.x()) - params.stance_free_along);
+  return params.stance_weight * (across * across + along * along);
+}
+
 // Whether `leg`, with its foot on a candidate at the candidate's pose, clears the terrain
 // to within `min_clearance`.
 template <QuadrupedModel Robot>
@@ -148,7 +161,7 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
   FootstepPlan plan;
   FootSet now = feet;
   Leg leg = first;
-  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading)), left(-forward.y(), forward.x());
+  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
   const Eigen::Vector2d mean_stance = detail::mean_stance_xy(dog);
   for (int k = 0; k < params.steps; ++k) {
     const CandidateSet set =
@@ -200,13 +213,7 @@ FootstepPlan plan_footsteps(const Robot& dog, const HeightMap& map, const S& sco
       }
       if (before)
         score -= params.previous_weight * (set.positions[static_cast<std::size_t>(i)] - *before).squaredNorm();
-      if (params.stance_weight > 0.0) {
-        const Eigen::Vector2d nominal = dog.foot_position(leg, dog.stance(leg)).template head<2>() - mean_stance;
-        const Eigen::Vector2d offset = after[li].head<2>() - feet_centroid(after);
-        const double across = left.dot(offset) - nominal.y();
-        const double along = std::max(0.0, std::abs(forward.dot(offset) - nominal.x()) - params.stance_free_along);
-        score -= params.stance_weight * (across * across + along * along);
-      }
+      if (params.stance_weight > 0.0) score -= detail::stance_cost(dog, params, after, leg, forward, mean_stance);
       scored.push_back({score, reward, i});
     }
     // The best by score whose leg clears the terrain (checked lazily, best first; ties in

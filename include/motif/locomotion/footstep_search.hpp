@@ -2,15 +2,15 @@
 // (gaps about as long as the legs), a search over foothold sequences in the fixed gait order.
 // A state is the four feet and the leg to move next; its successors come from the leg's
 // candidates (foothold_features.hpp's grid, the coarse pose finder, the scorer): the best by
-// reward in each band of distance ahead (one grid spacing wide), the `branching` farthest
-// ahead of those, so that the graph offers long and short steps alike (by reward alone it
-// offers the best few, often the shortest). An edge costs step_cost + reward_weight *
-// (the expansion's best reward - the candidate's) / (best - worst), between step_cost and
-// step_cost + reward_weight whatever the scorer's scale. A goal has moved the feet's centroid `lookahead` along the
-// heading in at least `steps` steps. The heuristic, step_cost times the larger of the steps still needed and the
-// progress still needed over the most one step can make (a foot moves at most grid.ahead, the centroid a quarter of
-// that), is a consistent lower bound, so each published solution is within its inflation of the optimum of this graph
-// (optim/graph_search.hpp).
+// score (the reward, less the greedy planner's footprint term when
+// FootstepParameters::stance_weight is set) in each band of distance ahead (one grid spacing wide), the `branching`
+// farthest ahead of those, so that the graph offers long and short steps alike (by reward alone it offers the best few,
+// often the shortest). An edge costs step_cost + reward_weight * (the expansion's best score - the candidate's) / (best
+// - worst), between step_cost and step_cost + reward_weight whatever the scorer's scale. A goal has moved the feet's
+// centroid `lookahead` along the heading in at least `steps` steps. The heuristic, step_cost times the larger of the
+// steps still needed and the progress still needed over the most one step can make (a foot moves at most grid.ahead,
+// the centroid a quarter of that), is a consistent lower bound, so each published solution is within its inflation of
+// the optimum of this graph (optim/graph_search.hpp).
 #pragma once
 
 #include <array>
@@ -82,7 +82,8 @@ class FootstepGraph {
         params_(params),
         forward_(std::cos(heading), std::sin(heading)),
         origin_(feet_centroid(start)),
-        most_per_step_(std::max(1e-6, steps.grid.ahead / 4.0)) {
+        most_per_step_(std::max(1e-6, steps.grid.ahead / 4.0)),
+        mean_stance_(mean_stance_xy(dog)) {
     id_of(start, first, 0);
   }
 
@@ -138,13 +139,16 @@ class FootstepGraph {
       step.foothold = set.positions[i];
       step.pose = set.poses[i];
       step.reward = static_cast<double>(scorer_.reward(c));
-      step.score = step.reward;
+      // The greedy planner's footprint term, so that stance_weight holds the footprint here too.
+      step.score = steps_.stance_weight > 0.0
+                       ? step.reward - stance_cost(dog_, steps_, after, leg, forward_, mean_stance_)
+                       : step.reward;
       step.candidates = static_cast<int>(set.positions.size());
       kept.push_back(step);
     }
     double best = -std::numeric_limits<double>::infinity(), worst = std::numeric_limits<double>::infinity();
-    for (const PlannedStep& k : kept) best = std::max(best, k.reward), worst = std::min(worst, k.reward);
-    // Per band ahead the best by reward (the first in grid order on ties: deterministic), if
+    for (const PlannedStep& k : kept) best = std::max(best, k.score), worst = std::min(worst, k.score);
+    // Per band ahead the best by score (the first in grid order on ties: deterministic), if
     // its leg clears the terrain, then the farthest `branching` bands. One clearance check per
     // band, not a fallback through the band: the check is the expansion's dearest part.
     const Eigen::Vector2d from = feet[static_cast<std::size_t>(leg)].head<2>();
@@ -156,7 +160,7 @@ class FootstepGraph {
       if (kept.size() >= static_cast<std::size_t>(params_.branching)) break;
       const PlannedStep* top = &members.front();
       for (const PlannedStep& k : members)
-        if (k.reward > top->reward) top = &k;
+        if (k.score > top->score) top = &k;
       if (leg_clear_at(dog_, map_, leg, top->pose, steps_.min_leg_clearance)) kept.push_back(*top);
     }
     std::vector<Edge> edges;
@@ -165,7 +169,7 @@ class FootstepGraph {
       FootSet after = feet;
       after[static_cast<std::size_t>(leg)] = step.foothold;
       const Index to = id_of(after, next_in_gait(leg), depth + 1);
-      const double below = spread > 0.0 ? (best - step.reward) / spread : 0.0;
+      const double below = spread > 0.0 ? (best - step.score) / spread : 0.0;
       edges.push_back(Edge{to, params_.step_cost + params_.reward_weight * below, step});
     }
     Node& n = nodes_[static_cast<std::size_t>(s)];  // after id_of: nodes_ may have moved
@@ -181,6 +185,7 @@ class FootstepGraph {
   FootstepSearchParameters params_;
   Eigen::Vector2d forward_, origin_;
   double most_per_step_;
+  Eigen::Vector2d mean_stance_;
   // The graph grows as the search asks for successors (the concept's calls are const).
   mutable std::vector<Node> nodes_;
   mutable std::map<std::array<long long, 13>, Index> ids_;

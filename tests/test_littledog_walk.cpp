@@ -25,17 +25,17 @@ const Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(1.0, 
 // From the stance at (0.22, 0) to the line x = goal_x, replanning every step.
 template <class Scorer>
 sim::WalkResult walk_on(const motif::TerrainScene& scene, const Eigen::AlignedBox2d& box, const Scorer& scorer,
-                        double goal_x, const sim::WalkParameters& wp = {}) {
+                        double goal_x, const sim::WalkParameters& wp = {}, const sim::LittleDogControl& control = {}) {
   const motif::HeightMap map = motif::rasterise(scene, box, 0.001);
-  sim::LittleDogSim s(model_file, scene, box);
+  sim::LittleDogSim s(model_file, scene, box, control);
   motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, sim::walk_planner_parameters());
   return sim::walk(s, planner, map, box, {0.22, 0.0}, {goal_x, 0.0}, wp);
 }
 
-sim::WalkResult flat_walk(const sim::WalkParameters& wp = {}) {
+sim::WalkResult flat_walk(const sim::WalkParameters& wp = {}, const sim::LittleDogControl& control = {}) {
   motif::TerrainScene scene;
   motif::add_board(scene, area);
-  return walk_on(scene, area, motif::LinearFootholdScorer::hand_tuned(), 0.7, wp);
+  return walk_on(scene, area, motif::LinearFootholdScorer::hand_tuned(), 0.7, wp, control);
 }
 
 double mean(const std::vector<double>& v) {
@@ -61,6 +61,27 @@ TEST(LittleDogWalk, CrossesAFlatCourseReplanningEveryStepFromTheMeasuredState) {
       r.steps, r.distance, r.seconds, 100 * r.speed(), 100 * r.planned_speed(), 1000 * mean(r.slips),
       1000 * *std::max_element(r.touch_down_errors.begin(), r.touch_down_errors.end()), r.recoveries,
       r.from_planned_body, r.peak_torque);
+}
+
+// Inverse dynamics with the stance legs' joint PD off: only the walk's body reference (the
+// COG plan's position, velocity and acceleration, the planned rotation) moves the body, so the
+// walk crosses only if the reference reaches the controller every tick; the stance legs no
+// longer fight the body's motion, so the peak torque is lower than under the PD walk.
+TEST(LittleDogWalk, CrossesAFlatCourseUnderInverseDynamicsAlone) {
+  sim::LittleDogControl c;
+  c.inverse_dynamics = true;
+  c.ff_rate = 400.0;
+  c.stance_kp = 0.0;
+  c.stance_kd = 0.02;
+  sim::WalkParameters wp;
+  wp.body_kp = 0.0;  // the body loop lives in the controller's wrench now
+  const sim::WalkResult r = flat_walk(wp, c), pd = flat_walk();
+  ASSERT_EQ(r.outcome, "goal");
+  EXPECT_EQ(r.recoveries, 0);
+  EXPECT_LT(mean(r.touch_down_errors), 0.005);
+  EXPECT_LT(r.peak_torque, pd.peak_torque);
+  std::printf("inverse dynamics: %d steps at %.1f cm/s, peak torque %.2f N m (the PD walk: %.1f cm/s, %.2f N m)\n",
+              r.steps, 100 * r.speed(), r.peak_torque, 100 * pd.speed(), pd.peak_torque);
 }
 
 // The whole flat course of Table 5.2's layout (2 m): with the hand-tuned reward the walk keeps

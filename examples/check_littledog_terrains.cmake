@@ -84,7 +84,7 @@ if(NOT n EQUAL 2 OR samples LESS 100 OR rows LESS 2)
 endif()
 foreach(bad "--classes;moon" "--runs;0" "--model-file;/nonexistent.xml" "--models;/nonexistent" "--bogus"
             "--models;${MODELS};--swing-durations;/nonexistent.json" "--controller;torque" "--control;kp"
-            "--control;nonsense=1" "--control;kp=-1" "--control;stance_kp=abc")
+            "--control;nonsense=1" "--control;kp=-1" "--control;stance_kp=abc" "--control;ara_max_expansions=1e30")
   execute_process(COMMAND ${EXE} --out ${OUT}/bad ${bad} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
   if(NOT rc EQUAL 2)
     message(FATAL_ERROR "'${bad}' exited ${rc}, expected 2")

@@ -82,8 +82,10 @@ int positive_int(const std::string& flag, const std::string& v) {
   return n;
 }
 
-// --control name=value: one number of the controller (sim::LittleDogControl) or the walk's
-// loops (body_kp, body_ki, swing_ki), for development sweeps; recorded in the JSON.
+// --control name=value: one number of the controller (sim::LittleDogControl; id_* are its
+// inverse-dynamics gains), the walk's loops (walk_*) or the footstep planner (its weights;
+// footsteps_ara=1 for ARA*, ara_max_expansions=N to bound it by expansions instead of time),
+// for development sweeps; recorded in the JSON.
 void set_control(Options& o, const std::string& pair) {
   const std::size_t eq = pair.find('=');
   if (eq == std::string::npos) usage("--control needs name=value, got '" + pair + "'");
@@ -121,6 +123,8 @@ void set_control(Options& o, const std::string& pair) {
     return;
   }
   if (name == "ara_max_expansions") {
+    if (!(v >= 0.0 && v <= 1e12) || v != std::floor(v))
+      usage("--control ara_max_expansions needs a whole number from 0 to 1e12, got '" + text + "'");
     o.planner.footstep_search.search.max_expansions = static_cast<motif::Index>(v);
     o.planner.footstep_search.search.time_budget = 0.0;
     return;

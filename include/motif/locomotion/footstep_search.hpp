@@ -3,14 +3,16 @@
 // A state is the four feet and the leg to move next; its successors come from the leg's
 // candidates (foothold_features.hpp's grid, the coarse pose finder, the scorer): the best by
 // score (the reward, less the greedy planner's footprint term when
-// FootstepParameters::stance_weight is set) in each band of distance ahead (one grid spacing wide), the `branching`
-// farthest ahead of those, so that the graph offers long and short steps alike (by reward alone it offers the best few,
-// often the shortest). An edge costs step_cost + reward_weight * (the expansion's best score - the candidate's) / (best
-// - worst), between step_cost and step_cost + reward_weight whatever the scorer's scale. A goal has moved the feet's
-// centroid `lookahead` along the heading in at least `steps` steps. The heuristic, step_cost times the larger of the
-// steps still needed and the progress still needed over the most one step can make (a foot moves at most grid.ahead,
-// the centroid a quarter of that), is a consistent lower bound, so each published solution is within its inflation of
-// the optimum of this graph (optim/graph_search.hpp).
+// FootstepParameters::stance_weight is set) in each band of distance ahead (one grid spacing
+// wide), the `branching` farthest ahead of those, so that the graph offers long and short
+// steps alike (by reward alone it offers the best few, often the shortest). An edge costs
+// step_cost + reward_weight * (the expansion's best score - the candidate's) / (best -
+// worst), between step_cost and step_cost + reward_weight whatever the scorer's scale. A goal
+// has moved the feet's centroid `lookahead` along the heading in at least `steps` steps. The
+// heuristic, step_cost times the larger of the steps still needed and the progress still
+// needed over the most one step can make (a foot moves at most grid.ahead, the centroid a
+// quarter of that), is a consistent lower bound, so each published solution is within its
+// inflation of the optimum of this graph (optim/graph_search.hpp).
 #pragma once
 
 #include <array>

@@ -114,6 +114,7 @@ void set_control(Options& o, const std::string& pair) {
                                                  {"walk_body_kp", &o.walk.body_kp},
                                                  {"walk_body_ki", &o.walk.body_ki},
                                                  {"walk_swing_ki", &o.walk.swing_ki},
+                                                 {"walk_pose_blend", &o.walk.pose_blend},
                                                  {"path_weight", &o.planner.footsteps.path_weight},
                                                  {"previous_weight", &o.planner.footsteps.previous_weight},
                                                  {"stance_weight", &o.planner.footsteps.stance_weight},
@@ -666,7 +667,7 @@ int main(int argc, char** argv) {
        << ", \"controller\": \"" << (control.inverse_dynamics ? "inverse-dynamics" : "pd") << "\""
        << ", \"tangential_weight\": " << control.tangential_weight << ", \"walk_body_kp\": " << walk.body_kp
        << ", \"walk_body_ki\": " << walk.body_ki << ", \"walk_swing_ki\": " << walk.swing_ki
-       << ", \"footsteps\": {\"method\": \""
+       << ", \"walk_pose_blend_s\": " << walk.pose_blend << ", \"footsteps\": {\"method\": \""
        << (planner.footstep_method == motif::FootstepMethod::AraStar ? "ara_star" : "greedy")
        << "\", \"path_weight\": " << planner.footsteps.path_weight
        << ", \"previous_weight\": " << planner.footsteps.previous_weight

@@ -50,6 +50,13 @@ struct WalkParameters {
   /// (docs/robots.md, "Walking").
   double swing_ki = 0.0;
   double swing_limit = 0.01;
+  /// s: at a lift-off the new plan's body height and orientation take over from the pose
+  /// commanded until then over this long (smoothstep), instead of at once (0). Each plan finds
+  /// its lift-off pose anew, so at once the stance legs' targets jump at every lift-off (0.014
+  /// rad at the median switch of the training tables, 0.28 rad at the 90th percentile after a
+  /// four-leg shift). On the training courses 0.1 s crossed 81 of 105 Table 5.2 runs (77 at
+  /// once) and 92 of 180 Table 5.3 runs (79), with fewer falls (docs/robots.md).
+  double pose_blend = 0.1;
   void validate() const {
     for (const auto& [name, v] : {std::pair{"max_tilt", max_tilt},
                                   {"stall_seconds", stall_seconds},
@@ -67,7 +74,8 @@ struct WalkParameters {
                                   {"body_limit", body_limit},
                                   {"shin_contact_force", shin_contact_force},
                                   {"swing_ki", swing_ki},
-                                  {"swing_limit", swing_limit}})
+                                  {"swing_limit", swing_limit},
+                                  {"pose_blend", pose_blend}})
       if (!(v >= 0.0) || !std::isfinite(v))
         throw std::invalid_argument(std::string("walk: argument 'params.") + name +
                                     "' must be finite and non-negative");
@@ -234,6 +242,9 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     const Eigen::Vector3d w = limited(u.tail<3>());
     if (w.norm() > 0.0) R = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * R;
   };
+  // The body pose commanded last (before the loop), from which a new plan's pose is blended in.
+  Eigen::Vector3d commanded_p = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond commanded_q = Eigen::Quaterniond::Identity();
   double last_trace = -1e9;
   Eigen::Vector2d planned_zmp = Eigen::Vector2d::Constant(NAN);
   const auto record = [&](const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
@@ -293,6 +304,8 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       BodyReference ref;
       ref.position = p;
       ref.rotation = R0;
+      commanded_p = p;
+      commanded_q = Eigen::Quaterniond(R0);
       ref.velocity.head<2>() = 6.0 * s * (1.0 - s) / seconds * (to - p0.head<2>());
       ref.acceleration.head<2>() = 6.0 * (1.0 - 2.0 * s) / (seconds * seconds) * (to - p0.head<2>());
       sim.command(target, stance, ref);
@@ -385,6 +398,8 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
     out.planned_swings.emplace_back();
     bool shin_hit = false, stance_shin_hit = false;
     Eigen::Vector3d swing_integral = Eigen::Vector3d::Zero();
+    const double blend_from_z = commanded_p.z();
+    const Eigen::Quaterniond blend_from_q = commanded_q;
     for (int k = 1; k <= n && !fall; ++k) {
       const double t = k * tick;
       planned_zmp = plan.body.trajectory.zmp(t);
@@ -415,9 +430,20 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
         have_swing_q = nearest_leg_solution(dog, first.leg, R.transpose() * (foot - p),
                                             Eigen::Vector3d(target.segment<3>(3 * static_cast<int>(leg))), swing_q);
       }
+      // The body as commanded: the plan's, blended in from the last commanded pose (the swing
+      // foot's world path below stays the plan's).
+      Eigen::Vector3d pb = p;
+      Eigen::Matrix3d Rb = R;
+      if (t < wp.pose_blend) {
+        const double u = t / wp.pose_blend, s = u * u * (3.0 - 2.0 * u);
+        pb.z() = (1.0 - s) * blend_from_z + s * p.z();
+        Rb = blend_from_q.slerp(s, Eigen::Quaterniond(R)).toRotationMatrix();
+      }
+      commanded_p = pb;
+      commanded_q = Eigen::Quaterniond(Rb);
       {
-        Eigen::Vector3d pc = p;
-        Eigen::Matrix3d Rc = R;
+        Eigen::Vector3d pc = pb;
+        Eigen::Matrix3d Rc = Rb;
         looped(pc, Rc);
         stance_ik(state.feet, pc, Rc, first.leg, false);
       }
@@ -443,14 +469,14 @@ WalkResult walk(LittleDogSim& sim, QuadrupedPlanner<Scorer>& planner, const Heig
       }
       if (have_swing_q) target.segment<3>(3 * static_cast<int>(leg)) = swing_q;
       BodyReference ref;
-      ref.position = p;
-      ref.rotation = R;
+      ref.position = pb;
+      ref.rotation = Rb;
       const PlanarState planar = plan.body.trajectory.at(t);
       ref.velocity.head<2>() = planar.velocity;
       ref.acceleration.head<2>() = planar.acceleration;
       sim.command(target, stance, ref);
       sim.run(tick);
-      record(p, R);
+      record(pb, Rb);
       fall = fallen();
       shin_hit = shin_hit || sim.shin_contact(first.leg) > wp.shin_contact_force;
       for (Leg l : robots::all_legs)

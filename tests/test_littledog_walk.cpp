@@ -65,8 +65,7 @@ TEST(LittleDogWalk, CrossesAFlatCourseReplanningEveryStepFromTheMeasuredState) {
 
 // Inverse dynamics with the stance legs' joint PD off: only the walk's body reference (the
 // COG plan's position, velocity and acceleration, the planned rotation) moves the body, so the
-// walk crosses only if the reference reaches the controller every tick; the stance legs no
-// longer fight the body's motion, so the peak torque is lower than under the PD walk.
+// walk crosses only if the reference reaches the controller every tick.
 TEST(LittleDogWalk, CrossesAFlatCourseUnderInverseDynamicsAlone) {
   sim::LittleDogControl c;
   c.inverse_dynamics = true;
@@ -79,7 +78,9 @@ TEST(LittleDogWalk, CrossesAFlatCourseUnderInverseDynamicsAlone) {
   ASSERT_EQ(r.outcome, "goal");
   EXPECT_EQ(r.recoveries, 0);
   EXPECT_LT(mean(r.touch_down_errors), 0.005);
-  EXPECT_LT(r.peak_torque, pd.peak_torque);
+  // Well inside the motors' 3 N m. (The PD walk peaked at 2.88 N m while its commanded pose
+  // jumped at lift-off; with the pose blend it peaks at 1.55, about what inverse dynamics needs.)
+  EXPECT_LT(r.peak_torque, 2.0);
   std::printf("inverse dynamics: %d steps at %.1f cm/s, peak torque %.2f N m (the PD walk: %.1f cm/s, %.2f N m)\n",
               r.steps, 100 * r.speed(), r.peak_torque, 100 * pd.speed(), pd.peak_torque);
 }
@@ -176,6 +177,36 @@ TEST(LittleDogWalk, TheSwingFootLoopReducesTheSwingFootsLag) {
   EXPECT_LT(mean(on.touch_down_errors), 0.7 * mean(off.touch_down_errors));
 }
 
+// The pose blend at lift-off (WalkParameters::pose_blend): each plan finds its lift-off pose
+// anew, so without the blend the commanded body height and orientation jump at every lift-off
+// (on the training tables by 0.014 rad at the median switch, 0.053 at the 90th percentile and
+// 0.28 after a four-leg shift); with it the commanded pose moves smoothly.
+TEST(LittleDogWalk, ThePoseBlendRemovesTheCommandedPosesJumpsAtLiftOff) {
+  const auto largest_step = [](const sim::WalkResult& r) {  // between 20 ms trace samples
+    double angle = 0.0, height = 0.0;
+    for (std::size_t i = 1; i < r.trace.size(); ++i) {
+      angle = std::max(angle, r.trace[i].planned_rotation.angularDistance(r.trace[i - 1].planned_rotation));
+      height = std::max(height, std::abs(r.trace[i].planned_body.z() - r.trace[i - 1].planned_body.z()));
+    }
+    return std::pair{angle, height};
+  };
+  const sim::WalkResult blended = flat_walk();  // the walk's 0.1 s
+  sim::WalkParameters wp;
+  wp.pose_blend = 0.0;
+  const sim::WalkResult at_once = flat_walk(wp);
+  ASSERT_EQ(at_once.outcome, "goal");
+  ASSERT_EQ(blended.outcome, "goal");
+  const auto [angle_once, height_once] = largest_step(at_once);
+  const auto [angle_blend, height_blend] = largest_step(blended);
+  std::printf("largest change of the commanded pose in 20 ms: %.4f rad, %.2f mm at once; %.4f rad, %.2f mm blended\n",
+              angle_once, 1000 * height_once, angle_blend, 1000 * height_blend);
+  EXPECT_LT(angle_blend, 0.5 * angle_once);
+  EXPECT_LT(height_blend, 0.5 * height_once);
+  // The jumps are what the stance legs' largest torques answered (2.88 against 1.55 N m).
+  std::printf("peak torque %.2f N m at once, %.2f blended\n", at_once.peak_torque, blended.peak_torque);
+  EXPECT_LT(blended.peak_torque, 0.7 * at_once.peak_torque);
+}
+
 TEST(LittleDogWalk, BadParametersAreNamed) {
   const auto message = [](const sim::WalkParameters& wp) {
     try {
@@ -197,6 +228,9 @@ TEST(LittleDogWalk, BadParametersAreNamed) {
   wp = {};
   wp.body_kp = -1.0;
   EXPECT_NE(message(wp).find("params.body_kp"), std::string::npos);
+  wp = {};
+  wp.pose_blend = std::nan("");
+  EXPECT_NE(message(wp).find("params.pose_blend"), std::string::npos);
   wp = {};
   wp.body_limit = std::nan("");
   EXPECT_NE(message(wp).find("params.body_limit"), std::string::npos);

@@ -56,6 +56,12 @@ struct LittleDogControl {
   double min_normal = 1.0;                         ///< N per stance foot
   double stance_kp = 8.0, stance_kd = 0.2;         ///< the stance legs' joint PD under inverse dynamics
   double force_regularisation = 1e-3;              ///< weight of |f|^2 against the wrench residual
+  /// The seed's force P control (sec 5.3.9, at the joint loop's rate): each stance foot's
+  /// measured force (its sensor) is driven towards the force the feed-forward expects of it
+  /// (the static distribution's or inverse dynamics'), by adding -J' force_kp (expected -
+  /// measured) to that leg's torques. A foot on an unperceived bump carries more than expected
+  /// and gives way; one over a dip carries less and pushes down. 0: off (the earlier walks).
+  double force_kp = 0.0;
   void validate() const {
     for (const auto& [name, v] :
          {std::pair{"kp", kp}, {"kd", kd}, {"pd_rate", pd_rate}, {"ff_rate", ff_rate}, {"gravity", gravity}})
@@ -71,7 +77,8 @@ struct LittleDogControl {
                                   {"friction", friction},
                                   {"min_normal", min_normal},
                                   {"stance_kp", stance_kp},
-                                  {"stance_kd", stance_kd}})
+                                  {"stance_kd", stance_kd},
+                                  {"force_kp", force_kp}})
       if (!(v >= 0.0) || !std::isfinite(v))
         throw std::invalid_argument(std::string("LittleDogSim: argument 'control.") + name +
                                     "' must be finite and non-negative");
@@ -146,6 +153,7 @@ class LittleDogSim {
     }
     target_.setZero();
     feed_forward_.setZero();
+    force_correction_.setZero();
     stance_.fill(true);
   }
 
@@ -180,14 +188,18 @@ class LittleDogSim {
     const long n = std::lround(seconds / model_->opt.timestep);
     for (long s = 0; s < n; ++s) {
       if (steps_ % ff_every_ == 0) update_feed_forward();
-      if (steps_ % pd_every_ == 0)
+      if (steps_ % pd_every_ == 0) {
+        const bool force_control = control_.force_kp > 0.0;
+        if (force_control) update_force_correction();
         for (int i = 0; i < 12; ++i) {
           const bool soft = control_.inverse_dynamics && stance_[static_cast<std::size_t>(i / 3)];
           const double kp = soft ? control_.stance_kp : control_.kp, kd = soft ? control_.stance_kd : control_.kd;
-          const double tau = kp * (target_(i) - data_->qpos[7 + i]) - kd * data_->qvel[6 + i] + feed_forward_(i);
+          double tau = kp * (target_(i) - data_->qpos[7 + i]) - kd * data_->qvel[6 + i] + feed_forward_(i);
+          if (force_control) tau += force_correction_(i);
           data_->ctrl[i] = tau;
           peak_torque_ = std::max(peak_torque_, std::abs(tau));
         }
+      }
       mj_step(model_.get(), data_.get());
       ++steps_;
     }
@@ -217,6 +229,9 @@ class LittleDogSim {
     return -(r * vec_at(data_->sensordata + model_->sensor_adr[foot_sensor_[i]]));
   }
   double peak_torque() const { return peak_torque_; }
+  /// The terrain's force on a stance foot that the last feed-forward update asked for (world;
+  /// zero for a swing leg or when no distribution was found): force P control's reference.
+  Eigen::Vector3d expected_foot_force(robots::Leg l) const { return expected_force_[static_cast<std::size_t>(l)]; }
   /// The normal force (N) of the terrain's contacts on a leg's shin.
   double shin_contact(robots::Leg l) const { return contact_normal(shin_geom_[static_cast<std::size_t>(l)]); }
   /// The unit normal of the terrain's contacts on a foot (towards the foot; the force-weighted
@@ -254,6 +269,7 @@ class LittleDogSim {
   // sum f' W f, W = n n' + (1 + tangential_weight)(I - n n') per foot (n its contact normal),
   // then tau = -J' f per stance leg (the foot pushes the ground with -f).
   void update_feed_forward() {
+    for (auto& e : expected_force_) e.setZero();
     if (control_.inverse_dynamics) return inverse_dynamics();
     feed_forward_.setZero();
     int n = 0;
@@ -291,7 +307,23 @@ class LittleDogSim {
       mj_jacSite(model_.get(), data_.get(), jac.data(), nullptr, foot_site_[i]);
       const int leg = 3 * static_cast<int>(l);
       feed_forward_.segment<3>(leg) = -jac.middleCols<3>(6 + leg).transpose() * f.segment<3>(3 * k);
+      expected_force_[i] = f.segment<3>(3 * k);
       ++k;
+    }
+  }
+
+  // Force P control: -J' force_kp (expected - measured) on each stance leg whose feed-forward
+  // expects a force (none while the distribution has no solution).
+  void update_force_correction() {
+    force_correction_.setZero();
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac(3, model_->nv);
+    for (robots::Leg l : robots::all_legs) {
+      const auto i = static_cast<std::size_t>(l);
+      if (!stance_[i] || expected_force_[i].squaredNorm() == 0.0) continue;
+      mj_jacSite(model_.get(), data_.get(), jac.data(), nullptr, foot_site_[i]);
+      const int leg = 3 * static_cast<int>(l);
+      force_correction_.segment<3>(leg) =
+          -control_.force_kp * (jac.middleCols<3>(6 + leg).transpose() * (expected_force_[i] - foot_force(l)));
     }
   }
 
@@ -355,7 +387,11 @@ class LittleDogSim {
       const Eigen::MatrixXd H = B.transpose() * B + control_.force_regularisation * W;
       const Eigen::VectorXd g = -(B.transpose() * need.head<6>());
       const QpResult qp = solve_qp(H, g, Eigen::MatrixXd(0, 3 * n), Eigen::VectorXd(0), C, d);
-      if (qp.status == Status::Converged) f = qp.x;
+      if (qp.status == Status::Converged) {
+        f = qp.x;
+        for (int k = 0; k < n; ++k)
+          expected_force_[static_cast<std::size_t>(legs[static_cast<std::size_t>(k)])] = f.segment<3>(3 * k);
+      }
     }
     Eigen::VectorXd tau = need.tail(nv - 6);
     for (int k = 0; k < n; ++k)
@@ -370,7 +406,9 @@ class LittleDogSim {
   int pd_every_ = 1, ff_every_ = 1, body_ = 0;
   long steps_ = 0;
   std::array<int, 4> foot_site_{}, foot_sensor_{}, shin_geom_{}, foot_geom_{};
-  Joints12 target_, feed_forward_;
+  Joints12 target_, feed_forward_, force_correction_;
+  std::array<Eigen::Vector3d, 4> expected_force_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                 Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<bool, 4> stance_{};
   double peak_torque_ = 0.0;
 };

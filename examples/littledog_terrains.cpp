@@ -5,6 +5,7 @@
 //   motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR]
 //                            [--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3]
 //                            [--swing-durations FILE] [--tune-swing] [--development]
+//                            [--gap-footsteps ara|greedy]
 //
 // Table 5.2: `--runs` paired runs (the same start offset and friction for every method) on one
 // held-out rocks module, for the three learned rewards (motif_foothold_learning's
@@ -15,7 +16,9 @@
 // docs/figures/swing_durations.json, tuned on training terrains by --tune-swing). Writes
 // DIR/locomotion.json. --development runs the same tables on training courses (each held-out
 // seed minus held_out_seed_base): where the walker is changed, so that the held-out courses
-// are only walked for the record. Exit 2 on bad arguments.
+// are only walked for the record. Courses with a gap plan their footsteps by ARA* (bounded
+// by expansions), every other course greedily, as the seed did (--gap-footsteps greedy:
+// greedy everywhere). Exit 2 on bad arguments.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -50,6 +53,11 @@ struct Options {
   std::filesystem::path swing_file = "docs/figures/swing_durations.json";
   bool tune_swing = false;
   bool traces = false;  ///< --traces: every table run's trace into DIR/traces/ (diagnosis)
+  /// --gap-footsteps ara|greedy: the footstep planner on courses with a gap module. The seed
+  /// (sec 5.3.3) runs ARA* "only to traverse terrain that the greedy planner is known to perform
+  /// poorly on, currently only large gaps", the greedy planner everywhere else.
+  bool gap_search = true;
+  motif::Index gap_search_expansions = 20000;  ///< ARA*'s bound on gaps (expansions, not time: runs repeat)
   /// --development: the same tables on training courses (the held-out seeds minus
   /// held_out_seed_base), for changing the walker without looking at held-out terrain.
   terrains::Split split = terrains::Split::HeldOut;
@@ -66,7 +74,7 @@ struct Options {
             << "\nusage: motif_littledog_terrains --out DIR [--runs 21] [--classes a,b,...] [--models DIR] "
                "[--model-file FILE] [--threads N] [--flat-runs 3] [--terrains 3] [--trials 3] "
                "[--swing-durations FILE] [--tune-swing] [--development] [--traces] "
-               "[--controller pd|inverse-dynamics] [--control name=value ...]\n";
+               "[--controller pd|inverse-dynamics] [--control name=value ...] [--gap-footsteps ara|greedy]\n";
   std::exit(2);
 }
 
@@ -111,6 +119,7 @@ void set_control(Options& o, const std::string& pair) {
                                                  {"id_min_normal", &o.control.min_normal},
                                                  {"stance_kp", &o.control.stance_kp},
                                                  {"stance_kd", &o.control.stance_kd},
+                                                 {"force_kp", &o.control.force_kp},
                                                  {"walk_body_kp", &o.walk.body_kp},
                                                  {"walk_body_ki", &o.walk.body_ki},
                                                  {"walk_swing_ki", &o.walk.swing_ki},
@@ -157,6 +166,10 @@ Options parse(int argc, char** argv) {
       o.traces = true;
     } else if (a == "--tune-swing") {
       o.tune_swing = true;
+    } else if (a == "--gap-footsteps") {
+      const std::string m = value();
+      if (m != "ara" && m != "greedy") usage("--gap-footsteps must be ara or greedy, got '" + m + "'");
+      o.gap_search = m == "ara";
     } else if (a == "--controller") {
       const std::string c = value();
       if (c == "pd")
@@ -224,6 +237,11 @@ struct Run {
 // The swing duration per phase (s) for every walk that does not name its own: the planner's.
 const double default_swing = sim::walk_planner_parameters().swing_duration;
 
+bool has_gap(const terrains::Course& course) {
+  return std::any_of(course.modules.begin(), course.modules.end(),
+                     [](const terrains::ModuleRecord& m) { return m.terrain == terrains::TerrainClass::Gap; });
+}
+
 template <class Scorer>
 Run run_course(const Options& o, const terrains::Course& course, const Scorer& scorer, const RunSetup& setup,
                double swing = default_swing) {
@@ -234,6 +252,11 @@ Run run_course(const Options& o, const terrains::Course& course, const Scorer& s
   sim::LittleDogSim s(o.model_file, course.scene, course.area, o.control, tp);
   motif::QuadrupedPlannerParameters pp = o.planner;
   pp.swing_duration = swing;
+  if (o.gap_search && has_gap(course)) {
+    pp.footstep_method = motif::FootstepMethod::AraStar;
+    pp.footstep_search.search.max_expansions = o.gap_search_expansions;
+    pp.footstep_search.search.time_budget = 0.0;
+  }
   motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, pp);
   Run r;
   r.setup = setup;
@@ -458,7 +481,7 @@ void write_viewer_scene(const std::filesystem::path& file, const std::string& ti
 // features reward; the most crossings win, then a mean distance more than 5 cm larger, then
 // the shorter (faster) swing. Writes DIR/swing_durations.json, which the table runs read (--swing-durations).
 constexpr double swing_candidates[] = {0.3, 0.35, 0.45, 0.55, 0.65, 0.8};
-constexpr int tuning_terrains = 3;
+constexpr int tuning_terrains = 6;
 constexpr std::uint64_t tuning_seed_base = 21;
 
 int tune_swing(const Options& o, const motif::LinearFootholdScorer& scorer) {
@@ -665,11 +688,15 @@ int main(int argc, char** argv) {
        << ", \"fine_pose_yaw_weight\": " << planner.fine_pose.yaw_weight << ", \"max_tilt_rad\": " << walk.max_tilt
        << ", \"stall_s\": " << walk.stall_seconds << ", \"friction_range\": [0.7, 0.9]"
        << ", \"controller\": \"" << (control.inverse_dynamics ? "inverse-dynamics" : "pd") << "\""
-       << ", \"tangential_weight\": " << control.tangential_weight << ", \"walk_body_kp\": " << walk.body_kp
-       << ", \"walk_body_ki\": " << walk.body_ki << ", \"walk_swing_ki\": " << walk.swing_ki
-       << ", \"walk_pose_blend_s\": " << walk.pose_blend << ", \"footsteps\": {\"method\": \""
+       << ", \"tangential_weight\": " << control.tangential_weight << ", \"force_kp\": " << control.force_kp
+       << ", \"walk_body_kp\": " << walk.body_kp << ", \"walk_body_ki\": " << walk.body_ki
+       << ", \"walk_swing_ki\": " << walk.swing_ki << ", \"walk_pose_blend_s\": " << walk.pose_blend
+       << ", \"footsteps\": {\"method\": \""
        << (planner.footstep_method == motif::FootstepMethod::AraStar ? "ara_star" : "greedy")
-       << "\", \"path_weight\": " << planner.footsteps.path_weight
+       << "\", \"gap_method\": \""
+       << (o.gap_search || planner.footstep_method == motif::FootstepMethod::AraStar ? "ara_star" : "greedy")
+       << "\", \"gap_max_expansions\": " << o.gap_search_expansions
+       << ", \"path_weight\": " << planner.footsteps.path_weight
        << ", \"previous_weight\": " << planner.footsteps.previous_weight
        << ", \"stance_weight\": " << planner.footsteps.stance_weight
        << ", \"stance_free_along\": " << planner.footsteps.stance_free_along

@@ -3,6 +3,9 @@
 // feet carry the weight, the same run twice is bit-identical, and bad input is named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <motif/geometry/terrain.hpp>
 #include <string>
 
@@ -176,6 +179,52 @@ TEST(LittleDogSim, InverseDynamicsKeepsTheFeetInsideTheirFrictionPyramids) {
   EXPECT_GT(b, 0.3);
 }
 
+// Standing with one foot on a 1 cm block that the joint targets know nothing of (the seed's
+// "unperceived obstacle"): with stiff legs the body rocks onto the diagonal through that foot,
+// which then carries far more than the static distribution asks. Force P control gives way
+// there and pushes down elsewhere, so that the measured forces move towards the expected ones.
+struct BlockStand {
+  double force_error;  // sum over the feet of |expected - measured| (N), after settling
+  double tilt;         // body roll and pitch (rad)
+  double peak_torque;
+};
+BlockStand stand_on_a_block(double force_kp) {
+  constexpr double h = 0.01;
+  const LittleDog dog = motif::robots::littledog();
+  motif::TerrainScene scene = flat();
+  const Eigen::Vector3d lf = dog.foot_position(Leg::LeftFront, dog.stance(Leg::LeftFront));
+  motif::TerrainBox block;
+  block.half_extents = Eigen::Vector3d(0.03, 0.03, 0.5 * h);
+  block.centre = Eigen::Vector3d(lf.x(), lf.y(), 0.5 * h);
+  scene.boxes.push_back(block);
+  sim::LittleDogControl c;
+  c.force_kp = force_kp;
+  sim::LittleDogSim s(model_file, scene, area, c);
+  s.reset(Eigen::Vector3d(0, 0, LittleDog::nominal_height + 0.5 * h + 0.002), Eigen::Quaterniond::Identity(), stance());
+  s.command(stance(), {true, true, true, true});
+  s.run(2.0);
+  BlockStand out{0.0, 0.0, 0.0};
+  for (Leg l : motif::robots::all_legs) out.force_error += (s.expected_foot_force(l) - s.foot_force(l)).norm();
+  const Eigen::Vector3d up = s.body_rotation() * Eigen::Vector3d::UnitZ();
+  out.tilt = std::acos(std::clamp(up.z(), -1.0, 1.0));
+  out.peak_torque = s.peak_torque();
+  return out;
+}
+
+TEST(LittleDogSim, ForceControlSharesTheWeightOverAnUnperceivedBlock) {
+  // 0.5: at 1.0 the loop through the contacts oscillates at 400 Hz (peak torque 4.4 N m).
+  const BlockStand off = stand_on_a_block(0.0), on = stand_on_a_block(0.5);
+  std::printf(
+      "one foot on an unperceived 1 cm block: force error %.2f N without force control, %.2f N with; "
+      "tilt %.4f / %.4f rad; peak torque %.2f / %.2f N m\n",
+      off.force_error, on.force_error, off.tilt, on.tilt, off.peak_torque, on.peak_torque);
+  EXPECT_GT(off.force_error, 5.0);  // the stiff legs stand on a diagonal
+  // A proportional loop leaves part of the error: the foot moves about force_kp times the leg's
+  // compliance (1 mm/N at these gains) per newton of error, against the other legs' give.
+  EXPECT_LT(on.force_error, 0.8 * off.force_error);
+  EXPECT_LT(on.peak_torque, 3.0);
+}
+
 TEST(LittleDogSim, TheSameRunIsBitIdentical) {
   sim::LittleDogSim a = standing(), b = standing();
   a.run(0.5);
@@ -208,6 +257,10 @@ TEST(LittleDogSim, BadInputIsNamed) {
   c = {};
   c.force_regularisation = 0.0;
   EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.force_regularisation"),
+            std::string::npos);
+  c = {};
+  c.force_kp = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message([&] { sim::LittleDogSim(model_file, flat(), area, c); }).find("control.force_kp"),
             std::string::npos);
   c = {};
   c.pd_rate = 300.0;  // 2000 Hz steps do not divide into 300 Hz

@@ -25,10 +25,11 @@ const Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(1.0, 
 // From the stance at (0.22, 0) to the line x = goal_x, replanning every step.
 template <class Scorer>
 sim::WalkResult walk_on(const motif::TerrainScene& scene, const Eigen::AlignedBox2d& box, const Scorer& scorer,
-                        double goal_x, const sim::WalkParameters& wp = {}, const sim::LittleDogControl& control = {}) {
+                        double goal_x, const sim::WalkParameters& wp = {}, const sim::LittleDogControl& control = {},
+                        const motif::QuadrupedPlannerParameters& pp = sim::walk_planner_parameters()) {
   const motif::HeightMap map = motif::rasterise(scene, box, 0.001);
   sim::LittleDogSim s(model_file, scene, box, control);
-  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, sim::walk_planner_parameters());
+  motif::QuadrupedPlanner<Scorer> planner(motif::robots::littledog(), scorer, pp);
   return sim::walk(s, planner, map, box, {0.22, 0.0}, {goal_x, 0.0}, wp);
 }
 
@@ -205,6 +206,28 @@ TEST(LittleDogWalk, ThePoseBlendRemovesTheCommandedPosesJumpsAtLiftOff) {
   // The jumps are what the stance legs' largest torques answered (2.88 against 1.55 N m).
   std::printf("peak torque %.2f N m at once, %.2f blended\n", at_once.peak_torque, blended.peak_torque);
   EXPECT_LT(blended.peak_torque, 0.7 * at_once.peak_torque);
+}
+
+// The seed plans footsteps by ARA* "only to traverse ... large gaps" (sec 5.3.3), and so does
+// motif_littledog_terrains: step by step, the greedy planner under the footprint term finds no
+// foothold that takes the hind feet across a gap (here it stops after 0.2 m; on the training
+// courses it also stalls, repeating the same footholds: docs/robots.md), where the search
+// finds the sequence across.
+TEST(LittleDogWalk, AraStarFootstepsCrossAGapWhereTheGreedyPlannerDoesNot) {
+  const Eigen::AlignedBox2d box(Eigen::Vector2d(0.0, -0.3), Eigen::Vector2d(1.3, 0.3));
+  motif::TerrainScene scene;
+  motif::add_gap(scene, box, 0.55, 0.09);
+  motif::QuadrupedPlannerParameters greedy = sim::walk_planner_parameters(), ara = greedy;
+  ara.footstep_method = motif::FootstepMethod::AraStar;
+  ara.footstep_search.search.max_expansions = 20000;
+  ara.footstep_search.search.time_budget = 0.0;
+  const auto scorer = motif::LinearFootholdScorer::hand_tuned();
+  const sim::WalkResult g = walk_on(scene, box, scorer, 1.05, {}, {}, greedy);
+  const sim::WalkResult a = walk_on(scene, box, scorer, 1.05, {}, {}, ara);
+  std::printf("a 9 cm gap: greedy %s after %.2f m (%d steps), ARA* %s after %.2f m (%d steps)\n", g.outcome.c_str(),
+              g.distance, g.steps, a.outcome.c_str(), a.distance, a.steps);
+  EXPECT_NE(g.outcome, "goal");
+  EXPECT_EQ(a.outcome, "goal");
 }
 
 TEST(LittleDogWalk, BadParametersAreNamed) {

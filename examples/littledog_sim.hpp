@@ -154,6 +154,7 @@ class LittleDogSim {
     target_.setZero();
     feed_forward_.setZero();
     force_correction_.setZero();
+    force_jacobian_.setZero(3, model_->nv);
     stance_.fill(true);
   }
 
@@ -316,7 +317,7 @@ class LittleDogSim {
   // expects a force (none while the distribution has no solution).
   void update_force_correction() {
     force_correction_.setZero();
-    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac(3, model_->nv);
+    auto& jac = force_jacobian_;  // sized once: this runs at the joint loop's rate
     for (robots::Leg l : robots::all_legs) {
       const auto i = static_cast<std::size_t>(l);
       if (!stance_[i] || expected_force_[i].squaredNorm() == 0.0) continue;
@@ -407,6 +408,7 @@ class LittleDogSim {
   long steps_ = 0;
   std::array<int, 4> foot_site_{}, foot_sensor_{}, shin_geom_{}, foot_geom_{};
   Joints12 target_, feed_forward_, force_correction_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> force_jacobian_;
   std::array<Eigen::Vector3d, 4> expected_force_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                                  Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<bool, 4> stance_{};
